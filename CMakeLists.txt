@@ -58,3 +58,7 @@ add_subdirectory(balance)
 add_subdirectory(plots)
 add_subdirectory(src)
 add_subdirectory(tests)
+
+# Installing: cmake --install, man pages and bash completion from the help texts, the
+# version header, cpack -G DEB.
+include(scripts/cmake/install.cmake)

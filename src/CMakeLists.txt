@@ -3,7 +3,6 @@ file(GLOB AMBKIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 list(REMOVE_ITEM AMBKIT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.c)
 add_library(ambkit_core STATIC ${AMBKIT_SOURCES})
 target_include_directories(ambkit_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(ambkit_core PUBLIC AMBKIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(ambkit_core PUBLIC amb_ident amb_balance amb_plots amb_acq
   PkgConfig::JANSSON PkgConfig::FYAML)
 add_executable(ambkit main.c)

@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ambkit_version.h"
 #include "commands.h"
 
 static const struct cmd {

@@ -21,3 +21,13 @@ endforeach()
 if(AMBKIT_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# install tests (tests/cli/install*.sh): the build tree to install and package from.
+# Under ASan the installed binary is the sanitized one; the packaging test then also
+# runs it (its Depends gain libasan/libubsan).
+foreach(t cli.install cli.install-deb cli.install-pages)
+  if(TEST ${t})
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
+      "AMBKIT_BUILD=${PROJECT_BINARY_DIR};AMBKIT_CMAKE=${CMAKE_COMMAND};AMBKIT_CPACK=${CMAKE_CPACK_COMMAND}")
+  endif()
+endforeach()
