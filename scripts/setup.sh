@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package that ambkit's build, tests, fuzzers and benchmarks need.
+# Installs every Debian package that ambkit's build, tests, fuzzers and benchmarks need
+# (the last line: man pages, the .deb and the bash completion, tests/cli/install*.sh).
 # Idempotent: quiet and quick when everything is already there. Run as root (or with sudo).
 set -euo pipefail
 
@@ -9,6 +10,7 @@ PKGS=(
   libarpack2-dev libmatio-dev libfyaml-dev libjansson-dev libcmocka-dev libcomedi-dev
   libopencv-dev libopencv-contrib-dev fonts-dejavu-core
   libpng-dev python3 python3-numpy zlib1g-dev jq time
+  man-db groff-base dpkg-dev bash-completion
 )
 
 missing=()
