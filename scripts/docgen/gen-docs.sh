@@ -13,6 +13,7 @@ set -euo pipefail
 A=$1 OUT=$2 SUMMARY=$3 DOCDIR=$4 SAMPLEDIR=$5
 HERE=$(cd "$(dirname "$0")" && pwd)
 AWK=${AWK:-awk}
+export LC_ALL=C  # helptext.awk reads bytes (UTF-8 decoded by hand)
 helptext() { "$AWK" -f "$HERE/helptext.awk" "$@"; }
 
 overview=$("$A" help)

@@ -22,13 +22,29 @@ function indent_of(s) { match(s, /^ */); return RLENGTH }
 function trim(s) { sub(/^ +/, "", s); sub(/ +$/, "", s); return s }
 function emit(s) { if (mode == "man") print s }
 
-# Plain text to roff: backslashes, minus signs, control characters at a line's start.
+# Plain text to roff: backslashes, minus signs, control characters at a line's start,
+# UTF-8 characters as \[uXXXX] (groff reads bytes).
 function esc(s) {
     gsub(/\\/, "\\e", s)
     gsub(/-/, "\\-", s)
     if (s ~ /^[.']/)
         s = "\\&" s
-    return s
+    return utf8_esc(s)
+}
+
+function utf8_esc(s,    out, i, b, k, code, len) {
+    if (s !~ /[\200-\377]/) return s
+    if (!("A" in BYTE)) for (k = 1; k < 256; k++) BYTE[sprintf("%c", k)] = k
+    out = ""; len = length(s)
+    for (i = 1; i <= len; i++) {
+        b = BYTE[substr(s, i, 1)]
+        if (b < 192) { out = out (b < 128 ? substr(s, i, 1) : "?"); continue }
+        k = b >= 240 ? 3 : b >= 224 ? 2 : 1
+        code = b % (b >= 240 ? 8 : b >= 224 ? 16 : 32)
+        for (; k > 0 && i < len; k--) code = code * 64 + BYTE[substr(s, ++i, 1)] % 64
+        out = out sprintf("\\[u%04X]", code)
+    }
+    return out
 }
 
 function bold(s) { return "\\fB" esc(s) "\\fR" }
@@ -222,9 +238,13 @@ END {
             need_description()
             for (j = i; j + 1 <= n && L[j + 1] != "" && indent_of(L[j + 1]) > 0; j++) ;
             # a list right after a paragraph ending "KIND and its ARGS:" lists the KINDs
+            # (or right after a header "kinds:" or "KIND:")
             for (p = i - 1; p > 1 && L[p] == ""; p--) ;
             lead = (indent_of(L[p]) == 0 && !is_header(p)) ? L[p] : ""
-            list_block(i, j, first_arg != "" && lead ~ /:$/ && (" " lead " ") ~ (" " first_arg " "))
+            hdr = (indent_of(L[p]) == 0 && is_header(p)) ? tolower(L[p]) : ""
+            list_block(i, j, first_arg != "" &&
+                       ((lead ~ /:$/ && (" " lead " ") ~ (" " first_arg " ")) ||
+                        hdr == tolower(first_arg) ":" || hdr == tolower(first_arg) "s:"))
             i = j + 1
         }
     }
