@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "ident_fit.h"
+#include "ident_sweep.h"
 #include "stat_t.h"
 
 #define NPAR 4
@@ -15,6 +16,7 @@ typedef struct ctx {
     size_t nout, nplane, ngroup;
     int *group;               /* nrun */
     double **acc;             /* nrun accelerations (NULL entries: steady) */
+    int *treat;               /* nrun: IDENT_SWEEP_* (ident_sweep.h), fixed at the start */
     double complex **Q;       /* nrun, n_j * nplane * nout */
     size_t nrow;              /* complex rows over all runs */
     double complex *A;        /* column work: rows of the largest group x nplane */
@@ -45,6 +47,8 @@ void ident_fit_result_release(ident_fit_result *r)
     amb_free(r->run_amp);
     amb_free(r->unb);
     amb_free(r->group);
+    amb_free(r->run_treat);
+    r->run_treat = NULL;
     r->run_rms = r->run_amp = NULL;
     r->unb = NULL;
     r->group = NULL;
@@ -61,9 +65,23 @@ static void ctx_release(ctx *c)
     amb_free(c->acc);
     amb_free(c->Q);
     amb_free(c->group);
+    amb_free(c->treat);
     amb_free(c->A);
     amb_free(c->d);
     amb_free(c->ax);
+}
+
+/* The sweep treatment of every run, at the start values (ident_sweep.h) */
+static int ctx_treat(ctx *c)
+{
+    double ki[2] = { c->theta0[0], c->theta0[2] }, ks[2] = { c->theta0[1], c->theta0[3] };
+    for (size_t j = 0; j < c->pb->nrun; j++) {
+        ident_run_axes(c->pb->desc, &c->pb->run[j], ki, ks, c->ax);
+        int rc = ident_sweep_choose(c->resp, c->ax, &c->pb->run[j], c->acc[j], &c->treat[j]);
+        if (rc != AMB_OK)
+            return rc;
+    }
+    return AMB_OK;
 }
 
 static int ctx_init(ctx *c, const ident_fit_params *p, const ident_problem *pb,
@@ -76,10 +94,11 @@ static int ctx_init(ctx *c, const ident_fit_params *p, const ident_problem *pb,
     c->nplane = ident_resp_nplane(resp);
     size_t nr = pb->nrun;
     c->group = amb_calloc(nr, sizeof *c->group);
+    c->treat = amb_calloc(nr, sizeof *c->treat);
     c->acc = amb_calloc(nr, sizeof *c->acc);
     c->Q = amb_calloc(nr, sizeof *c->Q);
     c->ax = amb_alloc(2 * pb->desc->namb, sizeof *c->ax);
-    if (!c->group || !c->acc || !c->Q || !c->ax)
+    if (!c->group || !c->treat || !c->acc || !c->Q || !c->ax)
         return AMB_ENOMEM;
     /* builds: distinct unbalance_group values, in order of appearance */
     int ids[256];
@@ -127,7 +146,7 @@ static int ctx_init(ctx *c, const ident_fit_params *p, const ident_problem *pb,
         if (!(c->theta0[2 * a] > 0) || !(c->theta0[2 * a + 1] > 0))
             return AMB_EINPUT;
     }
-    return AMB_OK;
+    return ctx_treat(c);
 }
 
 /* Residual at scaled parameters x (theta = x .* theta0): r (2 nrow reals, run order,
@@ -143,7 +162,7 @@ static int residual(ctx *c, const double *x, double *r, double complex *U)
     for (size_t j = 0; j < pb->nrun; j++) {
         const ident_run *run = &pb->run[j];
         ident_run_axes(pb->desc, run, ki, ks, c->ax);
-        if ((rc = ident_resp_run(c->resp, c->ax, run->speed, c->acc[j], run->n, c->Q[j])) !=
+        if ((rc = ident_sweep_model(c->resp, c->ax, run, c->acc[j], c->treat[j], c->Q[j])) !=
             AMB_OK)
             return rc;
     }
@@ -239,7 +258,8 @@ static int fill_stats(ctx *c, const double *r, ident_fit_result *res)
     res->run_rms = amb_alloc(pb->nrun, sizeof *res->run_rms);
     res->run_amp = amb_alloc(pb->nrun, sizeof *res->run_amp);
     res->group = amb_alloc(pb->nrun, sizeof *res->group);
-    if (!res->run_rms || !res->run_amp || !res->group)
+    res->run_treat = amb_alloc(pb->nrun, sizeof *res->run_treat);
+    if (!res->run_rms || !res->run_amp || !res->group || !res->run_treat)
         return AMB_ENOMEM;
     size_t off = 0;
     double ns = 0, nw = 0;
@@ -255,6 +275,7 @@ static int fill_stats(ctx *c, const double *r, ident_fit_result *res)
         ns += nz * nz * (double)nj;
         nw += (double)nj;
         res->group[j] = c->group[j];
+        res->run_treat[j] = c->treat[j];
         off += nj;
     }
     res->noise = sqrt(ns / nw);

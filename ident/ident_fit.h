@@ -4,7 +4,8 @@
  * Model: run j, speed w_i, output c (x or y at a sensor station):
  *     X_jic = sum_p Q_jicp(theta) U_gp,       theta = (ki_r, ks_r, ki_s, ks_s)
  * Q the response to a unit unbalance in plane p (ident_resp.h: FE rotor, the run's own
- * PID on every bearing axis, the sweep-rate correction at the run's acceleration), U_gp
+ * PID on every bearing axis, the sweep: the series of ident_resp.h or, on a sharp peak swept fast, the run-up
+ * itself, ident_sweep.h, chosen per run at the start values), U_gp
  * the unbalance (kg m, complex) of plane p in the rotor build g of the run (runs of one
  * build share it). ki, ks of an axis are the same on every bearing.
  *
@@ -67,6 +68,8 @@ typedef struct ident_fit_result {
     double *run_amp;              /* nrun, m, RMS of the measured vectors of each run */
     double complex *unb;          /* ngroup x nplane, kg m, U[g * nplane + p] */
     int *group;                   /* nrun: build index of each run (0..ngroup-1) */
+    int *run_treat;               /* nrun: how each run's sweep is modelled, IDENT_SWEEP_*
+                                     of ident_sweep.h (steady, series, run-up) */
 } ident_fit_result;
 
 void ident_fit_result_release(ident_fit_result *r);

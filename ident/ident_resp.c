@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "closed_loop.h"
 #include "fe_assemble.h"
 #include "fe_damping.h"
 #include "fe_dense.h"
@@ -27,6 +28,38 @@ struct ident_resp {
 static int table_entry(const ident_resp *r, double w, double complex *A, double complex *Y,
                        double complex *T);
 
+/* The grid step for a table over [wlo, whi]: 2 rad/s, or a quarter of the smallest decay
+ * rate |Re lambda| of the closed-loop modes (the description's bearings, at the middle
+ * speed) whose frequency lies in the range, if smaller. The 6-point interpolation of R
+ * converges as (h / sigma)^6 near a pole at distance sigma from the real axis: on a
+ * peak with amplification factor 25 (sigma 1.7 1/s at 85 rad/s) a 2 rad/s grid leaves
+ * 2% of the response, h = sigma / 4 about 1e-5 (docs/identify.md). */
+static int auto_step(ident_resp *r, double wlo, double whi)
+{
+    closed_loop *cl = NULL;
+    closed_loop_opts o = { .kind = CLOSED_LOOP_CONTROLLER };
+    int rc = closed_loop_create(r->fd, r->desc, &o, &cl, NULL);
+    if (rc != AMB_OK)
+        return rc == AMB_ENOMEM ? rc : AMB_OK;   /* no controller model: keep 2 rad/s */
+    closed_loop_set_speed(cl, 0.5 * (wlo + whi));
+    double complex *lam = amb_alloc(cl->nx, sizeof *lam);
+    rc = AMB_ENOMEM;
+    if (lam && (rc = closed_loop_eig(cl, lam, NULL)) == AMB_OK) {
+        double smin = INFINITY;
+        for (size_t k = 0; k < cl->nx; k++)
+            if (cimag(lam[k]) >= wlo && cimag(lam[k]) <= whi && creal(lam[k]) < 0)
+                smin = fmin(smin, -creal(lam[k]));
+        if (smin < 4 * r->grid_step)
+            r->grid_step = fmax(smin / 4, 0.02);
+        /* a table of at most 20000 speeds */
+        r->grid_step = fmax(r->grid_step, (whi - wlo) / 20000);
+    }
+    rc = rc == AMB_ESINGULAR ? AMB_OK : rc;
+    amb_free(lam);
+    closed_loop_free(cl);
+    return rc;
+}
+
 ident_resp *ident_resp_free(ident_resp *r)
 {
     if (!r)
@@ -44,6 +77,11 @@ ident_resp *ident_resp_free(ident_resp *r)
 size_t ident_resp_nout(const ident_resp *r) { return r->nout; }
 size_t ident_resp_nplane(const ident_resp *r) { return r->nplane; }
 size_t ident_resp_ncoord(const ident_resp *r) { return r->n; }
+double ident_resp_grid_step(const ident_resp *r) { return r->grid_step; }
+const fe_dense *ident_resp_dense(const ident_resp *r) { return r->fd; }
+const rotor_desc *ident_resp_desc(const ident_resp *r) { return r->desc; }
+const double *ident_resp_out_rows(const ident_resp *r) { return r->out_row; }
+const double complex *ident_resp_forces(const ident_resp *r) { return r->frc; }
 
 int ident_resp_create(const rotor_desc *d, const ident_resp_params *p,
                       const size_t *station_node, size_t nstation, const size_t *plane_node,
@@ -79,6 +117,10 @@ int ident_resp_create(const rotor_desc *d, const ident_resp_params *p,
     r->nplane = nplane;
     r->naxis = 2 * d->namb;
     r->grid_step = p && p->grid_step > 0 ? p->grid_step : 2.0;
+    if (!(p && p->grid_step > 0) && p && p->whi > p->wlo && p->wlo > 0 &&
+        (rc = auto_step(r, p->wlo, p->whi)) != AMB_OK)
+        goto done;
+    rc = AMB_ENOMEM;
     r->out_row = amb_alloc(r->nout * n, sizeof *r->out_row);
     r->frc = amb_alloc(nplane * n, sizeof *r->frc);
     r->sens = amb_alloc(r->naxis * n, sizeof *r->sens);
@@ -426,9 +468,25 @@ void ident_resp_grid_eval(const ident_resp_grid *gr, const double *w, const doub
     ident_resp_grid_eval_cols(gr, w, acc, n, NULL, gr->npo, out);
 }
 
+static void grid_eval(const ident_resp_grid *gr, const double *w, const double *acc, size_t n,
+                      const size_t *cols, size_t ncols, int series, double complex *out);
+
 void ident_resp_grid_eval_cols(const ident_resp_grid *gr, const double *w, const double *acc,
                                size_t n, const size_t *cols, size_t ncols,
                                double complex *out)
+{
+    grid_eval(gr, w, acc, n, cols, ncols, 1, out);
+}
+
+void ident_resp_grid_eval_steady(const ident_resp_grid *gr, const double *w,
+                                 const double *acc, size_t n, double complex *out)
+{
+    grid_eval(gr, w, acc, n, NULL, gr->npo, 0, out);
+}
+
+/* series 1: the second-order run-up series; 0: (w^2 - i a) R only */
+static void grid_eval(const ident_resp_grid *gr, const double *w, const double *acc, size_t n,
+                      const size_t *cols, size_t ncols, int series, double complex *out)
 {
     size_t ng = gr->ng, npo = gr->npo;
     double h = gr->h, C[6][6];
@@ -469,6 +527,10 @@ void ident_resp_grid_eval_cols(const ident_resp_grid *gr, const double *w, const
             }
             /* X = (w^2 - i a) R - 2 i a w R1 - (i a/2) w^2 R2
              *     + a^2 (-3/2 R2 - w R3 - w^2/8 R4)   (Rd: d-th derivative; 2nd order in a) */
+            if (!series) {
+                out[i * ncols + jj] = (wi * wi - I * ai) * v[0];
+                continue;
+            }
             out[i * ncols + jj] = (wi * wi - I * ai) * v[0] - 2.0 * I * ai * wi * v[1] -
                                0.5 * I * ai * wi * wi * v[2] +
                                ai * ai * (-1.5 * v[2] - wi * v[3] - 0.125 * wi * wi * v[4]);

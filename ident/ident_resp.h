@@ -42,6 +42,7 @@
 
 #include "amb_base.h"
 #include "amb_model.h"
+#include "fe_dense.h"
 #include "rotor_desc.h"
 
 #ifdef __cplusplus
@@ -55,7 +56,10 @@ typedef struct ident_resp_params {
     double wmax;        /* rad/s: keep every free-free mode up to wmax (as simulate.h's
                            wmax does); 0 and nmode 0: 5e4, simulate's default (28 modes
                            on the thesis rig) */
-    double grid_step;   /* rad/s, speed grid of ident_resp_run; 0: 2 */
+    double grid_step;   /* rad/s, speed grid of ident_resp_run; 0: 2, or with a range
+                           [wlo, whi] a quarter of the smallest decay rate of the
+                           description's closed-loop modes in it if that is smaller
+                           (sharp peaks; ident_resp_grid_step tells) */
     double wlo, whi;    /* rad/s: if whi > wlo > 0, the bearing-free rotor is solved once
                            at the grid speeds of [wlo, whi] and every evaluation there is a
                            small Woodbury update (exact; see below) */
@@ -71,6 +75,14 @@ ident_resp *ident_resp_free(ident_resp *r);   /* NULL allowed */
 size_t ident_resp_nout(const ident_resp *r);     /* 2 nstation */
 size_t ident_resp_nplane(const ident_resp *r);
 size_t ident_resp_ncoord(const ident_resp *r);   /* modal coordinates used */
+double ident_resp_grid_step(const ident_resp *r);  /* rad/s, the speed grid in use */
+/* What the model is built of, for ident_sweep.h: the reduced rotor, the description, the
+ * output rows (nout x ncoord, row c at c ncoord) and the unit-force unbalance loads
+ * (nplane x ncoord, F = e_x - i e_y at the plane's node). */
+const fe_dense *ident_resp_dense(const ident_resp *r);
+const rotor_desc *ident_resp_desc(const ident_resp *r);
+const double *ident_resp_out_rows(const ident_resp *r);
+const double complex *ident_resp_forces(const ident_resp *r);
 
 /* R(w), per unit force (see above): R[p * nout + c], c = 2 k + (0 x, 1 y). ax: the
  * 2 namb bearing axes. AMB_OK, AMB_ESINGULAR (the dynamic matrix is singular). */
@@ -99,6 +111,11 @@ void ident_resp_grid_eval(const ident_resp_grid *g, const double *w, const doubl
 void ident_resp_grid_eval_cols(const ident_resp_grid *g, const double *w, const double *acc,
                                size_t n, const size_t *cols, size_t ncols,
                                double complex *out);
+
+/* (w^2 - i a) R(w) alone, the steady response with the tangential force, without the
+ * series' derivative terms (ident_sweep.h adds the run-up). */
+void ident_resp_grid_eval_steady(const ident_resp_grid *g, const double *w,
+                                 const double *acc, size_t n, double complex *out);
 
 /* Acceleration of a run from its speeds and times: the slope of a least-squares line
  * over +-half samples around each one (rad/s^2). */

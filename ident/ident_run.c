@@ -18,6 +18,49 @@ void ident_run_axes(const rotor_desc *d, const ident_run *run, const double ki[2
         }
 }
 
+/* dX/dtheta at set i from sets a..b (b - a >= 2): the slope at th[i] of a least-squares
+ * cubic in theta - th[i] where there are 6 sets or more (the line of fewer is biased by
+ * the curvature of a sharp peak: its third derivative times the window squared), else
+ * of a line. */
+static void slope_at(const double *th, const double complex *X, size_t a, size_t b, size_t i,
+                     size_t nout, double complex *slope)
+{
+    int deg = b - a >= 5 ? 3 : 1, np = deg + 1;
+    double G[16] = { 0 }, sc = 0;
+    for (size_t k = a; k <= b; k++)
+        sc = fmax(sc, fabs(th[k] - th[i]));
+    for (size_t k = a; k <= b; k++) {
+        double v = (th[k] - th[i]) / sc, p[4] = { 1, v, v * v, v * v * v };
+        for (int r = 0; r < np; r++)
+            for (int c = 0; c < np; c++)
+                G[r * np + c] += p[r] * p[c];
+    }
+    /* row 1 of G^-1 by Gauss-Jordan on [G | e_1] (G symmetric positive definite) */
+    double e[4] = { 0, 1, 0, 0 };
+    for (int c = 0; c < np; c++) {
+        double d = G[c * np + c];
+        for (int k = 0; k < np; k++)
+            G[c * np + k] /= d;
+        e[c] /= d;
+        for (int r2 = 0; r2 < np; r2++)
+            if (r2 != c) {
+                double f = G[r2 * np + c];
+                for (int k = 0; k < np; k++)
+                    G[r2 * np + k] -= f * G[c * np + k];
+                e[r2] -= f * e[c];
+            }
+    }
+    for (size_t cc = 0; cc < nout; cc++)
+        slope[cc] = 0;
+    for (size_t k = a; k <= b; k++) {
+        double v = (th[k] - th[i]) / sc, p[4] = { 1, v, v * v, v * v * v }, wk = 0;
+        for (int r = 0; r < np; r++)
+            wk += e[r] * p[r];
+        for (size_t cc = 0; cc < nout; cc++)
+            slope[cc] += wk / sc * X[k * nout + cc];
+    }
+}
+
 void ident_run_deleak(const double *speed, const double *t, double complex *X, size_t n,
                       size_t nout, size_t half)
 {
@@ -54,19 +97,7 @@ void ident_run_deleak(const double *speed, const double *t, double complex *X, s
             slope[i * nout + c] = 0;
         if (b - a < 2)
             continue;
-        double mt = 0;
-        for (size_t k = a; k <= b; k++)
-            mt += th[k];
-        mt /= (double)(b - a + 1);
-        double sxx = 0;
-        for (size_t k = a; k <= b; k++)
-            sxx += (th[k] - mt) * (th[k] - mt);
-        for (size_t c = 0; c < nout; c++) {
-            double complex sxy = 0;
-            for (size_t k = a; k <= b; k++)
-                sxy += (th[k] - mt) * X[k * nout + c];
-            slope[i * nout + c] = sxy / sxx;
-        }
+        slope_at(th, X, a, b, i, nout, slope + i * nout);
     }
     for (size_t i = 0; i < n * nout; i++)
         X[i] -= 0.5 * I * conj(slope[i]);

@@ -1,0 +1,359 @@
+/* ident_sweep.c - run-up 1X vectors by integrating the swept modes (ident_sweep.h). */
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+#include "amb_base.h"
+#include "closed_loop.h"
+#include "ident_sweep.h"
+
+#define NSPD 3          /* speeds of the eigen-decompositions, evenly over the run */
+#define MAXMODE 32      /* swept modes kept at most */
+
+/* The run's speed range. AMB_EINPUT if a speed is not > 0. */
+static int range_of(const double *w, size_t n, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        if (!(w[i] > 0) || !isfinite(w[i]))
+            return AMB_EINPUT;
+        *lo = fmin(*lo, w[i]);
+        *hi = fmax(*hi, w[i]);
+    }
+    return n ? AMB_OK : AMB_EINPUT;
+}
+
+static int loop_create(const ident_resp *r, const amb_axis *ax, closed_loop **cl)
+{
+    closed_loop_opts o = { .kind = CLOSED_LOOP_CONTROLLER, .ax = ax };
+    int rc = closed_loop_create(ident_resp_dense(r), ident_resp_desc(r), &o, cl, NULL);
+    return rc == AMB_EINPUT ? AMB_ESINGULAR : rc;
+}
+
+int ident_sweep_ratio(const ident_resp *r, const amb_axis *ax, const double *w,
+                      const double *acc, size_t n, double *ratio)
+{
+    double lo, hi, amax = 0;
+    *ratio = 0;
+    int rc = range_of(w, n, &lo, &hi);
+    if (rc != AMB_OK)
+        return rc;
+    for (size_t i = 0; acc && i < n; i++)
+        amax = fmax(amax, fabs(acc[i]));
+    closed_loop *cl = NULL;
+    if ((rc = loop_create(r, ax, &cl)) != AMB_OK)
+        return rc;
+    closed_loop_set_speed(cl, 0.5 * (lo + hi));
+    double complex *lam = amb_alloc(cl->nx, sizeof *lam);
+    rc = AMB_ENOMEM;
+    if (lam && (rc = closed_loop_eig(cl, lam, NULL)) == AMB_OK)
+        for (size_t k = 0; k < cl->nx; k++)
+            if (cimag(lam[k]) >= lo && cimag(lam[k]) <= hi && creal(lam[k]) < 0)
+                *ratio = fmax(*ratio, amax / (creal(lam[k]) * creal(lam[k])));
+    amb_free(lam);
+    closed_loop_free(cl);
+    return rc;
+}
+
+/* The swept modes of a run: eigenvalues and residues (C v_k)(l_k b_p) at the NSPD speeds,
+ * both interpolated quadratically in w (the gyroscopic drift; the residues do not depend
+ * on how v_k and l_k are scaled). */
+typedef struct swept {
+    size_t nm, npo;
+    double spd[NSPD];
+    double complex lam[MAXMODE][NSPD];
+    double complex *rho;    /* nm x NSPD x npo: rho[(m NSPD + a) npo + p nout + c] */
+} swept;
+
+/* Lagrange weights of the NSPD speeds at w */
+static void lweights(const swept *s, double w, double *l)
+{
+    for (int a = 0; a < NSPD; a++) {
+        l[a] = 1;
+        for (int b = 0; b < NSPD; b++)
+            if (b != a)
+                l[a] *= (w - s->spd[b]) / (s->spd[a] - s->spd[b]);
+    }
+}
+
+/* lambda of mode k at speed w */
+static double complex lam_at(const swept *s, size_t k, double w)
+{
+    double l[NSPD];
+    lweights(s, w, l);
+    double complex v = 0;
+    for (int a = 0; a < NSPD; a++)
+        v += l[a] * s->lam[k][a];
+    return v;
+}
+
+/* Residues at one speed of the modes pick[] (eigenvalue index; vectors V, destroyed):
+ * C v_k (nout) times (V^-1 b_p)_k for every plane's input b_p = [0; M^-1 F_p; 0]. */
+static int residues(closed_loop *cl, const ident_resp *r, double complex *V, const size_t *pick,
+                    size_t nm, int a, swept *s)
+{
+    size_t nx = cl->nx, nq = cl->nq, np = ident_resp_nplane(r), no = ident_resp_nout(r);
+    const double complex *frc = ident_resp_forces(r);
+    const double *orow = ident_resp_out_rows(r);
+    double complex *B = amb_calloc(nx * np, sizeof *B), *cv = amb_alloc(nm * no + 1, sizeof *cv);
+    lapack_int *piv = amb_alloc(nx, sizeof *piv);
+    int rc = AMB_ENOMEM;
+    if (!B || !cv || !piv)
+        goto done;
+    for (size_t p = 0; p < np; p++)
+        for (size_t i = 0; i < nq; i++) {
+            double complex v = 0;
+            for (size_t j = 0; j < nq; j++)
+                v += cl->Mi[j * nq + i] * frc[p * nq + j];
+            B[p * nx + nq + i] = v;
+        }
+    for (size_t m = 0; m < nm; m++)
+        for (size_t c = 0; c < no; c++) {
+            double complex v = 0;
+            for (size_t i = 0; i < nq; i++)
+                v += orow[c * nq + i] * V[pick[m] * nx + i];
+            cv[m * no + c] = v;
+        }
+    rc = AMB_ESINGULAR;
+    if (LAPACKE_zgesv(LAPACK_COL_MAJOR, (lapack_int)nx, (lapack_int)np,
+                      (lapack_complex_double *)V, (lapack_int)nx, piv,
+                      (lapack_complex_double *)B, (lapack_int)nx) != 0)
+        goto done;
+    for (size_t m = 0; m < nm; m++)
+        for (size_t p = 0; p < np; p++)
+            for (size_t c = 0; c < no; c++)
+                s->rho[(m * NSPD + (size_t)a) * s->npo + p * no + c] =
+                    cv[m * no + c] * B[p * nx + pick[m]];
+    rc = AMB_OK;
+done:
+    amb_free(B);
+    amb_free(cv);
+    amb_free(piv);
+    return rc;
+}
+
+static int swept_modes(const ident_resp *r, const amb_axis *ax, double lo, double hi, swept *s)
+{
+    closed_loop *cl = NULL;
+    int rc = loop_create(r, ax, &cl);
+    if (rc != AMB_OK)
+        return rc;
+    size_t nx = cl->nx;
+    s->npo = ident_resp_nout(r) * ident_resp_nplane(r);
+    double complex *lam = amb_alloc(NSPD * nx, sizeof *lam);
+    double complex *V = amb_alloc(NSPD * nx * nx, sizeof *V);
+    s->rho = amb_alloc(MAXMODE * NSPD * s->npo, sizeof *s->rho);
+    size_t pick[NSPD][MAXMODE];
+    rc = AMB_ENOMEM;
+    if (!lam || !V || !s->rho)
+        goto done;
+    for (int a = 0; a < NSPD; a++) {
+        s->spd[a] = lo + (hi - lo) * a / (NSPD - 1.0);
+        closed_loop_set_speed(cl, s->spd[a]);
+        if ((rc = closed_loop_eig(cl, lam + (size_t)a * nx, V + (size_t)a * nx * nx)) != AMB_OK)
+            goto done;
+    }
+    /* the modes to integrate, chosen at the middle speed, each followed to the other
+     * speeds by the nearest eigenvalue */
+    s->nm = 0;
+    const int mid = NSPD / 2;
+    const double complex *lm = lam + (size_t)mid * nx;
+    for (size_t k = 0; k < nx && s->nm < MAXMODE; k++) {
+        if (!(cimag(lm[k]) >= 0.5 * lo && cimag(lm[k]) <= 1.5 * hi && creal(lm[k]) < 0))
+            continue;
+        size_t m = s->nm++;
+        for (int a = 0; a < NSPD; a++) {
+            const double complex *la = lam + (size_t)a * nx;
+            size_t best = k;
+            for (size_t j = 0; j < nx; j++)
+                if (cabs(la[j] - lm[k]) < cabs(la[best] - lm[k]))
+                    best = j;
+            pick[a][m] = best;
+            s->lam[m][a] = la[best];
+        }
+    }
+    for (int a = 0; a < NSPD && rc == AMB_OK; a++)
+        rc = residues(cl, r, V + (size_t)a * nx * nx, pick[a], s->nm, a, s);
+done:
+    amb_free(lam);
+    amb_free(V);
+    closed_loop_free(cl);
+    return rc;
+}
+
+/* phi1(z) = (e^z - 1) / z and phi2(z) = (e^z - 1 - z) / z^2, by series for small |z| */
+static void phis(double complex z, double complex ez, double complex *p1, double complex *p2)
+{
+    if (cabs(z) < 1e-3) {
+        *p1 = 1 + z / 2 + z * z / 6;
+        *p2 = 0.5 + z / 6 + z * z / 24;
+    } else {
+        *p1 = (ez - 1) / z;
+        *p2 = (ez - 1 - z) / (z * z);
+    }
+}
+
+/* y' = mu(t) y + u(t) for swept mode k from t[0] to t[n-1]: dy[i] = y(t_i) - y_steady(t_i),
+ * y_steady = -u / mu. */
+static void integrate(const swept *s, size_t k, const double *w, const double *t,
+                      const double *acc, size_t n, double complex *dy)
+{
+    double a0 = acc ? acc[0] : 0;
+    double complex mu = lam_at(s, k, w[0]) - I * w[0], u = w[0] * w[0] - I * a0;
+    double complex y = -u / mu;
+    dy[0] = 0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        double dt = t[i + 1] - t[i], ai = acc ? acc[i] : 0, aj = acc ? acc[i + 1] : 0;
+        double amax = fmax(fabs(ai), fabs(aj));
+        double hmax = fmin(0.01, amax > 0 ? sqrt(1e-4 / amax) : 0.01);
+        size_t m = (size_t)ceil(dt / hmax);
+        if (m < 1)
+            m = 1;
+        double h = dt / (double)m;
+        for (size_t q = 0; q < m; q++) {
+            double f0 = (double)q / (double)m, f1 = (double)(q + 1) / (double)m, fm = 0.5 * (f0 + f1);
+            double wa = w[i] + f0 * (w[i + 1] - w[i]), wb = w[i] + f1 * (w[i + 1] - w[i]);
+            double wm = w[i] + fm * (w[i + 1] - w[i]);
+            double aa = ai + f0 * (aj - ai), ab = ai + f1 * (aj - ai);
+            double complex ua = wa * wa - I * aa, ub = wb * wb - I * ab;
+            double complex z = (lam_at(s, k, wm) - I * wm) * h, ez = cexp(z), p1, p2;
+            phis(z, ez, &p1, &p2);
+            y = ez * y + h * (p1 * ua + p2 * (ub - ua));
+        }
+        mu = lam_at(s, k, w[i + 1]) - I * w[i + 1];
+        dy[i + 1] = y + (w[i + 1] * w[i + 1] - I * aj) / mu;
+    }
+}
+
+/* The revolution spans of the vectors: nodes tt[2 i], tt[2 i + 2] (its ends) and tt[2 i + 1]
+ * = t_i (its middle), speeds ww and accelerations aa at them (3 n - ... = 2 n + 1 nodes).
+ * A span is nrev revolutions, nrev = the median of w_i (t_i+1 - t_i) / 2 pi rounded; its
+ * ends t_i -+ pi nrev / w_i, shared ends averaged. */
+static void spans(const double *w, const double *t, const double *acc, size_t n, double *tt,
+                  double *ww, double *aa)
+{
+    double nrev = 1;
+    {
+        size_t cnt[9] = { 0 };
+        for (size_t i = 0; i + 1 < n; i++) {
+            long k = lround(w[i] * (t[i + 1] - t[i]) / (2 * M_PI));
+            if (k >= 1 && k <= 8)
+                cnt[k]++;
+        }
+        for (size_t k = 1; k <= 8; k++)
+            if (cnt[k] > cnt[(size_t)nrev])
+                nrev = (double)k;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double half = M_PI * nrev / w[i], a = acc ? acc[i] : 0;
+        double lo = t[i] - half, hi = t[i] + half;
+        if (i > 0)
+            lo = fmax(0.5 * (lo + tt[2 * i]), 0.5 * (t[i - 1] + t[i]) - 0.5 * half);
+        lo = fmin(fmax(lo, i > 0 ? t[i - 1] : lo), t[i]);
+        tt[2 * i] = lo;
+        ww[2 * i] = w[i] - a * (t[i] - lo);
+        tt[2 * i + 1] = t[i];
+        ww[2 * i + 1] = w[i];
+        tt[2 * i + 2] = hi;
+        ww[2 * i + 2] = w[i] + a * half;
+        aa[2 * i] = aa[2 * i + 1] = aa[2 * i + 2] = a;
+    }
+}
+
+int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, const double *t,
+                    const double *acc, size_t n, double complex *out)
+{
+    double lo, hi;
+    if (n < 2)
+        return AMB_EINPUT;
+    int rc = range_of(w, n, &lo, &hi);
+    if (rc != AMB_OK)
+        return rc;
+    for (size_t i = 0; i + 1 < n; i++)
+        if (!(t[i + 1] > t[i]))
+            return AMB_EINPUT;
+    size_t no = ident_resp_nout(r), np = ident_resp_nplane(r), npo = no * np, m = 2 * n + 1;
+    swept s;
+    memset(&s, 0, sizeof s);
+    double *tt = amb_alloc(3 * m, sizeof *tt), *ww = tt + m, *aa = tt + 2 * m;
+    double complex *dy = amb_alloc(m, sizeof *dy), *Xn = amb_alloc(m * npo, sizeof *Xn);
+    ident_resp_grid *g = NULL;
+    rc = AMB_ENOMEM;
+    if (!tt || !dy || !Xn)
+        goto done;
+    spans(w, t, acc, n, tt, ww, aa);
+    for (size_t k = 0; k < m; k++) {
+        lo = fmin(lo, ww[k]);
+        hi = fmax(hi, ww[k]);
+    }
+    if (!(lo > 0)) {
+        rc = AMB_EINPUT;
+        goto done;
+    }
+    if ((rc = ident_resp_grid_create(r, ax, lo, hi, &g)) != AMB_OK)
+        goto done;
+    ident_resp_grid_eval_steady(g, ww, aa, m, Xn);
+    if ((rc = swept_modes(r, ax, lo, hi, &s)) != AMB_OK)
+        goto done;
+    for (size_t k = 0; k < s.nm; k++) {
+        integrate(&s, k, ww, tt, aa, m, dy);
+        for (size_t i = 0; i < m; i++) {
+            double l[NSPD];
+            lweights(&s, ww[i], l);
+            double complex *o = Xn + i * npo;
+            for (int a = 0; a < NSPD; a++) {
+                const double complex *rho = s.rho + (k * NSPD + (size_t)a) * npo;
+                double complex f = l[a] * dy[i];
+                for (size_t j = 0; j < npo; j++)
+                    o[j] += rho[j] * f;
+            }
+        }
+    }
+    /* the 1X of a span: the mean over its angle, Simpson on its ends and middle */
+    for (size_t i = 0; i < n; i++) {
+        double w0 = ww[2 * i] * (tt[2 * i + 1] - tt[2 * i]) * 2;
+        double w2 = ww[2 * i + 2] * (tt[2 * i + 2] - tt[2 * i + 1]) * 2;
+        double w1 = 2 * ww[2 * i + 1] * (tt[2 * i + 2] - tt[2 * i]);
+        double sum = w0 + w1 + w2;
+        const double complex *x0 = Xn + 2 * i * npo, *x1 = x0 + npo, *x2 = x1 + npo;
+        for (size_t j = 0; j < npo; j++)
+            out[i * npo + j] = (w0 * x0[j] + w1 * x1[j] + w2 * x2[j]) / sum;
+    }
+    rc = AMB_OK;
+done:
+    ident_resp_grid_free(g);
+    amb_free(tt);
+    amb_free(dy);
+    amb_free(Xn);
+    amb_free(s.rho);
+    return rc;
+}
+
+int ident_sweep_choose(const ident_resp *r, const amb_axis *ax, const ident_run *run,
+                       const double *acc, int *treat)
+{
+    double ratio = 0;
+    *treat = IDENT_SWEEP_STEADY;
+    if (!acc)
+        return AMB_OK;
+    int rc = ident_sweep_ratio(r, ax, run->speed, acc, run->n, &ratio);
+    if (rc == AMB_OK)
+        *treat = ratio > IDENT_SWEEP_RATIO ? IDENT_SWEEP_RUNUP : IDENT_SWEEP_SERIES;
+    return rc;
+}
+
+int ident_sweep_model(const ident_resp *r, const amb_axis *ax, const ident_run *run,
+                      const double *acc, int treat, double complex *out)
+{
+    if (treat == IDENT_SWEEP_RUNUP)
+        return ident_sweep_run(r, ax, run->speed, run->t, acc, run->n, out);
+    return ident_resp_run(r, ax, run->speed, treat == IDENT_SWEEP_STEADY ? NULL : acc, run->n,
+                          out);
+}
+
+const char *ident_sweep_name(int treat)
+{
+    return treat == IDENT_SWEEP_RUNUP ? "run-up" : treat == IDENT_SWEEP_SERIES ? "series"
+                                                                                : "steady";
+}
