@@ -44,7 +44,7 @@ struct simulate {
     amb_nl *nl;             /* naxis */
     double *bf;             /* naxis x nx force inputs */
     double *k1, *k2, *k3, *k4, *xs;
-    double key_w;           /* s, width of a key ramp */
+    sim_key key;            /* keyphasor channel */
     /* digital controller */
     int digital;
     size_t np;              /* plant states: rotor 2 nq, then amplifier states */
@@ -124,39 +124,6 @@ static double gauss(simulate *s)
     s->spare = r * sin(2.0 * M_PI * u2);
     s->have_spare = 1;
     return r * cos(2.0 * M_PI * u2);
-}
-
-/* ---------------------------------------------------------------- keyphasor */
-
-/* One ramp: 0 well before the edge, 1 well after, passing c = threshold/level at the
- * edge, linear over the width w (s). */
-static double ramp(double dt, double c, double w)
-{
-    double v = c + dt / w;
-    return v < 0 ? 0 : v > 1 ? 1 : v;
-}
-
-/* Time (s) since the rotor passed angle theta - phi, phi = angle gone since: with
- * Omega' = a constant, Omega t' - a t'^2/2 = phi, t' = 2 phi / (Omega + sqrt(Omega^2 - 2 a phi)). */
-static double since(double phi, double omega, double a)
-{
-    double d = omega * omega - 2.0 * a * phi;
-    return 2.0 * phi / (omega + sqrt(d > 0 ? d : 0));
-}
-
-static double key_volts(const simulate *s, double t, double omega, double theta)
-{
-    const simulate_opts *o = &s->o;
-    if (!(omega > 0))
-        return 0.0;
-    double th = fmod(theta, 2 * M_PI), a = speed_rate(o, t);
-    if (th < 0)
-        th += 2 * M_PI;
-    double c = o->key_threshold / o->key_level, w = s->key_w;
-    double rise = ramp(since(th, omega, a), c, w);
-    double fall = ramp(since(th - 2 * M_PI * o->key_duty, omega, a), c, w);
-    double next = ramp(since(th - 2 * M_PI, omega, a), c, w);
-    return o->key_level * (rise - fall + next);
 }
 
 /* ---------------------------------------------------------------- discretisation */
@@ -611,6 +578,10 @@ static int check_opts(const fe_model *m, const simulate_opts *o, amb_diag *diag)
                             "be >= 0");
     if (o->key_duty < 0 || o->key_duty >= 0.5 || o->key_level < 0)
         return amb_diag_set(diag, 0, 0, "key duty %g; expected 0 < duty < 0.5", o->key_duty);
+    if ((o->key_model != SIM_KEY_STEP && o->key_model != SIM_KEY_IDEAL) ||
+        !(o->key_jitter >= 0) || !isfinite(o->key_jitter))
+        return amb_diag_set(diag, 0, 0, "key model %d, jitter %g s; expected step or ideal, "
+                            "jitter >= 0", (int)o->key_model, o->key_jitter);
     for (size_t k = 0; k < o->nunb; k++)
         if (o->unb[k].node >= m->nnode || !(o->unb[k].m >= 0) || !(o->unb[k].e >= 0) ||
             !isfinite(o->unb[k].alpha))
@@ -787,11 +758,9 @@ int simulate_create(const fe_model *m, const fe_damping *dmp, const simulate_opt
     s->ngrid = span > 0 ? (long)ceil(span / o->speed_step) : 0;
     s->dgrid = s->ngrid ? (o->w1 - o->w0) / (double)s->ngrid : 0.0;
 
-    /* the key's ramps: 4 samples, narrower if a revolution is too short for them */
     double wtop = o->w0 > o->w1 ? o->w0 : o->w1;
-    s->key_w = 4.0 * s->T;
-    if (2 * M_PI * o->key_duty / wtop < 2.5 * s->key_w)
-        s->key_w = 2 * M_PI * o->key_duty / wtop / 2.5;
+    sim_key_init(&s->key, o->key_model, o->key_level, o->key_threshold, o->key_duty,
+                 o->key_jitter, o->seed ^ 0x6B65796A69747472ull, o->fs_hz, wtop);
 
     /* start on the synchronous steady state: x = Re{(w^2 - i w') e^{i theta0} X},
      * (i w I - A) X = b_u; digital: (e^{i w T} I - A_d) X = Psi_d */
@@ -921,7 +890,7 @@ int simulate_next(simulate *s, size_t nmax, acq_block *b)
             b->x[(1 + c) * st + q] = y;
         }
         b->x[(nch - 2) * st + q] = w;
-        b->x[(nch - 1) * st + q] = key_volts(s, t, w, th);
+        b->x[(nch - 1) * st + q] = sim_key_volts(&s->key, th, w, speed_rate(&s->o, t));
         /* advance to the next sample */
         simulate_speed(&s->o, t + s->T, &w1, &th1);
         if (s->o.nonlinear) {

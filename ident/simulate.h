@@ -13,7 +13,7 @@
  * wmax (fe_reduce.h; or the full model), gyroscopic term scaled by the instantaneous
  * speed.  Speed and angle are given functions of time: Omega(t) = w0 + (w1 - w0) t/Tr up
  * to Tr, then w1; theta = theta0 + integral of Omega.  Unbalance force (thesis eq. 3.10,
- * with DESIGN.md's angle convention), per mass m at radius e and angle alpha:
+ * with the angle convention of docs/signals.md), per mass m at radius e and angle alpha:
  *     f = m e (Omega^2 cos(phi) + Omega' sin(phi),  Omega^2 sin(phi) - Omega' cos(phi)),
  *     phi = theta + alpha,   i.e.  f = Re{ (Omega^2 - i Omega') e^{i theta} F_u },
  * F_u = sum m e e^{i alpha} (e_x - i e_y).
@@ -47,11 +47,10 @@
  * noise (Gaussian, rms `noise`) is added to the logged displacements only; it does not
  * enter the controller.
  *
- * Keyphasor: a pulse of key_level volts for key_duty of each revolution, rising through
- * key_threshold exactly at theta = 2 pi k: the edges are linear ramps 4 samples wide, so
- * a detector interpolating linearly between the two samples bracketing the threshold
- * (acq_key.h) finds the edge at the exact time for thresholds between 25 % and 75 % of
- * key_level.
+ * Keyphasor (sim_key.h): by default the sampled 0/key_level step of a probe over a notch
+ * key_duty of a revolution wide, rising at theta = 2 pi k, each edge with a timing jitter
+ * of key_jitter s rms; or (key_model SIM_KEY_IDEAL) the ideal linear ramps through
+ * key_threshold whose interpolated crossing is the exact edge time.
  *
  * Channels of each block (SI): 0 time (s), then x, y (m) of each sensor station in the
  * description's order, then speed (rad/s), then key (V).
@@ -66,6 +65,7 @@
 #include "amb_model.h"
 #include "fe_assemble.h"
 #include "fe_damping.h"
+#include "sim_key.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -89,6 +89,8 @@ typedef struct simulate_opts {
     double key_level;           /* V (0: 5) */
     double key_threshold;       /* V (0: key_level / 2) */
     double key_duty;            /* fraction of a revolution the key is high (0: 0.25) */
+    sim_key_model key_model;    /* SIM_KEY_STEP (sampled step, the default) or SIM_KEY_IDEAL */
+    double key_jitter;          /* s rms, jitter of each key edge (step model; 0: none) */
     int digital;                /* 1: the controller runs at fs_hz (see above) */
 } simulate_opts;
 

@@ -18,6 +18,7 @@
 const char cmd_simulate_help[] =
     "usage: ambkit simulate RIG (--runup A:B | --speed W) -o LOG [--duration S] [--fs HZ]\n"
     "                       [--unbalance PLANE:MASS@ANGLE ...] [--noise-um X] [--seed N]\n"
+    "                       [--key step|ideal] [--key-width DEG] [--key-jitter S]\n"
     "                       [--nonlinear | --digital] [--wmax W] [--undamped] [--force]\n"
     "                       [--json]\n"
     "                       [--serve ADDR]\n"
@@ -25,9 +26,10 @@ const char cmd_simulate_help[] =
     "\n"
     "Simulate the rig and write a rig log, as the rig would record it: x and y at every\n"
     "sensor station (mm), the encoder speed (rad/s), the keyphasor pulse (V; its rising\n"
-    "edge exactly where the rotor angle is 0, i.e. 2 pi k) and the time (s), with the\n"
-    "run's controller settings, current gain, negative stiffness and unbalance in the\n"
-    "metadata (DESIGN.md's '# key: value' lines). The format follows the extension of\n"
+    "edge where the rotor angle is 0, i.e. 2 pi k, sampled as the A/D samples a probe\n"
+    "over a notch) and the time (s), with the run's controller settings, current gain,\n"
+    "negative stiffness and unbalance in the metadata ('# key: value' lines, see\n"
+    "docs/logs.md). The format follows the extension of\n"
     "LOG: .csv, .mat or .amb. The data are SIMULATED; the metadata say so.\n"
     "\n"
     "Model: the Timoshenko FE rotor with the rig's structural damping, reduced to its\n"
@@ -51,7 +53,15 @@ const char cmd_simulate_help[] =
     "                     rotation; repeat for several masses; default none\n"
     "  --noise-um X       Gaussian sensor noise, um rms, on each displacement (logged\n"
     "                     signal only, not fed to the controllers); default 0\n"
-    "  --seed N           noise seed; default 1\n"
+    "  --seed N           noise seed (also of the key jitter); default 1\n"
+    "  --key MODEL        the keyphasor: 'step' (default), the 0/5 V pulse of a probe over\n"
+    "                     a notch as the A/D samples it, high while the notch is under\n"
+    "                     the probe, so an edge is only known to within one sample; or\n"
+    "                     'ideal', linear flanks whose threshold crossing is the exact\n"
+    "                     edge time (for tests of the ideal case). docs/signals.md\n"
+    "  --key-width DEG    notch width, deg of rotation, 0 < DEG < 180; default 90\n"
+    "  --key-jitter S     Gaussian jitter of each key edge, s rms (a noisy probe), step\n"
+    "                     key only, e.g. 20us; default 0\n"
     "  --nonlinear        the bearing force law of eq. 2.8 (Runge-Kutta integration)\n"
     "  --digital          the PID as a digital controller at the sample rate (Tustin's\n"
     "                     rule), its current held from the next sample on (one sample of\n"
@@ -80,11 +90,26 @@ typedef struct run_args {
     unsigned long long seed;
     int nonlinear, digital, undamped, force, json;
     double wmax;
+    int key_ideal;              /* --key ideal */
+    double key_width;           /* deg, notch width (0: 90) */
+    double key_jitter;          /* s rms */
     const char *out;
     const char *serve;          /* --serve ADDR, NULL if not */
     size_t nunb;
     char unb_spec[MAX_UNB][96];
 } run_args;
+
+/* The key model in words, for the metadata and the summary. */
+static const char *key_text(const run_args *a, char *buf, size_t n)
+{
+    if (a->key_ideal)
+        snprintf(buf, n, "ideal (linear flanks through the threshold, exact edge times), "
+                 "notch %.6g deg", a->key_width);
+    else
+        snprintf(buf, n, "step (0/5 V sampled at the log's rate), notch %.6g deg, edge "
+                 "jitter %.6g us rms", a->key_width, a->key_jitter * 1e6);
+    return buf;
+}
 
 static int add_meta(acq_meta_item *m, size_t *n, const char *key, const char *fmt, double v)
 {
@@ -108,8 +133,8 @@ static int add_meta_s(acq_meta_item *m, size_t *n, const char *key, const char *
     return 0;
 }
 
-/* The controller settings and bearing parameters of every axis, DESIGN.md's keys for
- * the first bearing (kp_r, ..., fb), and "_B" keys for another bearing that differs. */
+/* The controller settings and bearing parameters of every axis, the keys of docs/logs.md
+ * for the first bearing (kp_r, ..., fb), and "_B" keys for another bearing that differs. */
 static int bearing_meta(acq_meta_item *m, size_t *n, const rotor_desc *d, const amb_axis *ax)
 {
     static const char *const key[6] = { "kp", "kd", "kint", "ki", "ks", "fb" };
@@ -171,9 +196,11 @@ static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
         { "nonlinear", no_argument, NULL, 'N' }, { "wmax", required_argument, NULL, 'W' },
         { "undamped", no_argument, NULL, 'D' }, { "force", no_argument, NULL, 'F' },
         { "json", no_argument, NULL, 'j' }, { "serve", required_argument, NULL, 'S' },
-        { "digital", no_argument, NULL, 'G' },
+        { "digital", no_argument, NULL, 'G' }, { "key", required_argument, NULL, 'K' },
+        { "key-width", required_argument, NULL, 'Y' },
+        { "key-jitter", required_argument, NULL, 'J' },
     };
-    memcpy(opts + 15, model_cli_axis_options, sizeof model_cli_axis_options);
+    memcpy(opts + 18, model_cli_axis_options, sizeof model_cli_axis_options);
     char err[256], *end;
     int c, nr, have_speed = 0;
     double v[3];
@@ -231,6 +258,24 @@ static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
                 return amb_env_usage(env, "simulate", "--seed '%s': expected a whole number",
                                      optarg);
             break;
+        case 'K':
+            if (strcmp(optarg, "step") && strcmp(optarg, "ideal"))
+                return amb_env_usage(env, "simulate", "--key '%s': expected step or ideal",
+                                     optarg);
+            a->key_ideal = !strcmp(optarg, "ideal");
+            break;
+        case 'Y':
+            if (model_cli_value(optarg, "deg", &a->key_width, err, sizeof err) != 0 ||
+                !(a->key_width > 0) || !(a->key_width < 180))
+                return amb_env_usage(env, "simulate", "--key-width '%s': expected deg, "
+                                     "0 < DEG < 180", optarg);
+            break;
+        case 'J':
+            if (model_cli_value(optarg, "s", &a->key_jitter, err, sizeof err) != 0 ||
+                !(a->key_jitter >= 0) || a->key_jitter > 1)
+                return amb_env_usage(env, "simulate", "--key-jitter '%s': expected s rms "
+                                     ">= 0, e.g. 20us", optarg);
+            break;
         case 'N': a->nonlinear = 1; break;
         case 'G': a->digital = 1; break;
         case 'W':
@@ -263,6 +308,10 @@ static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
         return amb_env_usage(env, "simulate", "give one of --nonlinear, --digital");
     if (a->duration == 0)
         a->duration = a->runup ? 20.0 : 5.0;
+    if (a->key_width == 0)
+        a->key_width = 90.0;
+    if (a->key_ideal && a->key_jitter > 0)
+        return amb_env_usage(env, "simulate", "--key-jitter is for the step key");
     return EXIT_DONE;
 }
 
@@ -339,6 +388,9 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
     so.key_level = 5.0;
     so.key_threshold = r->map.key_threshold > 0 && r->map.key_threshold < 5.0
                      ? r->map.key_threshold : 2.5;
+    so.key_model = a.key_ideal ? SIM_KEY_IDEAL : SIM_KEY_STEP;
+    so.key_duty = a.key_width / 360.0;
+    so.key_jitter = a.key_jitter;
     clock_t c0 = clock();
     rc = simulate_create(mc.m, mc.dmp, &so, &sim, &diag);
     if (rc != AMB_OK)
@@ -377,8 +429,8 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
         goto fail;
     }
 
-    /* metadata: DESIGN.md's controller keys first, then what made the run */
-    char buf[256], seedtxt[32];
+    /* metadata: the controller keys of docs/logs.md first, then what made the run */
+    char buf[256], seedtxt[32], keytxt[160];
     snprintf(seedtxt, sizeof seedtxt, "%llu", a.seed);
     rc = AMB_ENOMEM;
     if (add_meta(meta, &nmeta, "fs_hz", "%.10g", so.fs_hz) != 0 ||
@@ -393,6 +445,7 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
         add_meta_s(meta, &nmeta, "unbalance", a.nunb ? unb_text : "none") != 0 ||
         add_meta(meta, &nmeta, "noise_um", "%.10g", a.noise) != 0 ||
         add_meta_s(meta, &nmeta, "seed", seedtxt) != 0 ||
+        add_meta_s(meta, &nmeta, "key_model", key_text(&a, keytxt, sizeof keytxt)) != 0 ||
         add_meta_s(meta, &nmeta, "source", "SIMULATED by ambkit simulate (not measured)") != 0 ||
         add_meta_s(meta, &nmeta, "rig", r->name[0] ? r->name : path) != 0)
         goto fail;
@@ -464,6 +517,9 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
         json_object_set_new(root, "speed_start_rad_per_s", json_real(a.w0));
         json_object_set_new(root, "speed_end_rad_per_s", json_real(a.w1));
         json_object_set_new(root, "unbalance", json_string(a.nunb ? unb_text : "none"));
+        json_object_set_new(root, "key_model", json_string(a.key_ideal ? "ideal" : "step"));
+        json_object_set_new(root, "key_width_deg", json_real(a.key_width));
+        json_object_set_new(root, "key_jitter_s", json_real(a.key_jitter));
         json_object_set_new(root, "modes", json_integer((json_int_t)in->nmode));
         json_object_set_new(root, "states", json_integer((json_int_t)in->nstate));
         json_object_set_new(root, "max_real_part_per_s", json_real(in->max_real));
@@ -493,6 +549,7 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
             fprintf(f, "speed        %.6g rad/s (%.6g rpm)\n", a.w0, a.w0 * 30 / M_PI);
         fprintf(f, "unbalance    %s\n", a.nunb ? unb_text : "none");
         fprintf(f, "noise        %.6g um rms, seed %llu\n", a.noise, a.seed);
+        fprintf(f, "key          %s\n", keytxt);
         for (size_t j = 0; j < 2 * d->namb; j++)
             fprintf(f, "bearing %s-%c  kp %.6g A/m, kint %.6g A/(m s), kd %.6g A s/m, fb %.6g rad/s, "
                     "ki %.6g N/A, ks %.6g N/m\n", d->amb[j / 2].name, j % 2 ? 's' : 'r',

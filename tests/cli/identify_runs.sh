@@ -4,13 +4,15 @@
 # simulator was given, 95% intervals containing them (Method 2; Method 1 to the same
 # tolerances here, its intervals from 1 degree of freedom); --update-rig; a single run;
 # a log without its controller settings.
+# (--key ideal until the smoothed key angle lands.)
 set -u
 . "$(dirname "$0")/lib.bash"
 A="$AMBKIT"; R="$AMBKIT_SAMPLES/bath-rig.yaml"
 for kp in 12400 15900 18400; do
   "$A" simulate "$R" --runup 250:650 --duration 10 --fs 2500 --kp "$kp" --ki-r 95 --ki-s 99 \
     --ks-r 2.9e5 --ks-s 3.2e5 --unbalance disk1:0.3g@0 --unbalance disk2:0.2g@70 \
-    --unbalance disk3:0.25g@140 --noise-um 0.1 --seed "$kp" -o "$TMP/run$kp.csv" >/dev/null \
+    --unbalance disk3:0.25g@140 --noise-um 0.1 --seed "$kp" -o "$TMP/run$kp.csv" \
+    --key ideal >/dev/null \
     || fail "simulate kp=$kp"
 done
 RUNS="$TMP/run12400.csv $TMP/run15900.csv $TMP/run18400.csv"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ambkit simulate: the log it writes (DESIGN.md's CSV layout and metadata keys), read
+# ambkit simulate: the log it writes (docs/logs.md's CSV layout and metadata keys), read
 # back by `ambkit info` and `ambkit sync`; the 1X phase convention end to end (a mass
 # at 90 deg leads by 90 deg); run-ups; overwrite protection; bad input.
 set -u
@@ -21,7 +21,7 @@ expect_grep '^t\[s\],xA\[mm\],yA\[mm\],xB\[mm\],yB\[mm\],speed\[rad/s\],key\[V\]
 expect_status 0 "$AMBKIT" info "$TMP/c.csv"
 expect_grep 'edges +[0-9]+' "$TMP/out"
 
-# DESIGN.md's convention through the signal chain: 7 g at 0 deg and at 90 deg on disk 2,
+# docs/signals.md's convention through the signal chain: 7 g at 0 deg and at 90 deg on disk 2,
 # 1X by `ambkit sync`: the same amplitude, every phase lead 90 deg larger.
 for a in 0 90; do
   expect_status 0 "$AMBKIT" simulate "$RIG" --speed 2400rpm --duration 1 --unbalance "disk2:7g@$a" -o "$TMP/p$a.amb"
@@ -72,4 +72,19 @@ expect_status 1 "$AMBKIT" simulate "$RIG" -o "$TMP/x.csv"
 expect_status 1 "$AMBKIT" simulate "$RIG" --speed 300 --runup 200:600 -o "$TMP/x.csv"
 expect_status 1 "$AMBKIT" simulate "$RIG" --speed -3 -o "$TMP/x.csv"
 expect_status 2 "$AMBKIT" simulate "$TMP/none.yaml" --speed 300 -o "$TMP/x.csv"
+
+# the key models: the default step key is 0 or 5 V only, high for the notch's share of the
+# samples (--key-width 36: 10 %); the ideal key has flank samples in between
+expect_status 0 "$AMBKIT" simulate "$RIG" --speed 300 --duration 0.5 --key-width 36 \
+  --key-jitter 20us -o "$TMP/ks.csv"
+expect_grep '^# key_model: step .*notch 36 deg, edge jitter 20 us rms' "$TMP/ks.csv"
+awk -F, '!/^#/ && !/^t/ { n++; if ($7 != 0 && $7 != 5) bad++; if ($7 == 5) hi++ }
+  END { exit !(bad == 0 && hi / n > 0.09 && hi / n < 0.11) }' "$TMP/ks.csv" \
+  && ok || fail "step key: expected only 0/5 V samples, 10 % high"
+expect_status 0 "$AMBKIT" simulate "$RIG" --speed 300 --duration 0.5 --key ideal -o "$TMP/ki.csv"
+awk -F, '!/^#/ && !/^t/ { if ($7 > 0.01 && $7 < 4.99) mid++ } END { exit !(mid > 10) }' \
+  "$TMP/ki.csv" && ok || fail "ideal key: expected flank samples"
+expect_status 1 "$AMBKIT" simulate "$RIG" --speed 300 --key ramp -o "$TMP/x.csv"
+expect_status 1 "$AMBKIT" simulate "$RIG" --speed 300 --key-width 180 -o "$TMP/x.csv"
+expect_status 1 "$AMBKIT" simulate "$RIG" --speed 300 --key ideal --key-jitter 1us -o "$TMP/x.csv"
 finish

@@ -141,6 +141,7 @@ static int simdata_make(const simset *set, simdata *s)
         o.nonlinear = set->nonlinear;
         o.speed_step = set->speed_step;
         o.wmax = set->wmax > 0 ? set->wmax : 5e4;
+        o.key_model = SIM_KEY_IDEAL;   /* until the smoothed key angle lands */
         simulate *sim = NULL;
         synvec_pipe *pipe = NULL;
         synvec_list l;

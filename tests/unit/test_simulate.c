@@ -157,6 +157,7 @@ static void test_vs_frequency_response(void **state)
     assert_int_equal(unbalance_resp_work_create(p, &w), AMB_OK);
     for (int q = 0; q < 4; q++) {
         simulate_opts o = { 0 };
+        o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
         o.fs_hz = 5000;
         o.duration = 1.5;
         o.w0 = o.w1 = speeds[q];
@@ -205,6 +206,7 @@ static void test_phase_convention(void **state)
     for (int q = 0; q < 2; q++) {
         rotor_unbalance u = { 7, 7e-3, 0.035, q ? M_PI / 2 : 0.0 };
         simulate_opts o = { 0 };
+        o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
         o.fs_hz = 5000;
         o.duration = 1.0;
         o.w0 = o.w1 = 2400 * M_PI / 30;
@@ -236,6 +238,7 @@ static void test_noise(void **state)
     model_init(&md);
     rotor_unbalance u = { 1, 7e-3, 0.035, 0 };
     simulate_opts o = { 0 };
+    o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
     o.fs_hz = 5000;
     o.duration = 2.0;
     o.w0 = o.w1 = 300;
@@ -274,6 +277,7 @@ static void test_runup(void **state)
     model_init(&md);
     rotor_unbalance u[2] = { { 1, 7e-3, 0.035, 0.0 }, { 13, 7e-3, 0.035, 2.0 } };
     simulate_opts o = { 0 };
+    o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
     o.fs_hz = 5000;
     o.duration = 2.0;
     o.w0 = 200;
@@ -320,6 +324,7 @@ static void test_nonlinear_small(void **state)
     double complex X[2][4];
     for (int q = 0; q < 2; q++) {
         simulate_opts o = { 0 };
+        o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
         o.fs_hz = 5000;
         o.duration = 1.0;
         o.w0 = o.w1 = 400;
@@ -382,6 +387,7 @@ static void test_digital_rigid(void **state)
     double speeds[3] = { 150, 283, 400 };
     for (int q = 0; q < 3; q++) {
         simulate_opts o = { 0 };
+        o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
         o.fs_hz = 5000;
         o.duration = 1.0;
         o.w0 = o.w1 = speeds[q];
@@ -423,6 +429,7 @@ static void test_digital_bath_unstable(void **state)
     model_init(&md);
     rotor_unbalance u = { 1, 7e-3, 0.035, 0 };
     simulate_opts o = { 0 };
+    o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
     o.fs_hz = 5000;
     o.duration = 0.1;
     o.w0 = o.w1 = 300;
@@ -471,6 +478,7 @@ static void test_bad_input_and_faults(void **state)
     model_init(&md);
     rotor_unbalance u = { 99, 7e-3, 0.035, 0 };
     simulate_opts o = { 0 };
+    o.key_model = SIM_KEY_IDEAL;   /* on purpose: the exact edge times of the ideal key */
     o.fs_hz = 5000;
     o.duration = 0.05;
     o.w0 = o.w1 = 300;
@@ -509,6 +517,52 @@ static void test_bad_input_and_faults(void **state)
     model_release(&md);
 }
 
+/* The step key (sim_key.h) on a 200 -> 600 rad/s ramp in 2 s at 5 kHz: only 0 or 5 V,
+ * high for the notch's share of the time, and the interpolated edges (half-way between
+ * the two samples around the step) off the exact 2 pi k times by at most T/2 with an rms
+ * of T/sqrt(12), the quantisation of a uniform error; with 50 us of jitter the rms is
+ * sqrt(T^2/12 + 50 us^2); the same seed gives the same key. */
+static double step_key_rms(double jitter, uint64_t seed, double *maxerr)
+{
+    const double fs = 5000, acc = 200, w0 = 200;
+    sim_key k;
+    sim_key_init(&k, SIM_KEY_STEP, 5.0, 2.5, 30.0 / 360, jitter, seed, fs, 600);
+    double prev = 0, ss = 0, high = 0;
+    size_t ne = 0, n = 10000;
+    *maxerr = 0;
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)i / fs, th = w0 * t + acc * t * t / 2 - 1.0;
+        double v = sim_key_volts(&k, th, w0 + acc * t, acc);
+        assert_true(v == 0.0 || v == 5.0);
+        high += v > 0;
+        if (i > 0 && prev < 2.5 && v >= 2.5) {
+            double te = ((double)i - 0.5) / fs;                  /* the detector's time */
+            double m = round((w0 * te + acc * te * te / 2 - 1.0) / (2 * M_PI));
+            double tx = (-w0 + sqrt(w0 * w0 + 2 * acc * (2 * M_PI * m + 1.0))) / acc;
+            ss += (te - tx) * (te - tx);
+            *maxerr = fmax(*maxerr, fabs(te - tx));
+            ne++;
+        }
+        prev = v;
+    }
+    assert_true(ne > 120);
+    assert_float_equal(high / (double)n, 30.0 / 360, 0.01);
+    return sqrt(ss / (double)ne);
+}
+
+static void test_step_key(void **state)
+{
+    (void)state;
+    const double T = 1.0 / 5000;
+    double mx, rms = step_key_rms(0, 1, &mx);
+    assert_true(mx <= 0.5 * T * (1 + 1e-9));
+    assert_float_equal(rms / (T / sqrt(12.0)), 1.0, 0.15);
+    double rj = step_key_rms(50e-6, 7, &mx), rj2 = step_key_rms(50e-6, 7, &mx);
+    assert_true(rj == rj2);
+    assert_float_equal(rj / sqrt(T * T / 12 + 50e-6 * 50e-6), 1.0, 0.15);
+    assert_true(step_key_rms(50e-6, 8, &mx) != rj);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -517,6 +571,7 @@ int main(void)
         cmocka_unit_test(test_phase_convention),
         cmocka_unit_test(test_noise),
         cmocka_unit_test(test_runup),
+        cmocka_unit_test(test_step_key),
         cmocka_unit_test(test_nonlinear_small),
         cmocka_unit_test(test_digital_rigid),
         cmocka_unit_test(test_digital_bath_unstable),
