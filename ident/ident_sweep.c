@@ -340,6 +340,7 @@ int ident_sweep_choose(const ident_resp *r, const amb_axis *ax, const ident_run 
     int rc = ident_sweep_ratio(r, ax, run->speed, acc, run->n, &ratio);
     if (rc == AMB_OK)
         *treat = ratio > IDENT_SWEEP_RATIO ? IDENT_SWEEP_RUNUP : IDENT_SWEEP_SERIES;
+
     return rc;
 }
 

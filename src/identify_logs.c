@@ -11,6 +11,7 @@
 #include "identify_report.h"
 #include "identify_rigout.h"
 #include "ident_fit.h"
+#include "ident_sweep.h"
 #include "ident_match.h"
 #include "ident_resp.h"
 #include "fe_assemble.h"
@@ -201,11 +202,15 @@ notes_done:
         fprintf(f, "  correlation ki-ks: r %.4f, s %.4f; residual %.4g um vs noise %.4g um per "
                 "component (ratio %.3f), %zu residuals, %ld dof\n", c01, c23, m->sigma * 1e6,
                 m->noise * 1e6, m->sigma / m->noise, m->nres, m->dof);
-        fprintf(f, "  run  rms residual [um]  rms vector [um]  ke_r [N/m]  ke_s [N/m]\n");
+        fprintf(f, "  run  rms residual [um]  rms vector [um]  ke_r [N/m]  ke_s [N/m]  sweep model\n");
         for (size_t j = 0; j < R->nrun; j++)
-            fprintf(f, "  %3zu  %17.4g  %15.4g  %10.6g  %10.6g\n", j + 1, m->run_rms[j] * 1e6,
+            fprintf(f, "  %3zu  %17.4g  %15.4g  %10.6g  %10.6g  %s\n", j + 1, m->run_rms[j] * 1e6,
                     m->run_amp[j] * 1e6, pb->run[j].pid[0].kp * m->ki[0] - m->ks[0],
-                    pb->run[j].pid[1].kp * m->ki[1] - m->ks[1]);
+                    pb->run[j].pid[1].kp * m->ki[1] - m->ks[1],
+                    ident_sweep_name(m->run_treat[j]));
+        fprintf(f, "  (sweep model: 'series' the steady response with the second-order run-up "
+                "correction,\n   'run-up' the swept modes integrated in time, for sharp peaks "
+                "swept fast; docs/identify.md)\n");
         fprintf(f, "  unbalance (per build, plane: g mm at deg):");
         for (size_t g = 0; g < m->ngroup; g++)
             for (size_t p = 0; p < m->nplane; p++)
@@ -322,8 +327,9 @@ static json_t *report_json(const report *R)
             json_array_append_new(cov, identify_json_num(m->cov[k]));
         json_object_set_new(o, "covariance_ki_r_ks_r_ki_s_ks_s", cov);
         for (size_t j = 0; j < R->nrun; j++)
-            json_array_append_new(rr, json_pack("{s:f,s:f}", "rms_residual_m", m->run_rms[j],
-                                                "rms_vector_m", m->run_amp[j]));
+            json_array_append_new(rr, json_pack("{s:f,s:f,s:s}", "rms_residual_m", m->run_rms[j],
+                                                "rms_vector_m", m->run_amp[j], "sweep_model",
+                                                ident_sweep_name(m->run_treat[j])));
         json_object_set_new(o, "runs", rr);
         for (size_t k = 0; k < m->ngroup * m->nplane; k++)
             json_array_append_new(u, json_pack("{s:I,s:I,s:f,s:f}", "build",
