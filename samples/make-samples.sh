@@ -45,3 +45,16 @@ done
 # A short CSV excerpt of the reference run at 2400 rpm, to show the text format.
 "$A" simulate "$RIG" --speed 2400rpm --duration 0.2 --fs 5000 $BAL $TRUE $RESID $NOISE \
      --seed 14 --force -o "$here/excerpt-balance-ref-2400rpm.csv"
+
+# ---- The heavy two-disk rotor (heavy-rig.yaml; samples/README.md): three run-ups
+# 40 -> 140 rad/s in 30 s (3.3 rad/s^2) through its sharp first modes (amplification
+# factors 13-20), at 1 kHz, the rig's keyphasor model (the default), 2 um noise.
+HRIG=$here/heavy-rig.yaml
+HTRUE="--ki-r 95 --ks-r 0.22e6 --ki-s 105 --ks-s 0.18e6"
+HUNB="--unbalance disk1:10g@30 --unbalance disk2:8g@200"
+seed=31
+for kp in 9000 11000 13000; do
+  "$A" simulate "$HRIG" --runup 40:140 --duration 30 --fs 1000 --kp "$kp" $HTRUE $HUNB \
+       --noise-um 2 --seed $seed --force -o "$here/heavy-runup-kp$kp.amb"
+  seed=$((seed + 1))
+done

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Identification on the two other sample rigs (issue 18), from run-ups made by
+# `ambkit simulate` with known ki, ks (the truth is the simulator's input):
+# - the heavy two-disk rotor's shipped run-ups (samples/heavy-runup-kp*.amb, made by
+#   samples/make-samples.sh with the default step keyphasor and 2 um noise; 30 s sweeps
+#   through peaks with amplification factors 13-20): Method 2 ki within 0.5 %, ks within
+#   2 %, residual at most 1.1 x the noise, 95 % intervals holding the truth, every run
+#   modelled by the run-up itself (sweep_model "run-up");
+# - Method 1 on kp 9000/11000/13000 must say that it cannot separate ki from ks and
+#   suggest kp values; run-ups at the suggested values must then give Method 2 ki within
+#   0.5 %, ks within 2 % (Method 1's own result on them is printed: see below);
+# - the overhung rotor: Method 2 ki within 1 %, ks within 3 %, intervals holding the
+#   truth.
+# The new run-ups here use the ideal keyphasor (--key ideal): at these sample rates the
+# step key's edges move by up to one sample (0.4-1 ms, 0.1-0.3 rad at the top speeds)
+# until the smoothed key angle is in; the shipped heavy samples carry the step key.
+# Under AddressSanitizer only the shipped-sample part runs (the rest is the same code).
+set -u
+. "$(dirname "$0")/lib.bash"
+A="$AMBKIT"; S="$AMBKIT_SAMPLES"
+asan=0; ldd "$A" 2>/dev/null | grep -q libasan && asan=1
+
+check_fit() {   # check_fit JSON kir ksr kis kss tol_ki tol_ks [noci]
+  python3 - "$@" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+kir, ksr, kis, kss, tki, tks = map(float, sys.argv[2:8])
+need_ci = len(sys.argv) < 9
+f = d["fit"]
+for ax, ki, ks in (("r", kir, ksr), ("s", kis, kss)):
+    v = f[ax]
+    eki, eks = v["ki_N_per_A"] / ki - 1, v["ks_N_per_m"] / ks - 1
+    print(f"  Method 2 {ax}: ki {100 * eki:+.3f} %, ks {100 * eks:+.3f} %, "
+          f"95% ki {v['ci_ki_N_per_A']}, ks {v['ci_ks_N_per_m']}")
+    assert abs(eki) < tki and abs(eks) < tks, (ax, eki, eks)
+    if need_ci:
+        assert v["ci_ki_N_per_A"][0] <= ki <= v["ci_ki_N_per_A"][1], (ax, v["ci_ki_N_per_A"])
+        assert v["ci_ks_N_per_m"][0] <= ks <= v["ci_ks_N_per_m"][1], (ax, v["ci_ks_N_per_m"])
+ratio = f["sigma_m"] / f["noise_m"]
+print(f"  residual / noise {ratio:.3f}; sweep models {[r['sweep_model'] for r in f['runs']]}")
+assert ratio <= 1.1, ratio
+PY
+}
+
+# --- heavy rotor, shipped samples (step key)
+HRIG=$S/heavy-rig.yaml
+expect_status 0 "$A" identify "$HRIG" "$S"/heavy-runup-kp9000.amb "$S"/heavy-runup-kp11000.amb \
+  "$S"/heavy-runup-kp13000.amb --method fit --json
+cp "$TMP/out" "$TMP/heavy.json"
+check_fit "$TMP/heavy.json" 95 0.22e6 105 0.18e6 0.005 0.02 || fail "heavy samples: Method 2"
+jq -e '[.fit.runs[].sweep_model] | all(. == "run-up")' "$TMP/heavy.json" >/dev/null && ok ||
+  fail "heavy samples: not modelled as run-ups"
+if [ $asan = 1 ]; then echo "AddressSanitizer build: the simulated part is left out"; finish; exit; fi
+
+# --- heavy rotor, Method 1's verdict and suggestion (make-samples.sh's parameters)
+HTRUE="--ki-r 95 --ks-r 0.22e6 --ki-s 105 --ks-s 0.18e6"
+HUNB="--unbalance disk1:10g@30 --unbalance disk2:8g@200"
+sim_heavy() {   # sim_heavy OUT SEED KP-ARGS...
+  local out=$1 seed=$2; shift 2
+  "$A" simulate "$HRIG" --runup 40:140 --duration 30 --fs 1000 "$@" $HTRUE $HUNB \
+     --noise-um 2 --seed "$seed" --key ideal --force -o "$out" >/dev/null 2>"$TMP/err" ||
+    fail "simulate $out: $(head -3 "$TMP/err")"
+}
+seed=51
+for kp in 9000 11000 13000; do sim_heavy "$TMP/h$kp.amb" $seed --kp $kp; seed=$((seed + 1)); done
+expect_status 0 "$A" identify "$HRIG" "$TMP"/h9000.amb "$TMP"/h11000.amb "$TMP"/h13000.amb \
+  --method match --json
+cp "$TMP/out" "$TMP/m1.json"
+for ax in r s; do
+  jq -e ".match.$ax.separable == false and (.match.$ax.suggest_kp_A_per_m | length) == 3" \
+    "$TMP/m1.json" >/dev/null && ok || fail "heavy, Method 1 axis $ax: no 'cannot separate' with kp suggestions"
+done
+i=0
+for k in 0 1 2; do
+  kr=$(jq ".match.r.suggest_kp_A_per_m[$k] | round" "$TMP/m1.json")
+  ks=$(jq ".match.s.suggest_kp_A_per_m[$k] | round" "$TMP/m1.json")
+  echo "  suggested run $((k + 1)): kp_r $kr, kp_s $ks A/m"
+  sim_heavy "$TMP/hs$k.amb" $((61 + k)) --kp-r "$kr" --kp-s "$ks"
+done
+expect_status 0 "$A" identify "$HRIG" "$TMP"/hs0.amb "$TMP"/hs1.amb "$TMP"/hs2.amb --json
+cp "$TMP/out" "$TMP/sug.json"
+# What the suggested kp values give: Method 2 separates ki from ks to the acceptance
+# (asserted; its intervals are not: at kp_r 4600 A/m the first mode sits at the start of
+# the sweep, where the model's start on the steady state leaves a bias of ~2 standard
+# errors, docs/identify.md). Method 1's verdict and values are printed, not asserted: on
+# these sharp, fast-swept peaks its model peaks come from the quasi-steady series and
+# miss the measured ones by the sweep's lag (ki off by 5-10 %, docs/identify.md).
+jq -r '.match | "  Method 1 on the suggested runs: r separable \(.r.separable) ki \(.r.ki_N_per_A), s separable \(.s.separable) ki \(.s.ki_N_per_A) (true 95, 105)"' "$TMP/sug.json"
+check_fit "$TMP/sug.json" 95 0.22e6 105 0.18e6 0.005 0.02 noci || fail "heavy, suggested kp: Method 2"
+
+# --- overhung rotor
+ORIG=$S/overhung-rig.yaml
+seed=71
+for kp in 12000 15300 18600; do
+  "$A" simulate "$ORIG" --runup 200:850 --duration 10 --fs 2500 --kp $kp \
+     --ki-r 93 --ks-r 0.28e6 --ki-s 102 --ks-s 0.32e6 \
+     --unbalance disk:2g@45 --unbalance mid:3g@250 --noise-um 1.5 --seed $seed --key ideal \
+     --force -o "$TMP/o$kp.amb" >/dev/null 2>"$TMP/err" || fail "simulate overhung: $(head -3 "$TMP/err")"
+  seed=$((seed + 1))
+done
+expect_status 0 "$A" identify "$ORIG" "$TMP"/o12000.amb "$TMP"/o15300.amb "$TMP"/o18600.amb \
+  --method fit --json
+cp "$TMP/out" "$TMP/over.json"
+check_fit "$TMP/over.json" 93 0.28e6 102 0.32e6 0.01 0.03 || fail "overhung: Method 2"
+finish
