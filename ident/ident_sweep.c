@@ -226,8 +226,8 @@ static void integrate(const swept *s, size_t k, const double *w, const double *t
     }
 }
 
-/* The revolution spans of the vectors: nodes tt[2 i], tt[2 i + 2] (its ends) and tt[2 i + 1]
- * = t_i (its middle), speeds ww and accelerations aa at them (3 n - ... = 2 n + 1 nodes).
+/* The spans of the vectors: nodes tt[2 i], tt[2 i + 2] (its ends) and tt[2 i + 1] = t_i (its
+ * middle), speeds ww and accelerations aa at them (2 n + 1 nodes).
  * A span is nrev revolutions, nrev = the median of w_i (t_i+1 - t_i) / 2 pi rounded; its
  * ends t_i -+ pi nrev / w_i, shared ends averaged. */
 static void spans(const double *w, const double *t, const double *acc, size_t n, double *tt,

@@ -21,15 +21,14 @@
  * starts on its steady state at the first vector (as `simulate` starts) and is stepped
  * with the exponential integrator (exact for constant lambda_k - i w over a step, forcing
  * linear), steps of at most 10 ms and sqrt(1e-4 / a) s, the speed linear between the
- * vectors' (t, w). lambda_k(w) is the quadratic through the eigenvalues at the lowest,
- * middle and highest speed of the run (gyroscopic drift), v_k and l_k those of the middle
- * speed. The cost per run: three eigen-decompositions of the closed loop and a few
- * thousand scalar steps per mode.
+ * vectors' (t, w). lambda_k(w) and the residues (C v_k)(l_k b) are the quadratics
+ * through their values at the lowest, middle and highest speed of the run (the
+ * gyroscopic drift: residues frozen at one end instead leave 10 times the residual on
+ * the heavy sample rotor). The cost per run: three eigen-decompositions of the closed
+ * loop and a few thousand scalar steps per mode.
  *
- * The 1X of a revolution is the point value at its middle (the per-revolution average of a
- * response whose envelope turns by (dw) T over a revolution of period T differs by
- * (T dw)^2 / 24 of it, 1e-3 at 40 rad/s on the heavy sample rotor; measured in
- * docs/identify.md).
+ * The 1X of a vector is the mean over its span's angle (Simpson on the span's ends and
+ * middle, the span nrev revolutions centred on t_i, nrev from the vectors' spacing).
  */
 #ifndef IDENT_SWEEP_H
 #define IDENT_SWEEP_H
