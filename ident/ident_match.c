@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "ident_match.h"
+#include "ident_sweep.h"
 
 #define WINDOW 0.35         /* +- fraction of Nc: a peak's stretch of the run */
 #define DENSE 3             /* model points per measured vector set */
@@ -53,6 +54,7 @@ typedef struct mctx {
     double complex *Qrun;    /* UNB_MAXPTS * nplane * nout */
     double wsub[UNB_MAXPTS], asub[UNB_MAXPTS];   /* decimated speeds, accelerations */
     ident_resp_grid *grid;   /* the model of the current run at the current axes */
+    ident_sweep_cache *sweep;/* its run-up correction where a sharp peak is swept fast */
     int nfev;
 } mctx;
 
@@ -105,7 +107,11 @@ static int estimate_unbalance(mctx *c, size_t j, double complex *U)
         c->asub[nd] = c->acc[j] ? c->acc[j][i] : 0;
         nd++;
     }
-    ident_resp_grid_eval(c->grid, c->wsub, c->acc[j] ? c->asub : NULL, nd, c->Qrun);
+    double pos[UNB_MAXPTS] = { 0 };
+    for (size_t id = 0; id < nd; id++)
+        pos[id] = (double)(id * dec);
+    ident_sweep_cache_eval(c->sweep, c->grid, pos, c->wsub, c->acc[j] ? c->asub : NULL, nd,
+                           NULL, np * no, c->Qrun);
     /* normal equations (np <= 8): G U = h, G = sum Q^H Q */
     double complex G[64] = { 0 }, h[8] = { 0 };
     for (size_t id = 0; id < nd; id++)
@@ -174,12 +180,12 @@ static int model_peak(mctx *c, const ident_peak *pk, const double complex *U, do
         amb_free(c->wd);
         c->Qg = amb_alloc(m * np * no, sizeof *c->Qg);
         c->cv = amb_alloc(m, sizeof *c->cv);
-        c->wd = amb_alloc(3 * m, sizeof *c->wd);
+        c->wd = amb_alloc(4 * m, sizeof *c->wd);
         c->gcap = c->Qg && c->cv && c->wd ? m : 0;
         if (!c->gcap)
             return AMB_ENOMEM;
     }
-    double *wd = c->wd, *td = wd + m, *ad = td + m;
+    double *wd = c->wd, *td = wd + m, *ad = td + m, *pd = ad + m;
     const double *acc = c->acc[pk->run];
     for (size_t g = 0; g < m; g++) {
         size_t i = i0 + g / DENSE, k = g % DENSE;
@@ -188,12 +194,13 @@ static int model_peak(mctx *c, const ident_peak *pk, const double complex *U, do
         wd[g] = (1 - f) * run->speed[i] + f * run->speed[i2];
         td[g] = (1 - f) * run->t[i] + f * run->t[i2];
         ad[g] = acc ? (1 - f) * acc[i] + f * acc[i2] : 0;
+        pd[g] = (double)i + (k ? f : 0);
     }
     size_t cols[16];                  /* x, y of the peak's station, every plane */
     for (size_t p = 0; p < np; p++)
         for (size_t d = 0; d < 2; d++)
             cols[2 * p + d] = p * no + 2 * pk->station + d;
-    ident_resp_grid_eval_cols(c->grid, wd, acc ? ad : NULL, m, cols, 2 * np, c->Qg);
+    ident_sweep_cache_eval(c->sweep, c->grid, pd, wd, acc ? ad : NULL, m, cols, 2 * np, c->Qg);
     double beta = c->pb->desc->amb[0].axis_angle;
     for (size_t g = 0; g < m; g++) {
         double complex xy[2] = { 0, 0 };
@@ -446,7 +453,9 @@ static int run_grid(mctx *c, size_t j)
     }
     c->grid = ident_resp_grid_free(c->grid);
     c->nfev++;
-    return ident_resp_grid_create(c->resp, c->ax, lo, hi, &c->grid);
+    int rc = ident_resp_grid_create(c->resp, c->ax, lo, hi, &c->grid);
+    return rc == AMB_OK ? ident_sweep_cache_update(&c->sweep, c->resp, c->ax, c->pb, j,
+                                                   c->acc[j]) : rc;
 }
 
 /* weighted residuals e_k = (model_k - Nc_k)/u_k of run j's used peaks */
@@ -828,6 +837,7 @@ done:
     amb_free(c.jn);
     amb_free(c.jnf);
     ident_resp_grid_free(c.grid);
+    ident_sweep_cache_free(c.sweep);
     if (rc < 0)
         ident_match_result_release(res);
     return rc;
@@ -919,5 +929,6 @@ done:
     amb_free(c.wd);
     amb_free(c.cp);
     ident_resp_grid_free(c.grid);
+    ident_sweep_cache_free(c.sweep);
     return rc;
 }

@@ -484,6 +484,13 @@ void ident_resp_grid_eval_steady(const ident_resp_grid *gr, const double *w,
     grid_eval(gr, w, acc, n, NULL, gr->npo, 0, out);
 }
 
+void ident_resp_grid_eval_steady_cols(const ident_resp_grid *gr, const double *w,
+                                      const double *acc, size_t n, const size_t *cols,
+                                      size_t ncols, double complex *out)
+{
+    grid_eval(gr, w, acc, n, cols, ncols, 0, out);
+}
+
 /* series 1: the second-order run-up series; 0: (w^2 - i a) R only */
 static void grid_eval(const ident_resp_grid *gr, const double *w, const double *acc, size_t n,
                       const size_t *cols, size_t ncols, int series, double complex *out)

@@ -116,6 +116,9 @@ void ident_resp_grid_eval_cols(const ident_resp_grid *g, const double *w, const 
  * series' derivative terms (ident_sweep.h adds the run-up). */
 void ident_resp_grid_eval_steady(const ident_resp_grid *g, const double *w,
                                  const double *acc, size_t n, double complex *out);
+void ident_resp_grid_eval_steady_cols(const ident_resp_grid *g, const double *w,
+                                      const double *acc, size_t n, const size_t *cols,
+                                      size_t ncols, double complex *out);
 
 /* Acceleration of a run from its speeds and times: the slope of a least-squares line
  * over +-half samples around each one (rad/s^2). */

@@ -353,6 +353,98 @@ int ident_sweep_model(const ident_resp *r, const amb_axis *ax, const ident_run *
                           out);
 }
 
+struct ident_sweep_cache {
+    size_t nrun, npo;
+    int *treat;             /* nrun, -1: not chosen yet */
+    size_t run;             /* the run of the last update */
+    size_t n, cap;          /* its vectors; room in delta */
+    double complex *delta;  /* n x npo (RUNUP), else unused */
+};
+
+ident_sweep_cache *ident_sweep_cache_free(ident_sweep_cache *c)
+{
+    if (c) {
+        amb_free(c->treat);
+        amb_free(c->delta);
+        amb_free(c);
+    }
+    return NULL;
+}
+
+int ident_sweep_cache_update(ident_sweep_cache **cp, const ident_resp *r, const amb_axis *ax,
+                             const ident_problem *pb, size_t j, const double *acc)
+{
+    ident_sweep_cache *c = *cp;
+    if (!c) {
+        if (!(c = amb_calloc(1, sizeof *c)))
+            return AMB_ENOMEM;
+        c->nrun = pb->nrun;
+        c->npo = ident_resp_nout(r) * ident_resp_nplane(r);
+        if (!(c->treat = amb_alloc(pb->nrun, sizeof *c->treat))) {
+            amb_free(c);
+            return AMB_ENOMEM;
+        }
+        for (size_t k = 0; k < pb->nrun; k++)
+            c->treat[k] = -1;
+        *cp = c;
+    }
+    const ident_run *run = &pb->run[j];
+    int rc;
+    c->run = j;
+    if (c->treat[j] < 0 && (rc = ident_sweep_choose(r, ax, run, acc, &c->treat[j])) != AMB_OK) {
+        c->treat[j] = -1;
+        return rc;
+    }
+    if (c->treat[j] != IDENT_SWEEP_RUNUP)
+        return AMB_OK;
+    c->n = 0;
+    if (run->n > c->cap) {
+        amb_free(c->delta);
+        c->cap = 0;
+        if (!(c->delta = amb_alloc(run->n * c->npo, sizeof *c->delta)))
+            return AMB_ENOMEM;
+        c->cap = run->n;
+    }
+    double complex *st = amb_alloc(run->n * c->npo, sizeof *st);
+    ident_resp_grid *g = NULL;
+    double lo, hi;
+    rc = AMB_ENOMEM;
+    if (st && (rc = range_of(run->speed, run->n, &lo, &hi)) == AMB_OK &&
+        (rc = ident_resp_grid_create(r, ax, lo, hi, &g)) == AMB_OK &&
+        (rc = ident_sweep_run(r, ax, run->speed, run->t, acc, run->n, c->delta)) == AMB_OK) {
+        ident_resp_grid_eval_steady(g, run->speed, acc, run->n, st);
+        for (size_t k = 0; k < run->n * c->npo; k++)
+            c->delta[k] -= st[k];
+        c->n = run->n;
+    }
+    ident_resp_grid_free(g);
+    amb_free(st);
+    return rc;
+}
+
+void ident_sweep_cache_eval(const ident_sweep_cache *c, const ident_resp_grid *g,
+                            const double *pos, const double *w, const double *acc, size_t m,
+                            const size_t *cols, size_t ncols, double complex *out)
+{
+    if (!c || c->treat[c->run] != IDENT_SWEEP_RUNUP || c->n == 0) {
+        ident_resp_grid_eval_cols(g, w, acc, m, cols, ncols, out);
+        return;
+    }
+    ident_resp_grid_eval_steady_cols(g, w, acc, m, cols, ncols, out);
+    for (size_t k = 0; k < m; k++) {
+        double p = fmin(fmax(pos[k], 0.0), (double)(c->n - 1));
+        size_t i = (size_t)floor(p);
+        if (i + 1 >= c->n)
+            i = c->n >= 2 ? c->n - 2 : 0;
+        double f = c->n >= 2 ? p - (double)i : 0.0;
+        const double complex *d0 = c->delta + i * c->npo, *d1 = c->n >= 2 ? d0 + c->npo : d0;
+        for (size_t jj = 0; jj < ncols; jj++) {
+            size_t col = cols ? cols[jj] : jj;
+            out[k * ncols + jj] += (1 - f) * d0[col] + f * d1[col];
+        }
+    }
+}
+
 const char *ident_sweep_name(int treat)
 {
     return treat == IDENT_SWEEP_RUNUP ? "run-up" : treat == IDENT_SWEEP_SERIES ? "series"

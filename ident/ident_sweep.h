@@ -72,6 +72,23 @@ int ident_sweep_choose(const ident_resp *r, const amb_axis *ax, const ident_run 
 /* The run's 1X vectors per unit unbalance (out as ident_resp_run) with that treatment. */
 int ident_sweep_model(const ident_resp *r, const amb_axis *ax, const ident_run *run,
                       const double *acc, int treat, double complex *out);
+/* For Method 1 (ident_match.h), which evaluates a run's model at its vectors and between
+ * them: per run the treatment (chosen at the first update for that run) and, for a
+ * RUNUP run, the correction delta = run-up model - (w^2 - i a) R at its vectors, linear
+ * between them (it varies on the envelope's time scale, slow over a revolution). */
+typedef struct ident_sweep_cache ident_sweep_cache;   /* opaque */
+/* After the run's grid g is made at axes ax: *c created on the first call (pb's runs).
+ * AMB_OK, AMB_ENOMEM, AMB_ESINGULAR. */
+int ident_sweep_cache_update(ident_sweep_cache **c, const ident_resp *r, const amb_axis *ax,
+                             const ident_problem *pb, size_t j, const double *acc);
+/* As ident_resp_grid_eval_cols (cols NULL: the first ncols) for the run of the last
+ * update, at m points pos (fractional vector index i + f), speeds w, accelerations acc
+ * (NULL: steady); c NULL or a SERIES/STEADY run: the grid's series. */
+void ident_sweep_cache_eval(const ident_sweep_cache *c, const ident_resp_grid *g,
+                            const double *pos, const double *w, const double *acc, size_t m,
+                            const size_t *cols, size_t ncols, double complex *out);
+ident_sweep_cache *ident_sweep_cache_free(ident_sweep_cache *c);   /* NULL allowed */
+
 /* "steady", "series", "run-up" */
 const char *ident_sweep_name(int treat);
 
