@@ -82,9 +82,11 @@ cp "$TMP/out" "$TMP/sug.json"
 # What the suggested kp values give: Method 2 separates ki from ks to the acceptance
 # (asserted; its intervals are not: at kp_r 4600 A/m the first mode sits at the start of
 # the sweep, where the model's start on the steady state leaves a bias of ~2 standard
-# errors, docs/identify.md). Method 1's verdict and values are printed, not asserted: on
-# these sharp, fast-swept peaks its model peaks come from the quasi-steady series and
-# miss the measured ones by the sweep's lag (ki off by 5-10 %, docs/identify.md).
+# errors, docs/identify.md). Method 1's verdict and values are printed, not asserted: its
+# model peaks now follow the run-up (they match the measured ones at the true values),
+# but its per-run Gauss-Newton, started from the rig's design values, stops short on
+# runs whose r and s peaks and the ringing after them lie close (ki off by 5-15 %,
+# docs/identify.md).
 jq -r '.match | "  Method 1 on the suggested runs: r separable \(.r.separable) ki \(.r.ki_N_per_A), s separable \(.s.separable) ki \(.s.ki_N_per_A) (true 95, 105)"' "$TMP/sug.json"
 check_fit "$TMP/sug.json" 95 0.22e6 105 0.18e6 0.005 0.02 noci || fail "heavy, suggested kp: Method 2"
 
