@@ -22,10 +22,10 @@ typedef struct runup {
     double w[NV], t[NV], a[NV];
 } runup;
 
-/* 200 -> 600 rad/s in 20 s, one vector per revolution at its middle time */
-static void make_runup(runup *u)
+/* 200 rad/s up at a rad/s^2, a vector every 2.5 revolutions at the middle of its one */
+static void make_runup(runup *u, double a)
 {
-    double a = 20, w0 = 200, th = M_PI;   /* the middle of revolution 0 */
+    double w0 = 200, th = M_PI;           /* the middle of revolution 0 */
     for (size_t i = 0; i < NV; i++) {
         double t = (-w0 + sqrt(w0 * w0 + 2 * a * th)) / a;
         u->t[i] = t;
@@ -47,7 +47,7 @@ static void test_agrees_with_series(void **state)
     amb_axis ax[4];
     amb_model_axes(&f.d, ax);
     static runup u;
-    make_runup(&u);
+    make_runup(&u, 20);                   /* 200 -> 590 rad/s in 19.5 s */
     size_t no = 4 * 3;
     double complex *xs = malloc(NV * no * sizeof *xs), *xr = malloc(NV * no * sizeof *xr);
     assert_non_null(xs);
@@ -95,8 +95,82 @@ static void test_agrees_with_series(void **state)
     ident_resp_free(r);
 }
 
+/* Method 1's cache (ident_match.c): on a run swept fast enough for the run-up treatment
+ * (the thesis rig at 400 rad/s^2: a/sigma^2 above 0.03), at the vectors themselves it
+ * gives the run-up model (steady + correction = ident_sweep_run, to rounding), between
+ * them the correction interpolated; on a series run it is the series. Every allocation
+ * of the update may fail. */
+static void test_cache(void **state)
+{
+    (void)state;
+    bath_fixture f;
+    bath_fixture_init(&f, BATH_OUTBOARD);
+    size_t st[2] = { 3, 11 }, pl[3] = { 1, 7, 13 };
+    ident_resp_params rp = { .wlo = 150, .whi = 1000 };
+    ident_resp *r = NULL;
+    assert_int_equal(ident_resp_create(&f.d, &rp, st, 2, pl, 3, &r, NULL), AMB_OK);
+    amb_axis ax[4];
+    amb_model_axes(&f.d, ax);
+    static runup u;
+    make_runup(&u, 400);
+    size_t npo = 12, n = 60;              /* 200 -> 885 rad/s in 1.7 s */
+    ident_run run = { .n = n, .speed = u.w, .t = u.t };
+    ident_problem pb = { .desc = &f.d, .nrun = 1, .run = &run };
+    ident_sweep_cache *c = NULL;
+    int ok = 0;
+    for (long k = 0; k < 200 && !ok; k++) {
+        c = ident_sweep_cache_free(c);
+        amb_alloc_fail_after(k);
+        int rc = ident_sweep_cache_update(&c, r, ax, &pb, 0, u.a);
+        amb_alloc_fail_after(-1);
+        if (rc == AMB_OK)
+            ok = 1;
+        else
+            assert_int_equal(rc, AMB_ENOMEM);
+    }
+    assert_true(ok);
+    int treat = -1;
+    assert_int_equal(ident_sweep_choose(r, ax, &run, u.a, &treat), AMB_OK);
+    assert_int_equal(treat, IDENT_SWEEP_RUNUP);
+    double complex *xr = malloc(n * npo * sizeof *xr), *xc = malloc(n * npo * sizeof *xc);
+    assert_non_null(xr);
+    assert_non_null(xc);
+    assert_int_equal(ident_sweep_run(r, ax, u.w, u.t, u.a, n, xr), AMB_OK);
+    double lo = u.w[0], hi = u.w[n - 1], pos[60];
+    for (size_t i = 0; i < n; i++)
+        pos[i] = (double)i;
+    ident_resp_grid *g = NULL;
+    assert_int_equal(ident_resp_grid_create(r, ax, lo, hi, &g), AMB_OK);
+    ident_sweep_cache_eval(c, g, pos, u.w, u.a, n, NULL, npo, xc);
+    double big = 0, dif = 0;
+    for (size_t k = 0; k < n * npo; k++) {
+        big = fmax(big, cabs(xr[k]));
+        dif = fmax(dif, cabs(xc[k] - xr[k]));
+    }
+    print_message("cache vs run-up model at the vectors: %.3g of the largest\n", dif / big);
+    assert_true(dif < 1e-12 * big);
+    /* a series run through the same cache: the grid's series */
+    ident_sweep_cache_free(c);
+    c = NULL;
+    static runup v;
+    make_runup(&v, 20);
+    ident_run run2 = { .n = n, .speed = v.w, .t = v.t };
+    pb.run = &run2;
+    assert_int_equal(ident_sweep_cache_update(&c, r, ax, &pb, 0, v.a), AMB_OK);
+    ident_sweep_cache_eval(c, g, pos, v.w, v.a, n, NULL, npo, xc);
+    ident_resp_grid_eval(g, v.w, v.a, n, xr);
+    for (size_t k = 0; k < n * npo; k++)
+        assert_true(xc[k] == xr[k]);
+    ident_resp_grid_free(g);
+    ident_sweep_cache_free(c);
+    free(xr);
+    free(xc);
+    ident_resp_free(r);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = { cmocka_unit_test(test_agrees_with_series) };
+    const struct CMUnitTest tests[] = { cmocka_unit_test(test_agrees_with_series),
+                                        cmocka_unit_test(test_cache) };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
