@@ -483,7 +483,11 @@ static int run_residual(mctx *c, size_t j, const double ki[2], const double ke[2
         if (rc != AMB_OK)
             return rc;
         if (mark) {
-            pk->used = !isnan(w);
+            /* on a fast-swept sharp peak the ringing after it makes further maxima
+             * with little phase change: not resonances, and matched to the wrong
+             * model peak they stop the solver (docs/identify.md) */
+            pk->used = !isnan(w) && !((pk->flags & IDENT_PEAK_PHASE) &&
+                                      ident_sweep_cache_runup(c->sweep, j));
             if (!pk->used)
                 pk->flags |= IDENT_PEAK_NOMODEL;
             else

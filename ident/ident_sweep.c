@@ -422,6 +422,11 @@ int ident_sweep_cache_update(ident_sweep_cache **cp, const ident_resp *r, const 
     return rc;
 }
 
+int ident_sweep_cache_runup(const ident_sweep_cache *c, size_t j)
+{
+    return c && j < c->nrun && c->treat[j] == IDENT_SWEEP_RUNUP;
+}
+
 void ident_sweep_cache_eval(const ident_sweep_cache *c, const ident_resp_grid *g,
                             const double *pos, const double *w, const double *acc, size_t m,
                             const size_t *cols, size_t ncols, double complex *out)

@@ -88,6 +88,8 @@ void ident_sweep_cache_eval(const ident_sweep_cache *c, const ident_resp_grid *g
                             const double *pos, const double *w, const double *acc, size_t m,
                             const size_t *cols, size_t ncols, double complex *out);
 ident_sweep_cache *ident_sweep_cache_free(ident_sweep_cache *c);   /* NULL allowed */
+/* 1 if run j has been updated and is modelled as a run-up (c NULL: 0) */
+int ident_sweep_cache_runup(const ident_sweep_cache *c, size_t j);
 
 /* "steady", "series", "run-up" */
 const char *ident_sweep_name(int treat);

@@ -6,9 +6,10 @@
 #   through peaks with amplification factors 13-20): Method 2 ki within 0.5 %, ks within
 #   2 %, residual at most 1.1 x the noise, 95 % intervals holding the truth, every run
 #   modelled by the run-up itself (sweep_model "run-up");
-# - Method 1 on kp 9000/11000/13000 must say that it cannot separate ki from ks and
-#   suggest kp values; run-ups at the suggested values must then give Method 2 ki within
-#   0.5 %, ks within 2 % (Method 1's own result on them is printed: see below);
+# - Method 1 on kp 9000/11000/13000: ki within 2 %; on kp 10500/11000/11500 it must say
+#   that it cannot separate ki from ks and suggest kp values; run-ups at the suggested
+#   values must then give Method 2 ki within 0.5 %, ks within 2 % (Method 1's own result
+#   on them is printed: see below);
 # - the overhung rotor: Method 2 ki within 1 %, ks within 3 %, intervals holding the
 #   truth.
 # The new run-ups here use the ideal keyphasor (--key ideal): at these sample rates the
@@ -65,6 +66,21 @@ seed=51
 for kp in 9000 11000 13000; do sim_heavy "$TMP/h$kp.amb" $seed --kp $kp; seed=$((seed + 1)); done
 expect_status 0 "$A" identify "$HRIG" "$TMP"/h9000.amb "$TMP"/h11000.amb "$TMP"/h13000.amb \
   --method match --json
+cp "$TMP/out" "$TMP/m1w.json"
+# kp 9000-13000 A/m: Method 1 separates ki from ks, ki within 2 % (the issue's acceptance
+# for Method 1 on the heavy rotor)
+python3 - "$TMP/m1w.json" <<'PY' || fail "heavy, kp 9000-13000: Method 1"
+import json, sys
+m = json.load(open(sys.argv[1]))["match"]
+for ax, ki in (("r", 95.0), ("s", 105.0)):
+    v = m[ax]
+    print(f"  Method 1 {ax}: separable {v['separable']}, ki {100 * (v['ki_N_per_A'] / ki - 1):+.2f} %")
+    assert v["separable"] and abs(v["ki_N_per_A"] / ki - 1) < 0.02, (ax, v["ki_N_per_A"])
+PY
+# kp 10500-11500 A/m: too close; Method 1 must say so and suggest kp values
+for kp in 10500 11500; do sim_heavy "$TMP/h$kp.amb" $seed --kp $kp; seed=$((seed + 1)); done
+expect_status 0 "$A" identify "$HRIG" "$TMP"/h10500.amb "$TMP"/h11000.amb "$TMP"/h11500.amb \
+  --method match --json
 cp "$TMP/out" "$TMP/m1.json"
 for ax in r s; do
   jq -e ".match.$ax.separable == false and (.match.$ax.suggest_kp_A_per_m | length) == 3" \
@@ -83,10 +99,10 @@ cp "$TMP/out" "$TMP/sug.json"
 # (asserted; its intervals are not: at kp_r 4600 A/m the first mode sits at the start of
 # the sweep, where the model's start on the steady state leaves a bias of ~2 standard
 # errors, docs/identify.md). Method 1's verdict and values are printed, not asserted: its
-# model peaks now follow the run-up (they match the measured ones at the true values),
-# but its per-run Gauss-Newton, started from the rig's design values, stops short on
-# runs whose r and s peaks and the ringing after them lie close (ki off by 5-15 %,
-# docs/identify.md).
+# model peaks follow the run-up (they match the measured ones at the true values), but
+# its per-run Gauss-Newton, started from the rig's design values, stops short on the
+# extreme suggested kp (a peak near the start of the sweep, or r and s peaks with the
+# ringing after them close together: docs/identify.md).
 jq -r '.match | "  Method 1 on the suggested runs: r separable \(.r.separable) ki \(.r.ki_N_per_A), s separable \(.s.separable) ki \(.s.ki_N_per_A) (true 95, 105)"' "$TMP/sug.json"
 check_fit "$TMP/sug.json" 95 0.22e6 105 0.18e6 0.005 0.02 noci || fail "heavy, suggested kp: Method 2"
 
