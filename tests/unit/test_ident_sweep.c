@@ -35,17 +35,25 @@ static void make_runup(runup *u, double a)
     }
 }
 
+/* The thesis rig's model (stations A, B; the three disks as planes) with a table over
+ * 150..whi rad/s, and its design bearings */
+static ident_resp *thesis_model(bath_fixture *f, double whi, amb_axis *ax)
+{
+    bath_fixture_init(f, BATH_OUTBOARD);
+    size_t st[2] = { 3, 11 }, pl[3] = { 1, 7, 13 };
+    ident_resp_params rp = { .wlo = 150, .whi = whi };
+    ident_resp *r = NULL;
+    assert_int_equal(ident_resp_create(&f->d, &rp, st, 2, pl, 3, &r, NULL), AMB_OK);
+    amb_model_axes(&f->d, ax);
+    return r;
+}
+
 static void test_agrees_with_series(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
-    size_t st[2] = { 3, 11 }, pl[3] = { 1, 7, 13 };
-    ident_resp_params rp = { .wlo = 150, .whi = 800 };
-    ident_resp *r = NULL;
-    assert_int_equal(ident_resp_create(&f.d, &rp, st, 2, pl, 3, &r, NULL), AMB_OK);
     amb_axis ax[4];
-    amb_model_axes(&f.d, ax);
+    ident_resp *r = thesis_model(&f, 800, ax);
     static runup u;
     make_runup(&u, 20);                   /* 200 -> 590 rad/s in 19.5 s */
     size_t no = 4 * 3;
@@ -104,13 +112,8 @@ static void test_cache(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
-    size_t st[2] = { 3, 11 }, pl[3] = { 1, 7, 13 };
-    ident_resp_params rp = { .wlo = 150, .whi = 1000 };
-    ident_resp *r = NULL;
-    assert_int_equal(ident_resp_create(&f.d, &rp, st, 2, pl, 3, &r, NULL), AMB_OK);
     amb_axis ax[4];
-    amb_model_axes(&f.d, ax);
+    ident_resp *r = thesis_model(&f, 1000, ax);
     static runup u;
     make_runup(&u, 400);
     size_t npo = 12, n = 60;              /* 200 -> 885 rad/s in 1.7 s */
