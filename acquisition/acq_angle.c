@@ -4,6 +4,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "acq_keyfit.h"
+
 #define TWO_PI (2.0 * M_PI)
 
 struct acq_angle {
@@ -11,10 +13,8 @@ struct acq_angle {
     acq_angle_knot *q;          /* ready knots */
     size_t qhead, qlen, qcap;
     acq_angle_stats st;
-    /* key mode: the last three edges of the current run */
-    double e[3];
-    long long ke[3];            /* their numbers among all edges of the log */
-    size_t nrun;                /* edges in the current run */
+    /* key mode */
+    acq_keyfit *kf;             /* edges -> smoothed marks, faults */
     int have_last;
     double last;                /* s, last edge pushed */
     /* speed mode */
@@ -41,6 +41,15 @@ int acq_angle_create(const acq_angle_params *p, acq_angle **out)
         a->p.min_speed = 1.0;
     if (a->p.max_jump == 0)
         a->p.max_jump = 0.25;
+    if (p->mode == ACQ_ANGLE_KEY) {
+        acq_keyfit_params kp = { p->fs_hz > 0 && isfinite(p->fs_hz) ? p->fs_hz : 0.0,
+                                 a->p.min_speed, p->max_speed > 0 ? p->max_speed : 0.0 };
+        int rc = acq_keyfit_create(&kp, &a->kf);
+        if (rc != AMB_OK) {
+            acq_angle_free(a);
+            return rc;
+        }
+    }
     *out = a;
     return AMB_OK;
 }
@@ -48,6 +57,7 @@ int acq_angle_create(const acq_angle_params *p, acq_angle **out)
 acq_angle *acq_angle_free(acq_angle *a)
 {
     if (a) {
+        acq_keyfit_free(a->kf);
         amb_free(a->q);
         amb_free(a);
     }
@@ -73,93 +83,18 @@ static int push_knot(acq_angle *a, double t, double theta, double omega, int sta
     return AMB_OK;
 }
 
-/* Knot at edge j (0..2 of e[]) with speed w (rad/s). */
-static int key_knot(acq_angle *a, int j, double w, int start)
+/* Move the marks the key fit has ready into the knot queue. */
+static int drain(acq_angle *a)
 {
-    return push_knot(a, a->e[j], TWO_PI * (double)a->ke[j], w, start);
-}
-
-/* Speeds at the edges from the parabola theta(t) through three edges 2 pi apart, with
- * periods P1 = t1 - t0, P2 = t2 - t1, S = P1 + P2 (exact for a constant acceleration):
- *   at t1 (central):   w = 2 pi (P1^2 + P2^2) / (P1 P2 S)
- *   at t0 (forward):   w = 2 pi (S^2 - 2 P1^2) / (P1 P2 S)
- *   at t2 (backward):  w = 2 pi (S^2 - 2 P2^2) / (P1 P2 S)                     */
-static double w_central(double P1, double P2)
-{
-    return TWO_PI * (P1 * P1 + P2 * P2) / (P1 * P2 * (P1 + P2));
-}
-
-static double w_side(double Pnear, double Pfar)
-{
-    double S = Pnear + Pfar, w = TWO_PI * (S * S - 2.0 * Pnear * Pnear) / (Pnear * Pfar * S);
-    return w > 0 ? w : TWO_PI / Pnear;   /* a wild jump: the secant */
-}
-
-/* End the current key run: its last knot gets the backward formula, a run of two edges
- * the secant speed at both. */
-static int key_end_run(acq_angle *a)
-{
-    int rc = AMB_OK;
-    if (a->nrun == 2) {
-        double w = TWO_PI / (a->e[1] - a->e[0]);
-        if ((rc = key_knot(a, 0, w, 1)) == AMB_OK)
-            rc = key_knot(a, 1, w, 0);
-    } else if (a->nrun >= 3) {
-        rc = key_knot(a, 2, w_side(a->e[2] - a->e[1], a->e[1] - a->e[0]), 0);
-    }
-    a->nrun = 0;
-    return rc;
-}
-
-static void key_shift_in(acq_angle *a, double t)
-{
-    size_t j = a->nrun < 3 ? a->nrun : 2;
-    if (a->nrun >= 3) {
-        a->e[0] = a->e[1], a->ke[0] = a->ke[1];
-        a->e[1] = a->e[2], a->ke[1] = a->ke[2];
-    }
-    a->e[j] = t;
-    a->ke[j] = a->st.nedge - 1;
-    a->nrun++;
-}
-
-static int key_edge(acq_angle *a, double t)
-{
-    int rc = AMB_OK;
-    a->st.nedge++;
-    if (a->nrun >= 1) {
-        size_t jl = a->nrun < 3 ? a->nrun - 1 : 2;
-        double P = t - a->e[jl];
-        int jump = 0;
-        if (a->nrun >= 2 && a->p.max_jump > 0) {
-            double Pp = a->e[jl] - a->e[jl - 1];
-            jump = fabs(P / Pp - 1.0) > a->p.max_jump;
-        }
-        if (P * a->p.min_speed > TWO_PI) {            /* slower than min_speed */
-            a->st.nbreak++;
-            if ((rc = key_end_run(a)) != AMB_OK)
-                return rc;
-        } else if (jump && a->nrun == 2) {
-            /* the run's first period disagrees with the second: drop its first edge
-             * (no knot of it was emitted yet) */
-            a->st.nbreak++;
-            a->e[0] = a->e[1], a->ke[0] = a->ke[1];
-            a->nrun = 1;
-        } else if (jump) {
-            a->st.nbreak++;
-            if ((rc = key_end_run(a)) != AMB_OK)
+    acq_keyfit_mark m[64];
+    size_t n;
+    while ((n = acq_keyfit_pop(a->kf, m, 64)) > 0)
+        for (size_t i = 0; i < n; i++) {
+            int rc = push_knot(a, m[i].t, TWO_PI * (double)m[i].k, m[i].omega, m[i].start);
+            if (rc != AMB_OK)
                 return rc;
         }
-    }
-    key_shift_in(a, t);
-    const double P1 = a->e[1] - a->e[0], P2 = a->e[2] - a->e[1];
-    if (a->nrun == 3) {
-        if ((rc = key_knot(a, 0, w_side(P1, P2), 1)) == AMB_OK)
-            rc = key_knot(a, 1, w_central(P1, P2), 0);
-    } else if (a->nrun > 3) {
-        rc = key_knot(a, 1, w_central(P1, P2), 0);
-    }
-    return rc;
+    return AMB_OK;
 }
 
 int acq_angle_push_edges(acq_angle *a, const double *t, size_t n, amb_diag *diag)
@@ -173,7 +108,9 @@ int acq_angle_push_edges(acq_angle *a, const double *t, size_t n, amb_diag *diag
                                 t[i], a->last);
         a->have_last = 1;
         a->last = t[i];
-        int rc = key_edge(a, t[i]);
+        int rc = acq_keyfit_push(a->kf, t[i]);
+        if (rc == AMB_OK)
+            rc = drain(a);
         if (rc != AMB_OK)
             return rc;
     }
@@ -246,13 +183,17 @@ int acq_angle_push_speed(acq_angle *a, const double *w, size_t n, long long firs
     return AMB_OK;
 }
 
+/* Key mode: end the run in the fit and take its last marks. */
+static int key_end(acq_angle *a)
+{
+    int rc = acq_keyfit_end_run(a->kf);
+    return rc == AMB_OK ? drain(a) : rc;
+}
+
 int acq_angle_break(acq_angle *a)
 {
-    if (a->p.mode == ACQ_ANGLE_KEY) {
-        if (a->nrun > 0)
-            a->st.nbreak++;
-        return key_end_run(a);
-    }
+    if (a->p.mode == ACQ_ANGLE_KEY)
+        return key_end(a);
     if (a->in_run)
         a->st.nbreak++;
     a->in_run = 0;
@@ -261,19 +202,18 @@ int acq_angle_break(acq_angle *a)
 
 int acq_angle_advance(acq_angle *a, double t)
 {
-    if (a->p.mode != ACQ_ANGLE_KEY || a->nrun == 0)
+    if (a->p.mode != ACQ_ANGLE_KEY)
         return AMB_OK;
-    size_t jl = a->nrun < 3 ? a->nrun - 1 : 2;
-    if ((t - a->e[jl]) * a->p.min_speed <= TWO_PI)
-        return AMB_OK;
-    a->st.nbreak++;
-    return key_end_run(a);
+    int rc = acq_keyfit_advance(a->kf, t);
+    return rc == AMB_OK ? drain(a) : rc;
 }
 
 int acq_angle_finish(acq_angle *a)
 {
-    if (a->p.mode == ACQ_ANGLE_KEY)
-        return key_end_run(a);
+    if (a->p.mode == ACQ_ANGLE_KEY) {
+        int rc = acq_keyfit_finish(a->kf);
+        return rc == AMB_OK ? drain(a) : rc;
+    }
     a->in_run = 0;
     return AMB_OK;
 }
@@ -299,6 +239,28 @@ int acq_angle_zero_arbitrary(const acq_angle *a)
 void acq_angle_stats_get(const acq_angle *a, acq_angle_stats *st)
 {
     *st = a->st;
+    st->scatter_s = NAN;
+    if (a->kf) {
+        acq_keyfit_stats ks;
+        acq_keyfit_stats_get(a->kf, &ks);
+        st->nedge = ks.nedge;
+        st->nknot = ks.nknot;
+        st->nbreak = ks.nbreak;
+        memcpy(st->nfault, ks.nfault, sizeof st->nfault);
+        st->nresid = ks.nresid;
+        st->scatter_s = ks.scatter_s;
+    }
+}
+
+const acq_key_fault *acq_angle_faults(const acq_angle *a, size_t *n)
+{
+    *n = 0;
+    return a->kf ? acq_keyfit_faults(a->kf, n) : NULL;
+}
+
+double acq_angle_lag_s(const acq_angle *a, double max_period)
+{
+    return a->p.mode == ACQ_ANGLE_KEY ? acq_keyfit_lag_s(max_period) : 0.0;
 }
 
 /* theta(t) between knots: cubic Hermite in t, s = (t - ta)/D, D = tb - ta. */

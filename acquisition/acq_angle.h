@@ -1,6 +1,6 @@
 /* acq_angle.h - the rotor angle theta(t) between angle marks, streaming.
  *
- * theta(t) is 0 at each keyphasor rising edge plus 2 pi k (DESIGN.md) and grows with
+ * theta(t) is 0 at each keyphasor rising edge plus 2 pi k (docs/signals.md) and grows with
  * rotation. The module turns key edge times (acq_key.h) - or, without a key, the samples
  * of a speed channel - into KNOTS: points (t, theta, omega) one revolution apart with the
  * speed omega = dtheta/dt there. Between two knots of one run the angle is the cubic
@@ -12,18 +12,14 @@
  *
  * and t(theta) is its inverse (Newton).
  *
- * Key mode: omega at edge k comes from the parabola theta(t) through edges k-1, k, k+1
- * (periods P1, P2):  omega_k = 2 pi (P1^2 + P2^2) / (P1 P2 (P1 + P2)), with one-sided
- * forms at the ends of a run and the secant for a run of two edges. For a constant
- * angular acceleration theta(t) IS a parabola, so the slopes are exact and the Hermite
- * cubic reproduces the true angle: a run-up does not bias the phase (measured: 1X within
- * 2e-7 and 1e-5 deg at 50 rad/s and 10 rad/s^2; a straight line between edges would
- * err by up to a T^2/8, 0.28 deg). Where the acceleration itself jumps, the revolutions
- * next to the jump err by a fraction of a T^2/8 (0.19 deg at 50 rad/s for a step from
- * 0 to 10 rad/s^2): no key-only angle can know where inside the revolution it happened.
- * A knot is emitted once the next edge is known, so knots lag the edges by one
- * revolution; the last knot of a run waits for the edge that breaks the run, or for
- * acq_angle_advance() to say that none came in time.
+ * Key mode: the knots are the marks of acq_keyfit.h: edge times smoothed by a local
+ * cubic fit of the revolution count against time over up to 301 edges (exact for a
+ * constant or linearly changing acceleration, so a run-up does not bias the phase), the
+ * speed its slope there; a missed pulse's mark re-inserted from the fit, a spurious pulse
+ * or a double trigger dropped, each listed as a fault with its time (acq_angle_faults).
+ * Knots lag the edges by up to 150 revolutions or 6 s (acq_angle_lag_s); the last ones
+ * of a run wait for the edge that breaks the run, or for acq_angle_advance() to say that
+ * none came in time.
  *
  * Speed mode (no key): theta is the trapezoidal integral of the speed channel from the
  * first sample of a run (theta = 0 there), and a knot is placed wherever theta passes a
@@ -31,14 +27,15 @@
  * zero is then ARBITRARY: phases are consistent within one run only.
  *
  * A run ends (and the next knot starts a new one, flag `start`) when the rotor is slower
- * than min_speed, when a revolution is more than max_jump longer or shorter than the one
- * before (a missed or a spurious key pulse), or on acq_angle_break() (lost samples).
+ * than min_speed, when an edge fits no smooth speed (a key fault of kind JUMP), or on
+ * acq_angle_break() (lost samples).
  */
 #ifndef ACQ_ANGLE_H
 #define ACQ_ANGLE_H
 
 #include <stddef.h>
 
+#include "acq_keyfit.h"
 #include "amb_base.h"
 
 #ifdef __cplusplus
@@ -60,16 +57,19 @@ typedef struct acq_angle_params {
     double fs_hz;      /* Hz, speed mode: sample rate of the speed channel */
     double min_speed;  /* rad/s, slower revolutions (key) or speeds (speed mode) break the
                           run; 0: 1 rad/s */
-    double max_jump;   /* relative change of the revolution period from one revolution to
-                          the next that breaks a run (key mode); 0: 0.25; < 0: never.
-                          (A slow rotor speeding up at a changes its period by
-                          2 pi a / w^2 per revolution: 0.16 at 20 rad/s and 10 rad/s^2.) */
+    double max_jump;   /* unused (kept for source compatibility): key faults are judged
+                          against the smooth fit (acq_keyfit.h) */
+    double max_speed;  /* rad/s, key mode: edges closer than one revolution at this speed
+                          are extra (a double trigger); 0: off */
 } acq_angle_params;
 
 typedef struct acq_angle_stats {
     long long nedge;   /* key edges (key mode) or 2 pi crossings (speed mode) seen */
     long long nknot;   /* knots emitted */
     long long nbreak;  /* runs broken (slow, period jump, acq_angle_break) */
+    long long nfault[4];  /* key faults by acq_key_fault_kind (key mode) */
+    long long nresid;  /* key edges in the scatter estimate */
+    double scatter_s;  /* s rms, key edge timing scatter about the smooth fit (NaN: none) */
 } acq_angle_stats;
 
 typedef struct acq_angle acq_angle;   /* opaque */
@@ -98,6 +98,11 @@ int acq_angle_finish(acq_angle *a);
 
 /* Move up to cap ready knots, in time order, into out; returns how many. */
 size_t acq_angle_pop(acq_angle *a, acq_angle_knot *out, size_t cap);
+/* Key mode: the faults listed so far (acq_keyfit.h), *n of them; NULL/0 in speed mode. */
+const acq_key_fault *acq_angle_faults(const acq_angle *a, size_t *n);
+/* How long after a revolution's end its closing knot may come at the latest, beyond
+ * one revolution, for revolutions up to max_period s (key mode; 0 in speed mode). */
+double acq_angle_lag_s(const acq_angle *a, double max_period);
 /* 1 if the angle zero is arbitrary (speed mode). */
 int acq_angle_zero_arbitrary(const acq_angle *a);
 void acq_angle_stats_get(const acq_angle *a, acq_angle_stats *st);

@@ -108,7 +108,7 @@ int synvec_extract_create(const synvec_params *p, size_t nchan, double fs_hz,
         q.max_period = 1.0;
     if (nchan == 0 || !(fs_hz > 0) || !isfinite(fs_hz) || !is_pow2(q.npts) || q.npts < 8 ||
         q.norder * 4 > q.npts || !(q.max_period > 0) || !isfinite(q.max_period) ||
-        q.max_period * fs_hz > 1e9)
+        q.max_period * fs_hz > 1e9 || !(q.lag_s >= 0) || q.lag_s * fs_hz > 1e9)
         return AMB_EINPUT;
 
     int rc = AMB_ENOMEM;
@@ -121,7 +121,7 @@ int synvec_extract_create(const synvec_params *p, size_t nchan, double fs_hz,
     e->hw_max = SCALE_Q * KW * fmax(1.0 / fs_hz, q.max_period / (double)q.npts) + 3.0 / fs_hz;
     /* samples a revolution may still need: two periods (knots lag one revolution and a
      * run's first knot waits for its third edge) plus kernel support both sides */
-    size_t keep = (size_t)ceil((2.0 * q.max_period + 2.0 * e->hw_max) * fs_hz) + 16;
+    size_t keep = (size_t)ceil((2.0 * q.max_period + q.lag_s + 2.0 * e->hw_max) * fs_hz) + 16;
     e->cap = 2 * keep + CHUNK;
     const size_t nk = (size_t)KW * KRESM + 2, nb = q.npts / 2 + 1;
     e->kt = amb_alloc(nk, sizeof *e->kt);
@@ -480,7 +480,7 @@ static void trim(synvec_extract *e)
     else if (e->have_knot)
         keep = e->last_knot;
     else
-        keep = buf_time(e, (double)e->len - 1) - 2.0 * e->p.max_period;
+        keep = buf_time(e, (double)e->len - 1) - 2.0 * e->p.max_period - e->p.lag_s;
     keep -= e->hw_max + 2.0 / e->fs;
     double d = floor((keep - buf_time(e, 0)) * e->fs);
     if (!(d > 0))

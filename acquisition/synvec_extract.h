@@ -21,8 +21,8 @@
  * appended to the caller's synvec_list with their time span and mean speed.
  *
  * Samples are kept only as long as a revolution may still need them: memory is
- * O(nchan * fs * max_period) whatever the length of the log. Knots may arrive later than
- * the samples they cover (acq_angle lags one revolution); they are queued.
+ * O(nchan * fs * (max_period + lag_s)) whatever the length of the log. Knots may arrive
+ * later than the samples they cover (acq_angle lags up to lag_s); they are queued.
  *
  *   synvec_extract *e; synvec_extract_create(&p, nchan, fs, &e);
  *   per block: synvec_extract_feed(e, x, stride, n, first, t0, knots, nk, &list, &d);
@@ -52,6 +52,8 @@ typedef struct synvec_params {
     size_t nrev;       /* revolutions coherently averaged per vector set; 0: 1 */
     double max_period; /* s, longest revolution measured (slower ones are dropped and
                           bound the memory); 0: 1 s (60 rpm) */
+    double lag_s;      /* s, how much later than one revolution after its end a
+                          revolution's closing knot may arrive (acq_angle_lag_s); 0: none */
 } synvec_params;
 
 typedef struct synvec_stats {

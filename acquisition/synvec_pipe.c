@@ -133,7 +133,8 @@ int synvec_pipe_create(const synvec_pipe_params *par, const acq_map *map,
     synvec_params sv = par->sv;
     if (sv.max_period == 0)
         sv.max_period = 1.0;
-    acq_angle_params ap = { ACQ_ANGLE_KEY, info->fs_hz, 2.0 * M_PI / sv.max_period, 0.0 };
+    acq_angle_params ap = { ACQ_ANGLE_KEY, info->fs_hz, 2.0 * M_PI / sv.max_period, 0.0,
+                            0.0 };
     if (map->keychan[0] && !par->no_key) {
         p->key_idx = find(info, map->keychan);
         if (p->key_idx < 0) {
@@ -142,8 +143,8 @@ int synvec_pipe_create(const synvec_pipe_params *par, const acq_map *map,
             goto fail;
         }
         double max_speed = par->max_speed > 0 ? par->max_speed : 2.0 * M_PI * info->fs_hz / 8;
-        acq_key_params kp = { map->key_threshold, map->key_hysteresis,
-                              2.0 * M_PI / max_speed };
+        acq_key_params kp = { map->key_threshold, map->key_hysteresis, 0.0 };
+        ap.max_speed = max_speed;      /* faster edges are extra pulses (acq_keyfit.h) */
         snprintf(p->keyname, sizeof p->keyname, "%s", map->keychan);
         p->key_threshold = map->key_threshold;
         if ((rc = acq_key_create(&kp, info->fs_hz, &p->key)) != AMB_OK) {
@@ -175,6 +176,7 @@ int synvec_pipe_create(const synvec_pipe_params *par, const acq_map *map,
     }
     if ((rc = acq_angle_create(&ap, &p->ang)) != AMB_OK)
         goto fail;
+    sv.lag_s = acq_angle_lag_s(p->ang, sv.max_period);
     if ((rc = synvec_extract_create(&sv, nchan, info->fs_hz, &p->ex)) != AMB_OK) {
         if (rc == AMB_EINPUT)
             amb_diag_set(diag, 0, 0, "points per revolution %zu / orders %zu are not "
@@ -274,13 +276,10 @@ int synvec_pipe_feed(synvec_pipe *p, const acq_block *b, synvec_list *out, amb_d
         size_t ne = 0;
         rc = acq_key_feed(p->key, k, n, b->first, b->t0, p->edges, p->ecap, &ne, diag);
         for (;;) {
-            if (rc != AMB_OK && rc != AMB_EINPUT)
+            if (rc != AMB_OK)
                 return rc;
-            int rc2 = acq_angle_push_edges(p->ang, p->edges, ne, diag);
-            if (rc == AMB_EINPUT)
-                return AMB_EINPUT;           /* the message names the time */
-            if (rc2 != AMB_OK)
-                return rc2;
+            if ((rc = acq_angle_push_edges(p->ang, p->edges, ne, diag)) != AMB_OK)
+                return rc;
             if (ne < p->ecap)
                 break;
             rc = acq_key_feed(p->key, NULL, 0, b->first + (long long)n, 0.0, p->edges,
@@ -318,6 +317,17 @@ int synvec_pipe_finish(synvec_pipe *p, synvec_list *out, amb_diag *diag)
                             "threshold %g V (its signal stayed between %g and %g V); "
                             "expected one pulse per revolution: check the key channel and "
                             "threshold", p->keyname, p->key_threshold, st.key_min, st.key_max);
+    long long nf = 0;
+    for (int k = 0; k < 4; k++)
+        nf += st.angle.nfault[k];
+    size_t nl;
+    const acq_key_fault *fl = synvec_pipe_faults(p, &nl);
+    if (p->key && nf > 0 && (st.angle.nknot == 0 || nf > st.angle.nknot))
+        return amb_diag_set(diag, 0, 0, "no consistent keyphasor in '%s': %lld key faults "
+                            "(extra, missed or out-of-line pulses, the first at t = %.6f s) "
+                            "against %lld revolutions; expected one clean pulse per "
+                            "revolution: check the key channel, threshold and hysteresis",
+                            p->keyname, nf, nl ? fl[0].t : NAN, st.angle.nknot);
     if (out->n == 0)
         return amb_diag_set(diag, 0, 0, "no complete synchronous vector: %lld angle marks, "
                             "%lld revolutions dropped (slower than the longest period or cut "
@@ -332,6 +342,11 @@ void synvec_pipe_stats_get(const synvec_pipe *p, synvec_pipe_stats *st)
     *st = p->st;
     acq_angle_stats_get(p->ang, &st->angle);
     synvec_extract_stats_get(p->ex, &st->sv);
+}
+
+const acq_key_fault *synvec_pipe_faults(const synvec_pipe *p, size_t *n)
+{
+    return acq_angle_faults(p->ang, n);
 }
 
 acq_quantity synvec_pipe_quantity(const synvec_pipe *p, size_t c)

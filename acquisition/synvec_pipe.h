@@ -9,8 +9,8 @@
  *   if (rc == AMB_EOF) rc = synvec_pipe_finish(p, &l, &d);
  *   p = synvec_pipe_free(p);  ... use l ...  synvec_list_release(&l);
  *
- * The angle comes from the map's key channel (acq_key + acq_angle key mode) if it has
- * one, else from its speed channel (speed mode: phases arbitrary, l.zero_arbitrary = 1),
+ * The angle comes from the map's key channel (acq_key + acq_angle key mode: edges
+ * smoothed, key faults repaired or dropped) if it has one, else from its speed channel (speed mode: phases arbitrary, l.zero_arbitrary = 1),
  * else it is an error. Station channels are calibrated with the map's polynomials
  * before anything else; other tracked channels pass as delivered (SI).
  */
@@ -35,8 +35,9 @@ typedef struct synvec_pipe_params {
     size_t nchan;               /* channels to track; 0: x and y of every map station,
                                    in station order (xA, yA, xB, yB, ...) */
     const char *const *chan;    /* nchan log channel names (borrowed during create) */
-    double max_speed;           /* rad/s: key edges closer than 2 pi / max_speed are bad
-                                   input (a chattering key); 0: fs / 8 revolutions/s */
+    double max_speed;           /* rad/s: a key edge closer than 2 pi / max_speed to the
+                                   last is an extra pulse (a key fault, acq_keyfit.h);
+                                   0: fs / 8 revolutions/s */
     int no_key;                 /* 1: ignore the key and take the angle from the speed
                                    channel */
 } synvec_pipe_params;
@@ -59,13 +60,18 @@ synvec_pipe *synvec_pipe_free(synvec_pipe *p);   /* NULL allowed */
 
 /* An empty list for this pipe's output: channel names and zero_arbitrary set. */
 int synvec_pipe_list_init(const synvec_pipe *p, synvec_list *l);
-/* One block of the source (all its channels). AMB_OK, AMB_ENOMEM, AMB_EINPUT (key
- * edges at an impossible rate: diag names the time). */
+/* One block of the source (all its channels). AMB_OK, AMB_ENOMEM, AMB_EINPUT (a block
+ * that does not match the log). Key faults are not errors: they are counted and listed
+ * (synvec_pipe_faults). */
 int synvec_pipe_feed(synvec_pipe *p, const acq_block *b, synvec_list *out, amb_diag *diag);
 /* End of the log. AMB_EINPUT if the key never fired (diag gives the threshold and the
- * range the signal covered) or no revolution was complete. */
+ * range the signal covered), if no consistent key is left (more key faults than
+ * revolutions, or none at all: diag says how many and when the first was), or no
+ * revolution was complete. */
 int synvec_pipe_finish(synvec_pipe *p, synvec_list *out, amb_diag *diag);
 void synvec_pipe_stats_get(const synvec_pipe *p, synvec_pipe_stats *st);
+/* The key faults listed so far (acq_keyfit.h), *n of them (NULL/0 without a key). */
+const acq_key_fault *synvec_pipe_faults(const synvec_pipe *p, size_t *n);
 /* What tracked channel c is after calibration (ACQ_Q_LENGTH for station channels). */
 acq_quantity synvec_pipe_quantity(const synvec_pipe *p, size_t c);
 

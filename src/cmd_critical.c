@@ -290,7 +290,7 @@ int cmd_critical(int argc, char **argv, const amb_env *env)
 {
     crit_opts o;
     memset(&o, 0, sizeof o);
-    o.pp.sv = (synvec_params){ 64, 1, 10, 0 };
+    o.pp.sv = (synvec_params){ 64, 1, 10, 0, 0 };
     o.rs = 1;
     const char *rigp = NULL, *logp = NULL;
     int status = parse(argc, argv, env, &o, &rigp, &logp);

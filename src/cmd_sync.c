@@ -427,7 +427,7 @@ int cmd_sync(int argc, char **argv, const amb_env *env)
 {
     sync_opts o;
     memset(&o, 0, sizeof o);
-    o.pp.sv = (synvec_params){ 64, 1, 20, 0 };
+    o.pp.sv = (synvec_params){ 64, 1, 20, 0, 0 };
     o.pp.sv.norder = 0;
     const char *rigp = NULL, *logp = NULL;
     int status = parse(argc, argv, env, &o, &rigp, &logp);

@@ -21,13 +21,13 @@ static double edge(int k)
     return 2 * (-c) / (W0 + sqrt(W0 * W0 - 2 * A * c));
 }
 
-/* Key mode, constant acceleration: every knot's speed is exact (the parabola through
- * three edges is the true theta(t)), and so is the Hermite angle between knots. The
- * tolerances are rounding-level (1e-9 relative, 1e-9 rad). */
+/* Key mode, constant acceleration: every knot's time and speed is exact (the cubic fit
+ * in time of acq_keyfit.h reproduces theta(t), a parabola), and so is the Hermite angle
+ * between knots. The tolerances are rounding-level (1e-12 s, 1e-9 relative, 1e-9 rad). */
 static void test_key_constant_acceleration(void **state)
 {
     (void)state;
-    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0 };
+    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0 };
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     double te[60];
@@ -37,14 +37,14 @@ static void test_key_constant_acceleration(void **state)
     assert_int_equal(acq_angle_push_edges(a, te, 30, &d), AMB_OK);
     acq_angle_knot kn[80];
     size_t n = acq_angle_pop(a, kn, 80);
-    assert_int_equal(n, 29);                   /* knots lag the edges by one */
+    assert_int_equal(n, 0);                    /* knots lag the edges (the fit's window) */
     assert_int_equal(acq_angle_push_edges(a, te + 30, 30, &d), AMB_OK);
     assert_int_equal(acq_angle_finish(a), AMB_OK);
     n += acq_angle_pop(a, kn + n, 80 - n);
     assert_int_equal(n, 60);
     for (size_t k = 0; k < n; k++) {
         assert_int_equal(kn[k].start, k == 0);
-        assert_true(fabs(kn[k].t - te[k]) == 0.0);
+        assert_true(fabs(kn[k].t - te[k]) < 1e-12);
         assert_true(fabs(kn[k].theta - 2 * M_PI * (double)k) < 1e-12);
         assert_true(fabs(kn[k].omega / w_at(te[k]) - 1) < 1e-9);   /* ends too */
     }
@@ -66,7 +66,9 @@ static void test_key_constant_acceleration(void **state)
 }
 
 /* A missed key pulse (one period twice as long) and a spurious one (a period cut in
- * 0.3 + 0.7) break the run; the knots on both sides are still correct. */
+ * 0.3 + 0.7) are key faults, not breaks: the missed mark is re-inserted from the fit,
+ * the spurious edge dropped; both are listed with their times, and every revolution is
+ * one true period. */
 static void test_key_missed_and_spurious(void **state)
 {
     (void)state;
@@ -80,7 +82,7 @@ static void test_key_missed_and_spurious(void **state)
         if (k == 20)
             te[ne++] = P * k + 0.3 * P;        /* spurious */
     }
-    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0 };
+    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0 };
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     amb_diag d;
@@ -88,40 +90,46 @@ static void test_key_missed_and_spurious(void **state)
     assert_int_equal(acq_angle_finish(a), AMB_OK);
     acq_angle_knot kn[64];
     size_t n = acq_angle_pop(a, kn, 64);
-    /* every revolution between consecutive knots of one run is one true period */
-    size_t nrev = 0;
+    assert_int_equal(n, 30);
     for (size_t k = 0; k + 1 < n; k++) {
-        if (kn[k + 1].start)
-            continue;
+        assert_int_equal(kn[k + 1].start, 0);
         assert_true(fabs(kn[k + 1].t - kn[k].t - P) < 1e-12);
         assert_true(fabs(kn[k].omega - 2 * M_PI / P) < 1e-6);
-        nrev++;
+        assert_true(fabs(kn[k].theta - 2 * M_PI * (double)k) < 1e-12);
     }
-    assert_true(nrev >= 24);                   /* 29 periods, <= 5 lost to the faults */
     acq_angle_stats st;
     acq_angle_stats_get(a, &st);
-    assert_true(st.nbreak >= 2);
+    assert_int_equal(st.nbreak, 0);
+    assert_int_equal(st.nfault[ACQ_KEY_MISSED], 1);
+    assert_int_equal(st.nfault[ACQ_KEY_SPURIOUS], 1);
+    size_t nf;
+    const acq_key_fault *fl = acq_angle_faults(a, &nf);
+    assert_int_equal(nf, 2);
+    assert_int_equal(fl[0].kind, ACQ_KEY_MISSED);
+    assert_true(fabs(fl[0].t - 10 * P) < 1e-9);
+    assert_int_equal(fl[1].kind, ACQ_KEY_SPURIOUS);
+    assert_true(fabs(fl[1].t - 20.3 * P) < 1e-12);
     a = acq_angle_free(a);
 }
 
 /* No edge for longer than 2 pi / min_speed: acq_angle_advance ends the run at once, so
- * its last knot does not wait for the next edge. Non-increasing times are bad input. */
+ * its last knots do not wait for the next edge. Non-increasing times are bad input. */
 static void test_key_advance_and_order(void **state)
 {
     (void)state;
-    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 2 * M_PI / 0.5, 0 };   /* 0.5 s at most */
+    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 2 * M_PI / 0.5, 0, 0 };   /* 0.5 s at most */
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     double te[4] = { 0.0, 0.1, 0.2, 0.3 };
     amb_diag d;
     assert_int_equal(acq_angle_push_edges(a, te, 4, &d), AMB_OK);
     acq_angle_knot kn[8];
-    assert_int_equal(acq_angle_pop(a, kn, 8), 3);
+    assert_int_equal(acq_angle_pop(a, kn, 8), 0);   /* the fit waits for later edges */
     assert_int_equal(acq_angle_advance(a, 0.5), AMB_OK);
     assert_int_equal(acq_angle_pop(a, kn, 8), 0);   /* 0.2 s after the last edge: wait */
     assert_int_equal(acq_angle_advance(a, 0.9), AMB_OK);
-    assert_int_equal(acq_angle_pop(a, kn, 8), 1);
-    assert_true(fabs(kn[0].t - 0.3) < 1e-15 && fabs(kn[0].omega - 2 * M_PI / 0.1) < 1e-9);
+    assert_int_equal(acq_angle_pop(a, kn, 8), 4);
+    assert_true(fabs(kn[3].t - 0.3) < 1e-12 && fabs(kn[3].omega - 2 * M_PI / 0.1) < 1e-9);
     double bad = 0.9;
     assert_int_equal(acq_angle_push_edges(a, &bad, 1, &d), AMB_OK);
     assert_int_equal(acq_angle_push_edges(a, &bad, 1, &d), AMB_EINPUT);
@@ -139,7 +147,7 @@ static void test_speed_mode(void **state)
 {
     (void)state;
     const double fs = 1000.0;
-    acq_angle_params p = { ACQ_ANGLE_SPEED, fs, 5.0, 0 };
+    acq_angle_params p = { ACQ_ANGLE_SPEED, fs, 5.0, 0, 0 };
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     assert_int_equal(acq_angle_zero_arbitrary(a), 1);
@@ -175,7 +183,7 @@ static void test_fault_injection(void **state)
     int ok = 0;
     for (long f = 0; f < 20 && !ok; f++) {
         amb_alloc_fail_after(f);
-        acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0 };
+        acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0 };
         acq_angle *a = NULL;
         amb_diag d;
         int rc = acq_angle_create(&p, &a);
@@ -191,11 +199,99 @@ static void test_fault_injection(void **state)
     assert_true(ok);
 }
 
+/* ---- a sampled step key (issue 11's targets) ----
+ * A 10 rad/s^2 ramp from 100 rad/s for 20 s, edges as a detector finds them on a 0/5 V
+ * step sampled at 5 kHz: half-way between the two samples around the true edge, an error
+ * uniform over +-T/2 (T/sqrt(12) = 57.7 us rms). The smoothed marks must have a time
+ * error sd of at most 0.1 sample (an angle error of 0.1 sample x speed), and the
+ * reported scatter must be the quantisation's (within 10 %). With faults injected (a
+ * spurious pulse, a missed one, a double trigger 3 samples after an edge) the same,
+ * with the three faults listed at their times. */
+static double ramp_edge(double k)
+{
+    const double w0 = 100, a = 10, th = 2 * M_PI * k + 0.5;
+    return 2 * th / (w0 + sqrt(w0 * w0 + 2 * a * th));
+}
+
+static void step_marks(int faults, double *sd, double *scatter, acq_angle_stats *st,
+                       acq_key_fault *fl3)
+{
+    const double fs = 5000;
+    acq_angle_params p = { ACQ_ANGLE_KEY, fs, 0, 0, 0 };
+    acq_angle *a = NULL;
+    assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
+    amb_diag d;
+    int k;
+    for (k = 0; ramp_edge(k) < 20.0; k++) {
+        double t = (ceil(ramp_edge(k) * fs) - 0.5) / fs;
+        if (faults && k == 300)
+            continue;                                       /* missed */
+        assert_int_equal(acq_angle_push_edges(a, &t, 1, &d), AMB_OK);
+        if (faults && k == 200) {
+            double t2 = t + 3 / fs;                         /* double trigger */
+            assert_int_equal(acq_angle_push_edges(a, &t2, 1, &d), AMB_OK);
+        }
+        if (faults && k == 400) {
+            double t3 = (ceil(ramp_edge(k + 0.37) * fs) - 0.5) / fs;   /* spurious */
+            assert_int_equal(acq_angle_push_edges(a, &t3, 1, &d), AMB_OK);
+        }
+    }
+    assert_int_equal(acq_angle_finish(a), AMB_OK);
+    acq_angle_knot kn[1000];
+    size_t n = acq_angle_pop(a, kn, 1000);
+    assert_int_equal(n, (size_t)k);
+    double ss = 0;
+    for (size_t i = 0; i < n; i++) {
+        assert_int_equal(kn[i].start, i == 0);
+        double e = kn[i].t - ramp_edge(kn[i].theta / (2 * M_PI));
+        ss += e * e;
+    }
+    *sd = sqrt(ss / (double)n) * fs;                        /* samples */
+    acq_angle_stats_get(a, st);
+    *scatter = st->scatter_s * fs * sqrt(12.0);             /* of the quantisation's */
+    size_t nf;
+    const acq_key_fault *f = acq_angle_faults(a, &nf);
+    assert_int_equal(nf, faults ? 3 : 0);
+    for (size_t i = 0; i < nf; i++)
+        fl3[i] = f[i];
+    a = acq_angle_free(a);
+}
+
+static void test_key_step_smoothing(void **state)
+{
+    (void)state;
+    double sd, sc;
+    acq_angle_stats st;
+    acq_key_fault fl[3];
+    step_marks(0, &sd, &sc, &st, fl);
+    print_message("    step key, clean: mark time error sd %.4f sample, scatter %.3f of "
+                  "T/sqrt(12) over %lld edges\n", sd, sc, st.nresid);
+    assert_true(sd <= 0.1);
+    assert_float_equal(sc, 1.0, 0.1);
+    assert_int_equal(st.nbreak, 0);
+    step_marks(1, &sd, &sc, &st, fl);
+    print_message("    step key, 3 faults: mark time error sd %.4f sample, scatter %.3f\n",
+                  sd, sc);
+    assert_true(sd <= 0.1);
+    assert_float_equal(sc, 1.0, 0.1);
+    assert_int_equal(st.nbreak, 0);
+    assert_int_equal(st.nfault[ACQ_KEY_DOUBLE], 1);
+    assert_int_equal(st.nfault[ACQ_KEY_MISSED], 1);
+    assert_int_equal(st.nfault[ACQ_KEY_SPURIOUS], 1);
+    assert_int_equal(fl[0].kind, ACQ_KEY_DOUBLE);
+    assert_true(fabs(fl[0].t - ramp_edge(200) - 3 / 5000.0) < 1.0 / 5000);
+    assert_int_equal(fl[1].kind, ACQ_KEY_MISSED);
+    assert_true(fabs(fl[1].t - ramp_edge(300)) < 2.0 / 5000);
+    assert_int_equal(fl[2].kind, ACQ_KEY_SPURIOUS);
+    assert_true(fabs(fl[2].t - ramp_edge(400.37)) < 1.0 / 5000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_key_constant_acceleration),
         cmocka_unit_test(test_key_missed_and_spurious),
+        cmocka_unit_test(test_key_step_smoothing),
         cmocka_unit_test(test_key_advance_and_order),
         cmocka_unit_test(test_speed_mode),
         cmocka_unit_test(test_fault_injection),

@@ -146,15 +146,15 @@ static void test_ramp_exact_edges(void **state)
         x[i] = model(&MX, th);
         x[N + i] = model(&MY, th);
     }
-    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0 };
+    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0, 0.0 };
     acq_angle *ang = NULL;
     assert_int_equal(acq_angle_create(&ap, &ang), AMB_OK);
-    synvec_params sp = { 64, 4, 1, 1.0 };
+    synvec_params sp = { 64, 4, 1, 1.0, acq_angle_lag_s(ang, 1.0) };   /* the fit's look-ahead */
     synvec_extract *ex = NULL;
     assert_int_equal(synvec_extract_create(&sp, 2, fs, &ex), AMB_OK);
     synvec_list l;
     assert_int_equal(synvec_list_init(&l, 2, 4), AMB_OK);
-    acq_angle_knot kn[64];
+    acq_angle_knot kn[256];
     amb_diag d;
     long long k = 0;
     double xb[2 * 1000];
@@ -167,14 +167,14 @@ static void test_ramp_exact_edges(void **state)
             assert_int_equal(acq_angle_push_edges(ang, &te, 1, &d), AMB_OK);
             k++;
         }
-        size_t nk = acq_angle_pop(ang, kn, 64);
+        size_t nk = acq_angle_pop(ang, kn, 256);
         memcpy(xb, x + i0, B * sizeof *xb);
         memcpy(xb + B, x + N + i0, B * sizeof *xb);
         assert_int_equal(synvec_extract_feed(ex, xb, B, B, (long long)i0, (double)i0 / fs,
                                              kn, nk, &l, &d), AMB_OK);
     }
     assert_int_equal(acq_angle_finish(ang), AMB_OK);
-    size_t nk = acq_angle_pop(ang, kn, 64);
+    size_t nk = acq_angle_pop(ang, kn, 256);
     assert_int_equal(synvec_extract_finish(ex, kn, nk, &l, &d), AMB_OK);
     /* ~ (50*1 + 75*5 + 100*2)/2pi = 99 revolutions; all but the last (its kernel would
      * run past the end of the log) are measured */
@@ -199,9 +199,10 @@ static void test_ramp_exact_edges(void **state)
         }
         if (!kink)   /* no 4X in x */
             assert_true(cabs(synvec_get(r, 0, 4)) < 1e-6 * cabs(MX.X[0]));
-        /* mean speed over the revolution: 2 pi over its duration, exactly */
+        /* mean speed over the revolution: 2 pi over its duration, exactly (to rounding:
+         * the key fit's windows of up to 301 edges, measured 1.2e-12) */
         double wtrue = (prof_theta(&pr, r->t_end) - prof_theta(&pr, r->t_start)) / T;
-        assert_true(fabs(r->speed / wtrue - 1.0) < 1e-12);
+        assert_true(fabs(r->speed / wtrue - 1.0) < 1e-11);
         assert_true(fabs(prof_theta(&pr, r->t_start) - 2 * M_PI * (double)r->rev0) < 1e-9);
     }
     assert_true(nkink <= 6);
@@ -255,7 +256,9 @@ static void fill_block(acq_block *b, double *buf, size_t i0, size_t n, double fs
         buf[i] = t;
         buf[n + i] = model(&MX, th) + sigma * grand(r);
         buf[2 * n + i] = model(&MY, th) + sigma * grand(r);
-        buf[3 * n + i] = key_rise > 0 ? key_volts(th, key_rise) : 0.02;  /* 0: dead key */
+        buf[3 * n + i] = key_rise > 0 ? key_volts(th, key_rise)             /* ramps */
+                       : key_rise < 0 ? (fmod(th + 8 * M_PI * 1e3, 2 * M_PI) < 1.0 ? 5.0 : 0.0)
+                       : 0.02;                         /* < 0: sampled step; 0: dead key */
         buf[4 * n + i] = prof_omega(pr, t);
     }
     *b = (acq_block){ .nchan = 5, .nsamp = n, .stride = n, .x = buf,
@@ -347,6 +350,55 @@ static void test_pipe_noise_ramp_20rev(void **state)
                   rms, m);
     assert_true(rms < 2.0);
     synvec_list_release(&l);
+}
+
+/* ---- issue 11's accuracy case with a realistic key: a 0/5 V step sampled at 5 kHz (an
+ * edge known to +-half a sample, 57.7 us rms), a 10 rad/s^2 ramp 100 -> 300 rad/s, white
+ * noise at 5 % of |X1|, 20-revolution averages: every 1X average within 0.5 % and
+ * 0.3 deg (the smoothed key angle; without the smoothing the phases scattered by 0.24 deg
+ * sd and up to 0.8 deg), and the key's scatter reported as the quantisation's. */
+static void test_pipe_step_key_ramp(void **state)
+{
+    (void)state;
+    const double fs = 5000.0;
+    const profile pr = { -1.0, 100.0, 0.0, 20.0, 10.0 };
+    fake_log f;
+    fake_log_init(&f, fs, 1, 1);
+    synvec_pipe_params pp = { .sv = { 64, 4, 20, 1.0, 0 } };
+    synvec_pipe *p = NULL;
+    synvec_list l;
+    amb_diag d;
+    amb_diag_init(&d, "synthetic");
+    const double sigma = 0.05 * cabs(MX.X[0]);
+    assert_int_equal(synvec_pipe_create(&pp, &f.map, &f.info, &p, &d), AMB_OK);
+    assert_int_equal(synvec_pipe_list_init(p, &l), AMB_OK);
+    const size_t B = 4096, N = (size_t)(20.0 * fs);
+    double *buf = malloc(5 * B * sizeof *buf);
+    rng r = { 7, 0, 0 };
+    for (size_t i0 = 0; i0 < N; i0 += B) {
+        size_t n = N - i0 < B ? N - i0 : B;
+        acq_block b;
+        fill_block(&b, buf, i0, n, fs, &pr, &r, sigma, -1.0);
+        assert_int_equal(synvec_pipe_feed(p, &b, &l, &d), AMB_OK);
+    }
+    assert_int_equal(synvec_pipe_finish(p, &l, &d), AMB_OK);
+    synvec_pipe_stats st;
+    synvec_pipe_stats_get(p, &st);
+    assert_float_equal(st.angle.scatter_s * fs * sqrt(12.0), 1.0, 0.1);
+    assert_true(l.n >= 30);                               /* ~ 636 revolutions */
+    double ea = 0, ep = 0;
+    for (size_t i = 0; i < l.n; i++) {
+        double complex g = synvec_get(&l.rev[i], 0, 1);
+        ea = fmax(ea, fabs(cabs(g) / cabs(MX.X[0]) - 1));
+        ep = fmax(ep, fabs(carg(g / MX.X[0])) * DEG);
+
+        check_vec(g, MX.X[0], 5e-3, 0.3);
+    }
+    print_message("    step key: %zu averages, worst 1X %.3f %% and %.3f deg, key scatter "
+                  "%.1f us\n", l.n, 100 * ea, ep, st.angle.scatter_s * 1e6);
+    free(buf);
+    synvec_list_release(&l);
+    synvec_pipe_free(p);
 }
 
 /* ---- 3. no key: the angle from the speed channel. The zero is arbitrary, so only the
@@ -469,7 +521,7 @@ static void test_rs(void **state)
         x[N + i] = yv;
         x[2 * N + i] = (xv + yv) / sqrt(2.0);          /* r = (x + y)/sqrt 2 */
     }
-    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0 };
+    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0, 0.0 };
     acq_angle *ang = NULL;
     assert_int_equal(acq_angle_create(&ap, &ang), AMB_OK);
     double te[80];
@@ -485,7 +537,7 @@ static void test_rs(void **state)
     assert_int_equal(acq_angle_finish(ang), AMB_OK);
     acq_angle_knot kn[100];
     size_t nk = acq_angle_pop(ang, kn, 100);
-    synvec_params sp = { 64, 4, 10, 1.0 };
+    synvec_params sp = { 64, 4, 10, 1.0, acq_angle_lag_s(ang, 1.0) };
     synvec_extract *ex = NULL;
     assert_int_equal(synvec_extract_create(&sp, 3, fs, &ex), AMB_OK);
     synvec_list l, rs;
@@ -656,7 +708,7 @@ static void test_params(void **state)
 {
     (void)state;
     synvec_extract *e = NULL;
-    synvec_params p = { 48, 4, 1, 1.0 };               /* not a power of two */
+    synvec_params p = { 48, 4, 1, 1.0, 0 };               /* not a power of two */
     assert_int_equal(synvec_extract_create(&p, 2, 5000, &e), AMB_EINPUT);
     p.npts = 64;
     p.norder = 17;                                     /* > npts/4 */
@@ -709,6 +761,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ramp_exact_edges),
         cmocka_unit_test(test_pipe_noise_ramp_20rev),
+        cmocka_unit_test(test_pipe_step_key_ramp),
         cmocka_unit_test(test_pipe_speed_only),
         cmocka_unit_test(test_pipe_key_never_fires),
         cmocka_unit_test(test_orbit),

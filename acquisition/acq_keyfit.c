@@ -1,0 +1,517 @@
+/* acq_keyfit.c - angle marks from key edges by a local cubic fit; key faults. */
+#include "acq_keyfit.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define TWO_PI (2.0 * M_PI)
+#define HMAX 150           /* revolutions each side of a mark */
+#define HMIN 3
+#define LOOK 6.0           /* s, farthest edge from a mark in its window */
+#define DW 0.3             /* largest relative period change across a window */
+#define BUFN (2 * HMAX + 24) /* edges kept: the window of the oldest pending mark + newer */
+#define NPRED 8            /* edges in the prediction of the next one */
+#define TOLF 0.10          /* tolerance, fraction of a period */
+#define TOLS 6.0           /* tolerance, samples */
+#define DOUBLE_F 0.05      /* an extra edge this close (fraction of a period) is a double */
+#define MAXMISS 3          /* most consecutive missed pulses repaired */
+
+struct acq_keyfit {
+    acq_keyfit_params p;
+    double t[BUFN];        /* real edges of the current run, oldest first */
+    long long k[BUFN];     /* their revolution numbers */
+    size_t n;
+    long long knext;       /* next mark to emit */
+    long long kbase;       /* revolution number of the next run's first edge */
+    int run_started;       /* a mark of this run was emitted */
+    int have_pred;         /* pred: the time the newest edge was checked against */
+    double pred;
+    acq_keyfit_mark *q;    /* ready marks */
+    size_t qhead, qlen, qcap;
+    acq_key_fault fault[ACQ_KEYFIT_MAX_FAULTS];
+    size_t nfault;
+    acq_keyfit_stats st;
+    double ss;             /* s^2, sum of the scaled residuals */
+};
+
+int acq_keyfit_create(const acq_keyfit_params *p, acq_keyfit **out)
+{
+    *out = NULL;
+    if (!p || !(p->min_speed > 0) || !isfinite(p->min_speed) || !(p->max_speed >= 0) ||
+        !(p->fs_hz >= 0) || !isfinite(p->fs_hz))
+        return AMB_EINPUT;
+    acq_keyfit *f = amb_calloc(1, sizeof *f);
+    if (!f)
+        return AMB_ENOMEM;
+    f->p = *p;
+    f->st.scatter_s = NAN;
+    *out = f;
+    return AMB_OK;
+}
+
+acq_keyfit *acq_keyfit_free(acq_keyfit *f)
+{
+    if (f) {
+        amb_free(f->q);
+        amb_free(f);
+    }
+    return NULL;
+}
+
+double acq_keyfit_lag_s(double max_period)
+{
+    return LOOK + 2.0 * max_period;
+}
+
+static void add_fault(acq_keyfit *f, double t, acq_key_fault_kind kind)
+{
+    f->st.nfault[kind]++;
+    if (f->nfault < ACQ_KEYFIT_MAX_FAULTS)
+        f->fault[f->nfault++] = (acq_key_fault){ t, kind };
+}
+
+static int push_mark(acq_keyfit *f, double t, long long k, double omega, int start)
+{
+    if (f->qhead > 0 && f->qhead + f->qlen == f->qcap) {
+        memmove(f->q, f->q + f->qhead, f->qlen * sizeof *f->q);
+        f->qhead = 0;
+    }
+    if (f->qhead + f->qlen == f->qcap) {
+        size_t cap = f->qcap ? 2 * f->qcap : 64;
+        acq_keyfit_mark *q = amb_realloc(f->q, cap, sizeof *q);
+        if (!q)
+            return AMB_ENOMEM;
+        f->q = q;
+        f->qcap = cap;
+    }
+    f->q[f->qhead + f->qlen++] = (acq_keyfit_mark){ t, k, omega, start };
+    f->st.nknot++;
+    return AMB_OK;
+}
+
+/* Least squares y ~ sum_j c_j u^j, j <= deg (<= 3), by the normal equations (u is
+ * scaled to a few tens at most). *h00: [(X'X)^-1]_00, the leverage of a point at u = 0.
+ * 0, or -1 if singular. */
+static int polyfit(const double *u, const double *y, size_t m, int deg, double c[4],
+                   double *h00)
+{
+    const int nc = deg + 1;
+    double A[4][4] = { { 0 } }, b[4] = { 0 }, L[4][4] = { { 0 } };
+    for (size_t i = 0; i < m; i++) {
+        double pw[7] = { 1 };
+        for (int j = 1; j < 2 * nc - 1; j++)
+            pw[j] = pw[j - 1] * u[i];
+        for (int r = 0; r < nc; r++) {
+            b[r] += pw[r] * y[i];
+            for (int s = 0; s < nc; s++)
+                A[r][s] += pw[r + s];
+        }
+    }
+    for (int r = 0; r < nc; r++)                   /* Cholesky A = L L' */
+        for (int s = 0; s <= r; s++) {
+            double v = A[r][s];
+            for (int j = 0; j < s; j++)
+                v -= L[r][j] * L[s][j];
+            if (r == s) {
+                if (!(v > 1e-12 * A[r][r]))
+                    return -1;
+                L[r][r] = sqrt(v);
+            } else {
+                L[r][s] = v / L[s][s];
+            }
+        }
+    double z[4], e[4] = { 1, 0, 0, 0 };
+    for (int pass = 0; pass < 2; pass++) {         /* solve for b, then for e0 */
+        const double *rhs = pass ? e : b;
+        for (int r = 0; r < nc; r++) {
+            double v = rhs[r];
+            for (int j = 0; j < r; j++)
+                v -= L[r][j] * z[j];
+            z[r] = v / L[r][r];
+        }
+        for (int r = nc - 1; r >= 0; r--) {
+            double v = z[r];
+            for (int j = r + 1; j < nc; j++)
+                v -= L[j][r] * z[j];
+            z[r] = v / L[r][r];
+        }
+        if (pass)
+            *h00 = z[0];
+        else
+            for (int j = 0; j < 4; j++)
+                c[j] = j < nc ? z[j] : 0.0;
+    }
+    return 0;
+}
+
+static double pval(const double c[4], double u)
+{
+    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
+}
+
+static double pder(const double c[4], double u)
+{
+    return c[1] + u * (2.0 * c[2] + u * 3.0 * c[3]);
+}
+
+/* Period (s per revolution) next to buffer edge i. */
+static double period_at(const acq_keyfit *f, size_t i)
+{
+    size_t a = i + 1 < f->n ? i : i - 1;
+    return (f->t[a + 1] - f->t[a]) / (double)(f->k[a + 1] - f->k[a]);
+}
+
+/* Index of the buffer edge nearest revolution kc and an estimate of kc's time. */
+static size_t near_edge(const acq_keyfit *f, long long kc, double *tc)
+{
+    size_t best = 0;
+    for (size_t i = 1; i < f->n; i++)
+        if (llabs(f->k[i] - kc) < llabs(f->k[best] - kc))
+            best = i;
+    *tc = f->t[best] + (double)(kc - f->k[best]) * (f->n > 1 ? period_at(f, best) : 0.0);
+    return best;
+}
+
+/* The window of revolution kc over revolutions kc + ka .. kc + kb: buffer edges lo..hi
+ * in that range and within LOOK s of tc. 0, or -1 if fewer than two edges are in it. */
+static int window(const acq_keyfit *f, long long kc, double tc, long long ka, long long kb,
+                  size_t *lo, size_t *hi)
+{
+    *lo = f->n;
+    *hi = 0;
+    for (size_t i = 0; i < f->n; i++)
+        if (f->k[i] - kc >= ka && f->k[i] - kc <= kb && fabs(f->t[i] - tc) <= LOOK) {
+            *lo = i < *lo ? i : *lo;
+            *hi = i;
+        }
+    return *lo < *hi ? 0 : -1;
+}
+
+/* Fit the window lo..hi around (kc, tc); the residual variance (s^2) in *s2 (NaN if
+ * the fit has fewer than 3 degrees of freedom). 0, or -1 if singular. */
+static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
+                      size_t hi, double c[4], double *h00, int *deg, double *s2)
+{
+    double u[BUFN], y[BUFN];
+    const size_t m = hi - lo + 1;
+    for (size_t i = 0; i < m; i++) {
+        u[i] = (f->t[lo + i] - tc) / Pc;
+        y[i] = (double)(f->k[lo + i] - kc);
+    }
+    *deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
+    if (polyfit(u, y, m, *deg, c, h00) != 0 || !(c[1] > 0))
+        return -1;
+    double ss = 0;
+    for (size_t i = 0; i < m; i++) {
+        double r = (y[i] - pval(c, u[i])) * Pc / c[1];
+        ss += r * r;
+    }
+    *s2 = (int)m - *deg - 1 >= 3 ? ss / (double)((int)m - *deg - 1) : NAN;
+    return 0;
+}
+
+static int cmp_dbl(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* The reference edge scatter (s) the windows are tested against: the estimate so far;
+ * before there is one, the smaller of a sampled key's quantisation and the median
+ * absolute fourth difference of the buffered edges (/0.6745/sqrt(70): noise alone gives
+ * sigma, a smooth speed little, a kink only a few of them), so that exact edges are not
+ * smoothed across a kink. */
+static double scatter_ref(const acq_keyfit *f)
+{
+    if (f->st.nresid >= 10)
+        return f->st.scatter_s;
+    double q = f->p.fs_hz > 0 ? 1.0 / (f->p.fs_hz * sqrt(12.0)) : INFINITY, d4[BUFN];
+    size_t m = 0;
+    for (size_t i = 0; i + 4 < f->n; i++)
+        if (f->k[i + 4] - f->k[i] == 4)
+            d4[m++] = fabs(f->t[i + 4] - 4 * f->t[i + 3] + 6 * f->t[i + 2] -
+                           4 * f->t[i + 1] + f->t[i]);
+    double r = q;
+    if (m >= 3) {
+        qsort(d4, m, sizeof *d4, cmp_dbl);
+        r = fmin(q, d4[m / 2] / 0.6745 / sqrt(70.0));
+    }
+    return isfinite(r) && r > 0 ? r : 1e-12;
+}
+
+/* Try the window kc + ka .. kc + kb: fit it; 1 if its residuals are no larger than the
+ * key's scatter sref explains (chi-square at about 3 sigma), with the fit in c, h00,
+ * deg, its residual variance in *s2. 0 if it fails the test, -1 if it cannot be fitted. */
+static int try_window(const acq_keyfit *f, long long kc, double tc, double Pc, long long ka,
+                      long long kb, double sref, size_t *lo, size_t *hi, double c[4],
+                      double *h00, int *deg, double *s2)
+{
+    if (window(f, kc, tc, ka, kb, lo, hi) != 0 ||
+        fit_window(f, kc, tc, Pc, *lo, *hi, c, h00, deg, s2) != 0)
+        return -1;
+    if (isnan(*s2))
+        return 1;
+    double dof = (double)(*hi - *lo + 1) - *deg - 1;
+    return *s2 <= sref * sref * (1.0 + 3.0 * sqrt(2.0 / dof)) + 1e-26;
+}
+
+/* The mark of revolution kc from the edges in the buffer (n >= 2). The window is the
+ * widest (half-width h <= HMAX revolutions) whose period changes by at most DW and whose
+ * residuals the key's scatter explains; a kink in the speed curve (an acceleration step)
+ * shows as residuals: then the windows of the same size on one side of the mark are
+ * tried (the kink may lie on the other), then narrower ones. At HMIN the best of the
+ * three is taken. */
+static int emit_mark(acq_keyfit *f, long long kc)
+{
+    double tc, c[4] = { 0 }, h00 = 1, s2 = NAN, sref = scatter_ref(f);
+    size_t ic = near_edge(f, kc, &tc), lo = 0, hi = 0;
+    const int real = f->k[ic] == kc;
+    const double Pc = period_at(f, ic);
+    int deg = 1, fitted = 0;
+    for (long long h = HMAX; h >= HMIN && !fitted; h--) {
+        if (window(f, kc, tc, -h, h, &lo, &hi) != 0)
+            break;
+        if (h > HMIN && fabs(period_at(f, hi) - period_at(f, lo)) > DW * Pc)
+            continue;
+        const long long ka[3] = { -h, -2 * h, 0 }, kb[3] = { h, 0, 2 * h };
+        double bc[4] = { 0 }, bh = 1, bs = INFINITY;
+        size_t blo = 0, bhi = 0;
+        int bdeg = 1, any = 0;
+        for (int w = 0; w < 3 && !fitted; w++) {
+            double cc[4], hh, ss;
+            size_t l2, h2;
+            int dg, r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, &l2, &h2, cc, &hh,
+                                   &dg, &ss);
+            if (r < 0)
+                continue;
+            double score = isnan(ss) ? 0 : ss;
+            if (r == 1 || (h == HMIN && score < bs)) {
+                memcpy(bc, cc, sizeof bc);
+                bh = hh, bs = score, blo = l2, bhi = h2, bdeg = dg, any = 1;
+                fitted = r == 1;
+            }
+        }
+        if (any && (fitted || h == HMIN)) {
+            memcpy(c, bc, sizeof bc);
+            h00 = bh, lo = blo, hi = bhi, deg = bdeg, fitted = 1;
+        }
+    }
+    if (!fitted) {                                  /* two edges in reach at most */
+        lo = ic > 0 ? ic - 1 : ic;
+        hi = lo + 1;
+        fitted = fit_window(f, kc, tc, Pc, lo, hi, c, &h00, &deg, &s2) == 0;
+    }
+    double tk = tc, w = TWO_PI / Pc;
+    if (fitted) {
+        double x = 0;
+        for (int it = 0; it < 30; it++) {
+            double d = pder(c, x), dx = d > 0 ? pval(c, x) / d : 0;
+            x -= dx;
+            if (!(fabs(dx) > 1e-13))
+                break;
+        }
+        if (pder(c, x) > 0 && fabs(x) < 1.0) {
+            tk = tc + x * Pc;
+            w = TWO_PI * pder(c, x) / Pc;
+        }
+        if (real && (int)(hi - lo + 1) >= deg + 3 && h00 < 0.95) {
+            double r = -c[0] / c[1] * Pc;          /* the edge's own residual, s */
+            f->ss += r * r / (1.0 - h00);
+            f->st.nresid++;
+            f->st.scatter_s = sqrt(f->ss / (double)f->st.nresid);
+        }
+    }
+    int start = !f->run_started;
+    f->run_started = 1;
+    return push_mark(f, tk, kc, w, start);
+}
+
+/* Emit every mark whose window is complete; all of them if the run ends. */
+static int emit_ready(acq_keyfit *f, int all)
+{
+    if (f->n < 2)
+        return AMB_OK;
+    const long long knew = f->k[f->n - 1];
+    const double tnew = f->t[f->n - 1];
+    while (f->knext <= knew) {
+        double tc;
+        near_edge(f, f->knext, &tc);
+        if (!all && f->knext + HMAX >= knew && tnew <= tc + LOOK)
+            break;
+        int rc = emit_mark(f, f->knext);
+        if (rc != AMB_OK)
+            return rc;
+        f->knext++;
+    }
+    size_t drop = 0;                                /* edges no pending mark needs */
+    while (drop < f->n && f->k[drop] < f->knext - HMAX - 1)
+        drop++;
+    if (drop + 2 > f->n)
+        drop = f->n >= 2 ? f->n - 2 : 0;
+    if (drop > 0) {
+        memmove(f->t, f->t + drop, (f->n - drop) * sizeof *f->t);
+        memmove(f->k, f->k + drop, (f->n - drop) * sizeof *f->k);
+        f->n -= drop;
+    }
+    return AMB_OK;
+}
+
+/* End the run: emit its last marks; count a break if `brk`. */
+static int close_run(acq_keyfit *f, int brk)
+{
+    int rc = AMB_OK;
+    if (f->n >= 2)
+        rc = emit_ready(f, 1);
+    if (f->n > 0) {
+        f->kbase = f->k[f->n - 1] + 1;
+        f->st.nbreak += brk;
+    }
+    f->n = 0;
+    f->run_started = 0;
+    f->have_pred = 0;
+    return rc;
+}
+
+int acq_keyfit_end_run(acq_keyfit *f)
+{
+    return close_run(f, 1);
+}
+
+int acq_keyfit_finish(acq_keyfit *f)
+{
+    return close_run(f, 0);
+}
+
+static void start_run(acq_keyfit *f, double t)
+{
+    f->t[0] = t;
+    f->k[0] = f->kbase;
+    f->knext = f->kbase;
+    f->n = 1;
+    f->run_started = 0;
+    f->have_pred = 0;
+}
+
+/* Predicted time of revolution k_newest + j (j >= 1) from the last edges. */
+static double predict(const acq_keyfit *f, long long j)
+{
+    const size_t m = f->n < NPRED ? f->n : NPRED, o = f->n - m;
+    const double t0 = f->t[f->n - 1];
+    const long long k0 = f->k[f->n - 1];
+    double u[NPRED], y[NPRED], c[4], h00;
+    for (size_t i = 0; i < m; i++) {
+        u[i] = (double)(f->k[o + i] - k0);
+        y[i] = f->t[o + i] - t0;
+    }
+    if (polyfit(u, y, m, m >= 3 ? 2 : 1, c, &h00) != 0)
+        return t0 + (double)j * period_at(f, f->n - 1);
+    return t0 + pval(c, (double)j);
+}
+
+/* An extra edge at t: keep the nearer of it and the newest edge to the prediction. */
+static void extra_edge(acq_keyfit *f, double t)
+{
+    double tl = f->t[f->n - 1], P = f->n >= 2 ? period_at(f, f->n - 1) : INFINITY;
+    double dropped = t;
+    if (f->have_pred && fabs(t - f->pred) < fabs(tl - f->pred)) {
+        dropped = tl;
+        f->t[f->n - 1] = t;
+    }
+    add_fault(f, dropped, fabs(t - tl) < DOUBLE_F * P ? ACQ_KEY_DOUBLE : ACQ_KEY_SPURIOUS);
+}
+
+int acq_keyfit_push(acq_keyfit *f, double t)
+{
+    f->st.nedge++;
+    if (f->n == 0) {
+        start_run(f, t);
+        return AMB_OK;
+    }
+    const double tl = f->t[f->n - 1], d = t - tl;
+    if (d * f->p.min_speed > TWO_PI) {              /* slower than min_speed */
+        int rc = acq_keyfit_end_run(f);
+        start_run(f, t);
+        return rc;
+    }
+    if (f->p.max_speed > 0 && d * f->p.max_speed < TWO_PI) {
+        extra_edge(f, t);
+        return AMB_OK;
+    }
+    if (f->n == 1) {                                /* no period known yet */
+        f->t[1] = t;
+        f->k[1] = f->k[0] + 1;
+        f->n = 2;
+        return AMB_OK;
+    }
+    const double P = predict(f, 1) - tl;
+    const double tol = fmax(TOLF * P, f->p.fs_hz > 0 ? TOLS / f->p.fs_hz : 0.0);
+    long long j = (long long)floor(d / P + 0.5);
+    if (j < 1 || t < predict(f, 1) - fmin(tol, 0.3 * P)) {
+        extra_edge(f, t);
+        return AMB_OK;
+    }
+    double pj = j <= 1 + MAXMISS ? predict(f, j) : 0.0;
+    int ok = j <= 1 + MAXMISS && fabs(t - pj) <= fmin(tol * (j > 1 ? 1.5 : 1.0), 0.3 * P) &&
+             (j == 1 || f->n >= 3);
+    if (!ok) {
+        if (f->n == 2) {                            /* the run's first edge was bad */
+            f->t[0] = f->t[1];
+            f->n = 1;
+            f->st.nbreak++;
+            f->t[1] = t;
+            f->k[1] = f->k[0] + 1;
+            f->n = 2;
+            f->have_pred = 0;
+            return AMB_OK;
+        }
+        add_fault(f, t, ACQ_KEY_JUMP);
+        int rc = acq_keyfit_end_run(f);
+        start_run(f, t);
+        return rc;
+    }
+    for (long long m = 1; m < j; m++)
+        add_fault(f, predict(f, m), ACQ_KEY_MISSED);
+    if (f->n == BUFN) {                             /* cannot happen: emit_ready trims */
+        int rc = emit_ready(f, 1);
+        if (rc != AMB_OK)
+            return rc;
+    }
+    f->t[f->n] = t;
+    f->k[f->n] = f->k[f->n - 1] + j;
+    f->n++;
+    f->pred = pj;
+    f->have_pred = 1;
+    return emit_ready(f, 0);
+}
+
+int acq_keyfit_advance(acq_keyfit *f, double t)
+{
+    if (f->n == 0 || (t - f->t[f->n - 1]) * f->p.min_speed <= TWO_PI)
+        return AMB_OK;
+    return acq_keyfit_end_run(f);
+}
+
+size_t acq_keyfit_pop(acq_keyfit *f, acq_keyfit_mark *out, size_t cap)
+{
+    size_t n = f->qlen < cap ? f->qlen : cap;
+    if (n == 0)
+        return 0;
+    memcpy(out, f->q + f->qhead, n * sizeof *out);
+    f->qhead += n;
+    f->qlen -= n;
+    if (f->qlen == 0)
+        f->qhead = 0;
+    return n;
+}
+
+void acq_keyfit_stats_get(const acq_keyfit *f, acq_keyfit_stats *st)
+{
+    *st = f->st;
+}
+
+const acq_key_fault *acq_keyfit_faults(const acq_keyfit *f, size_t *n)
+{
+    *n = f->nfault;
+    return f->fault;
+}
