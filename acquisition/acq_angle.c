@@ -43,7 +43,8 @@ int acq_angle_create(const acq_angle_params *p, acq_angle **out)
         a->p.max_jump = 0.25;
     if (p->mode == ACQ_ANGLE_KEY) {
         acq_keyfit_params kp = { p->fs_hz > 0 && isfinite(p->fs_hz) ? p->fs_hz : 0.0,
-                                 a->p.min_speed, p->max_speed > 0 ? p->max_speed : 0.0 };
+                                 a->p.min_speed, p->max_speed > 0 ? p->max_speed : 0.0,
+                                 p->key_window > 0 ? p->key_window : 0.0 };
         int rc = acq_keyfit_create(&kp, &a->kf);
         if (rc != AMB_OK) {
             acq_angle_free(a);
@@ -260,7 +261,7 @@ const acq_key_fault *acq_angle_faults(const acq_angle *a, size_t *n)
 
 double acq_angle_lag_s(const acq_angle *a, double max_period)
 {
-    return a->p.mode == ACQ_ANGLE_KEY ? acq_keyfit_lag_s(max_period) : 0.0;
+    return a->p.mode == ACQ_ANGLE_KEY ? acq_keyfit_lag_s(a->kf, max_period) : 0.0;
 }
 
 /* theta(t) between knots: cubic Hermite in t, s = (t - ta)/D, D = tb - ta. */

@@ -61,6 +61,8 @@ typedef struct acq_angle_params {
                           against the smooth fit (acq_keyfit.h) */
     double max_speed;  /* rad/s, key mode: edges closer than one revolution at this speed
                           are extra (a double trigger); 0: off */
+    double key_window; /* key mode: revolutions each side of a knot in the fit, 3..150
+                          (shorter: less look-ahead, more angle noise); 0: 150 */
 } acq_angle_params;
 
 typedef struct acq_angle_stats {

@@ -6,9 +6,9 @@
 #include <string.h>
 
 #define TWO_PI (2.0 * M_PI)
-#define HMAX 150           /* revolutions each side of a mark */
+#define HMAX 150           /* revolutions each side of a mark, at most */
 #define HMIN 3
-#define LOOK 6.0           /* s, farthest edge from a mark in its window */
+#define LOOK 6.0           /* s, farthest edge from a mark in a window of HMAX */
 #define DW 0.3             /* largest relative period change across a window */
 #define BUFN (2 * HMAX + 24) /* edges kept: the window of the oldest pending mark + newer */
 #define NPRED 8            /* edges in the prediction of the next one */
@@ -19,6 +19,8 @@
 
 struct acq_keyfit {
     acq_keyfit_params p;
+    long long hmax;        /* revolutions each side of a mark (p.window, <= HMAX) */
+    double look;           /* s, LOOK scaled to hmax */
     double t[BUFN];        /* real edges of the current run, oldest first */
     long long k[BUFN];     /* their revolution numbers */
     size_t n;
@@ -39,12 +41,15 @@ int acq_keyfit_create(const acq_keyfit_params *p, acq_keyfit **out)
 {
     *out = NULL;
     if (!p || !(p->min_speed > 0) || !isfinite(p->min_speed) || !(p->max_speed >= 0) ||
-        !(p->fs_hz >= 0) || !isfinite(p->fs_hz))
+        !(p->fs_hz >= 0) || !isfinite(p->fs_hz) || !(p->window >= 0))
         return AMB_EINPUT;
     acq_keyfit *f = amb_calloc(1, sizeof *f);
     if (!f)
         return AMB_ENOMEM;
     f->p = *p;
+    f->hmax = p->window >= 1 ? (long long)p->window : HMAX;
+    f->hmax = f->hmax < HMIN ? HMIN : f->hmax > HMAX ? HMAX : f->hmax;
+    f->look = LOOK * (double)f->hmax / HMAX;
     f->st.scatter_s = NAN;
     *out = f;
     return AMB_OK;
@@ -59,9 +64,9 @@ acq_keyfit *acq_keyfit_free(acq_keyfit *f)
     return NULL;
 }
 
-double acq_keyfit_lag_s(double max_period)
+double acq_keyfit_lag_s(const acq_keyfit *f, double max_period)
 {
-    return LOOK + 2.0 * max_period;
+    return f->look + 2.0 * max_period;
 }
 
 static void add_fault(acq_keyfit *f, double t, acq_key_fault_kind kind)
@@ -181,7 +186,7 @@ static int window(const acq_keyfit *f, long long kc, double tc, long long ka, lo
     *lo = f->n;
     *hi = 0;
     for (size_t i = 0; i < f->n; i++)
-        if (f->k[i] - kc >= ka && f->k[i] - kc <= kb && fabs(f->t[i] - tc) <= LOOK) {
+        if (f->k[i] - kc >= ka && f->k[i] - kc <= kb && fabs(f->t[i] - tc) <= f->look) {
             *lo = i < *lo ? i : *lo;
             *hi = i;
         }
@@ -269,7 +274,7 @@ static int emit_mark(acq_keyfit *f, long long kc)
     const int real = f->k[ic] == kc;
     const double Pc = period_at(f, ic);
     int deg = 1, fitted = 0;
-    for (long long h = HMAX; h >= HMIN && !fitted; h--) {
+    for (long long h = f->hmax; h >= HMIN && !fitted; h--) {
         if (window(f, kc, tc, -h, h, &lo, &hi) != 0)
             break;
         if (h > HMIN && fabs(period_at(f, hi) - period_at(f, lo)) > DW * Pc)
@@ -337,7 +342,7 @@ static int emit_ready(acq_keyfit *f, int all)
     while (f->knext <= knew) {
         double tc;
         near_edge(f, f->knext, &tc);
-        if (!all && f->knext + HMAX >= knew && tnew <= tc + LOOK)
+        if (!all && f->knext + f->hmax >= knew && tnew <= tc + f->look)
             break;
         int rc = emit_mark(f, f->knext);
         if (rc != AMB_OK)
@@ -345,7 +350,7 @@ static int emit_ready(acq_keyfit *f, int all)
         f->knext++;
     }
     size_t drop = 0;                                /* edges no pending mark needs */
-    while (drop < f->n && f->k[drop] < f->knext - HMAX - 1)
+    while (drop < f->n && f->k[drop] < f->knext - f->hmax - 1)
         drop++;
     if (drop + 2 > f->n)
         drop = f->n >= 2 ? f->n - 2 : 0;

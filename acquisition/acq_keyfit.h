@@ -70,6 +70,8 @@ typedef struct acq_keyfit_params {
     double fs_hz;           /* Hz, key sample rate (tolerance of 6 samples); 0: none */
     double min_speed;       /* rad/s, slower revolutions end a run (> 0) */
     double max_speed;       /* rad/s, edges closer than 2 pi / max_speed are extra; 0: off */
+    double window;          /* revolutions each side of a mark, 3..150 (the look-ahead:
+                               LOOK scales with it); 0: 150 */
 } acq_keyfit_params;
 
 typedef struct acq_keyfit_stats {
@@ -109,7 +111,7 @@ void acq_keyfit_stats_get(const acq_keyfit *f, acq_keyfit_stats *st);
 const acq_key_fault *acq_keyfit_faults(const acq_keyfit *f, size_t *n);
 /* Longest delay (s) between an edge and the mark that needs it, beyond the one
  * revolution the mark itself spans, for revolutions up to max_period s. */
-double acq_keyfit_lag_s(double max_period);
+double acq_keyfit_lag_s(const acq_keyfit *f, double max_period);
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,8 @@ typedef struct logstat_priv {
     double ev[EV_CAP];
 } logstat_priv;
 
+static int make_detector(logstat_priv *p, const acq_key_params *kp);
+
 int acq_logstat_create(const acq_info *info, const acq_logstat_opts *o, acq_logstat **out)
 {
     *out = NULL;
@@ -38,14 +40,11 @@ int acq_logstat_create(const acq_info *info, const acq_logstat_opts *o, acq_logs
     st->period_max = 0;
     amb_diag_init(&st->key_diag, NULL);
     if (o->key_chan >= 0 && !o->auto_threshold) {
-        int rc = acq_key_create(&o->key, info->fs_hz, &st->det);
+        int rc = make_detector(p, &o->key);
         if (rc != AMB_OK) {
             acq_logstat_free(st);
             return rc;
         }
-        st->key_started = 1;
-        st->key_threshold = o->key.threshold;
-        st->key_hysteresis = o->key.hysteresis;
     }
     *out = st;
     return AMB_OK;
@@ -57,29 +56,59 @@ acq_logstat *acq_logstat_free(acq_logstat *st)
         amb_free(st->min);
         amb_free(st->max);
         acq_key_free(st->det);
+        acq_angle_free(st->ang);
     }
     return amb_free(st);
 }
 
-/* Edges from the detector: count them and the periods between neighbours. */
-static void take_edges(acq_logstat *st, const double *ev, size_t n)
+/* Knots of the smoothed angle: count the revolutions and their periods. */
+static int take_knots(acq_logstat *st)
+{
+    acq_angle_knot kn[64];
+    size_t n;
+    while ((n = acq_angle_pop(st->ang, kn, 64)) > 0)
+        for (size_t i = 0; i < n; i++) {
+            if (!kn[i].start && st->have_knot) {
+                double T = kn[i].t - st->last_knot;
+                st->nperiods++;
+                st->period_min = T < st->period_min ? T : st->period_min;
+                st->period_max = T > st->period_max ? T : st->period_max;
+            }
+            st->last_knot = kn[i].t;
+            st->have_knot = 1;
+        }
+    return AMB_OK;
+}
+
+/* Edges from the detector: count them, give them to the angle. */
+static int take_edges(acq_logstat *st, const double *ev, size_t n)
 {
     for (size_t i = 0; i < n; i++) {
         if (st->nedges == 0)
             st->t_edge_first = ev[i];
         st->t_edge_last = ev[i];
         st->nedges++;
-        if (st->have_last) {
-            double T = ev[i] - st->last_edge;
-            st->nperiods++;
-            if (T < st->period_min)
-                st->period_min = T;
-            if (T > st->period_max)
-                st->period_max = T;
-        }
-        st->last_edge = ev[i];
-        st->have_last = 1;
     }
+    int rc = acq_angle_push_edges(st->ang, ev, n, NULL);
+    return rc == AMB_OK ? take_knots(st) : rc;
+}
+
+static int make_detector(logstat_priv *p, const acq_key_params *kp)
+{
+    acq_logstat *st = &p->pub;
+    acq_key_params k = *kp;
+    k.min_period = 0;                       /* extra pulses are the angle's faults */
+    int rc = acq_key_create(&k, st->fs_hz, &st->det);
+    if (rc != AMB_OK)
+        return rc;
+    acq_angle_params ap = { ACQ_ANGLE_KEY, st->fs_hz, 0.0, 0.0,
+                            kp->min_period > 0 ? 2.0 * M_PI / kp->min_period : 0.0, 0.0 };
+    if ((rc = acq_angle_create(&ap, &st->ang)) != AMB_OK)
+        return rc;
+    st->key_started = 1;
+    st->key_threshold = kp->threshold;
+    st->key_hysteresis = kp->hysteresis;
+    return AMB_OK;
 }
 
 static int follow_key(logstat_priv *p, const acq_block *b)
@@ -97,30 +126,47 @@ static int follow_key(logstat_priv *p, const acq_block *b)
         acq_key_params kp = p->o.key;
         kp.threshold = 0.5 * (lo + hi);
         kp.hysteresis = 0.1 * (hi - lo);
-        int rc = acq_key_create(&kp, st->fs_hz, &st->det);
+        int rc = make_detector(p, &kp);
         if (rc != AMB_OK)
             return rc;
-        st->key_started = 1;
-        st->key_threshold = kp.threshold;
-        st->key_hysteresis = kp.hysteresis;
     }
-    if (b->gap_before)
-        st->have_last = 0;   /* no period across lost samples */
+    if (b->gap_before) {    /* no revolution across lost samples */
+        int rc = acq_angle_break(st->ang);
+        if (rc != AMB_OK || (rc = take_knots(st)) != AMB_OK)
+            return rc;
+    }
     size_t nev = 0, n = b->nsamp;
     do {
-        int rc = acq_key_feed(st->det, x, n, b->first, b->t0, p->ev, EV_CAP, &nev,
-                              &st->key_diag);
-        if (rc == AMB_EINPUT) {
-            take_edges(st, p->ev, nev);
-            st->key_rc = rc;
-            st->det = acq_key_free(st->det);
-            return AMB_OK;
-        }
-        if (rc != AMB_OK)
+        int rc = acq_key_feed(st->det, x, n, b->first, b->t0, p->ev, EV_CAP, &nev, NULL);
+        if (rc != AMB_OK || (rc = take_edges(st, p->ev, nev)) != AMB_OK)
             return rc;
-        take_edges(st, p->ev, nev);
         n = 0;   /* then only the edges that did not fit */
     } while (nev == EV_CAP);
+    int rc = acq_angle_advance(st->ang, b->t0 + (double)(b->nsamp - 1) / st->fs_hz);
+    return rc == AMB_OK ? take_knots(st) : rc;
+}
+
+int acq_logstat_finish(acq_logstat *st)
+{
+    if (!st->ang)
+        return AMB_OK;
+    int rc = acq_angle_finish(st->ang);
+    if (rc != AMB_OK || (rc = take_knots(st)) != AMB_OK)
+        return rc;
+    acq_angle_stats_get(st->ang, &st->angle);
+    st->faults = acq_angle_faults(st->ang, &st->nfaults);
+    long long nf = 0;
+    for (int k = 0; k < 4; k++)
+        nf += st->angle.nfault[k];
+    if (st->nedges >= 3 && (st->nperiods == 0 || 4 * nf > st->nperiods)) {
+        st->key_rc = AMB_EINPUT;
+        amb_diag_set(&st->key_diag, 0, 0, "no consistent keyphasor: %lld edges, %lld key "
+                     "faults (extra, missed or out-of-line pulses%s%.6f s) against %lld "
+                     "revolutions (more than one in four); expected one clean pulse per revolution: check the key "
+                     "channel, threshold (%g V) and hysteresis (%g V)", st->nedges, nf,
+                     st->nfaults ? ", the first at t = " : "", st->nfaults ? st->faults[0].t
+                     : 0.0, st->nperiods, st->key_threshold, st->key_hysteresis);
+    }
     return AMB_OK;
 }
 
@@ -159,7 +205,7 @@ int acq_logstat_add(acq_logstat *st, const acq_block *b)
     st->nsamp += (long long)b->nsamp;
     st->nblocks++;
     st->gaps += b->gap_before;
-    if (p->o.key_chan >= 0 && st->key_rc == AMB_OK)
+    if (p->o.key_chan >= 0)
         return follow_key(p, b);
     return AMB_OK;
 }

@@ -1,11 +1,14 @@
 /* acq_logstat.h - one pass over a log's blocks: each channel's range, the samples, the
- * time span, gaps, and the keyphasor's edges and revolution periods (through acq_key).
- * Sees blocks only, never files; memory does not grow with the log. */
+ * time span, gaps, and the keyphasor's edges, revolutions, speed range, timing scatter
+ * and faults (through acq_key and the smoothing fit of acq_angle/acq_keyfit: a spurious,
+ * missed or double pulse is a listed fault, not the end of the log). Sees blocks only,
+ * never files; memory does not grow with the log. */
 #ifndef ACQ_LOGSTAT_H
 #define ACQ_LOGSTAT_H
 
 #include <stddef.h>
 
+#include "acq_angle.h"
 #include "acq_key.h"
 #include "acq_source.h"
 
@@ -17,8 +20,9 @@ typedef struct acq_logstat_opts {
     int key_chan;              /* channel index of the keyphasor, -1: none */
     int auto_threshold;        /* 1: threshold = middle of the key's range in the first
                                   block where it varies, hysteresis = range / 10 */
-    acq_key_params key;        /* used as given when auto_threshold = 0 (min_period
-                                  always) */
+    acq_key_params key;        /* used as given when auto_threshold = 0; min_period (s):
+                                  an edge closer than that to the last is an extra
+                                  pulse (a fault) */
 } acq_logstat_opts;
 
 typedef struct acq_logstat {
@@ -31,23 +35,31 @@ typedef struct acq_logstat {
     double key_threshold;      /* V, as used */
     double key_hysteresis;     /* V, as used */
     long long nedges;          /* rising edges */
-    long long nperiods;        /* revolutions between consecutive edges (no gap between) */
+    long long nperiods;        /* revolutions between consecutive marks of the smoothed
+                                  angle (a repaired missed pulse included) */
     double t_edge_first, t_edge_last;  /* s */
     double period_min, period_max;     /* s, over nperiods periods */
-    int key_rc;                /* AMB_OK, or the detector's error (rate impossible) */
+    acq_angle_stats angle;     /* faults by kind, scatter_s (s rms about the fit) */
+    const acq_key_fault *faults;       /* the listed faults (after acq_logstat_finish) */
+    size_t nfaults;
+    int key_rc;                /* AMB_OK, or AMB_EINPUT: no consistent key (after finish) */
     amb_diag key_diag;         /* where and why, when key_rc != AMB_OK */
     /* private */
     acq_key *det;
+    acq_angle *ang;
     double fs_hz;
-    double last_edge;
-    int have_last;
+    int have_knot;
+    double last_knot;
 } acq_logstat;
 
 /* AMB_OK, AMB_EINPUT (key_chan out of range, bad key parameters), AMB_ENOMEM. */
 int acq_logstat_create(const acq_info *info, const acq_logstat_opts *o, acq_logstat **out);
-/* Take one block. AMB_OK or AMB_ENOMEM. A keyphasor error does not stop the ranges:
- * it is kept in key_rc / key_diag and the key is no longer followed. */
+/* Take one block. AMB_OK or AMB_ENOMEM. */
 int acq_logstat_add(acq_logstat *st, const acq_block *b);
+/* End of the log: the key's last revolutions, faults and scatter. AMB_OK or AMB_ENOMEM;
+ * key_rc = AMB_EINPUT (key_diag says why) if the key fired but no consistent key is
+ * left (no revolution, or more than one fault in four revolutions). */
+int acq_logstat_finish(acq_logstat *st);
 acq_logstat *acq_logstat_free(acq_logstat *st);   /* NULL allowed; returns NULL */
 
 #ifdef __cplusplus

@@ -134,7 +134,7 @@ int synvec_pipe_create(const synvec_pipe_params *par, const acq_map *map,
     if (sv.max_period == 0)
         sv.max_period = 1.0;
     acq_angle_params ap = { ACQ_ANGLE_KEY, info->fs_hz, 2.0 * M_PI / sv.max_period, 0.0,
-                            0.0 };
+                            0.0, par->key_window };
     if (map->keychan[0] && !par->no_key) {
         p->key_idx = find(info, map->keychan);
         if (p->key_idx < 0) {
@@ -322,10 +322,10 @@ int synvec_pipe_finish(synvec_pipe *p, synvec_list *out, amb_diag *diag)
         nf += st.angle.nfault[k];
     size_t nl;
     const acq_key_fault *fl = synvec_pipe_faults(p, &nl);
-    if (p->key && nf > 0 && (st.angle.nknot == 0 || nf > st.angle.nknot))
+    if (p->key && nf > 0 && (st.angle.nknot == 0 || 4 * nf > st.angle.nknot))
         return amb_diag_set(diag, 0, 0, "no consistent keyphasor in '%s': %lld key faults "
                             "(extra, missed or out-of-line pulses, the first at t = %.6f s) "
-                            "against %lld revolutions; expected one clean pulse per "
+                            "against %lld revolutions (more than one in four); expected one clean pulse per "
                             "revolution: check the key channel, threshold and hysteresis",
                             p->keyname, nf, nl ? fl[0].t : NAN, st.angle.nknot);
     if (out->n == 0)

@@ -40,6 +40,8 @@ typedef struct synvec_pipe_params {
                                    0: fs / 8 revolutions/s */
     int no_key;                 /* 1: ignore the key and take the angle from the speed
                                    channel */
+    double key_window;          /* revolutions each side of a mark in the key fit (a live
+                                   display wants few: less delay); 0: 150 */
 } synvec_pipe_params;
 
 typedef struct synvec_pipe_stats {
@@ -65,8 +67,8 @@ int synvec_pipe_list_init(const synvec_pipe *p, synvec_list *l);
  * (synvec_pipe_faults). */
 int synvec_pipe_feed(synvec_pipe *p, const acq_block *b, synvec_list *out, amb_diag *diag);
 /* End of the log. AMB_EINPUT if the key never fired (diag gives the threshold and the
- * range the signal covered), if no consistent key is left (more key faults than
- * revolutions, or none at all: diag says how many and when the first was), or no
+ * range the signal covered), if no consistent key is left (more than one key fault in
+ * four revolutions, or none at all: diag says how many and when the first was), or no
  * revolution was complete. */
 int synvec_pipe_finish(synvec_pipe *p, synvec_list *out, amb_diag *diag);
 void synvec_pipe_stats_get(const synvec_pipe *p, synvec_pipe_stats *st);

@@ -59,6 +59,7 @@ acquire_live *acquire_live_create(const acq_info *info, const rig *r, FILE *err,
     p.sv.npts = 32;               /* 1X only: 8 points per order are plenty */
     p.sv.norder = 1;
     p.sv.nrev = 1;
+    p.key_window = 8;             /* a short key fit: the status line lags little */
     amb_diag d;
     amb_diag_init(&d, NULL);
     int rc = synvec_pipe_create(&p, &r->map, info, &l->pipe, &d);

@@ -19,7 +19,8 @@ static int by_dist(const void *a, const void *b)
     return (x->dist > y->dist) - (x->dist < y->dist);
 }
 
-static int read_log(const rig *r, const char *path, synvec_list *l, amb_diag *d)
+static int read_log(const rig *r, const char *path, synvec_list *l, key_faults *kf,
+                    amb_diag *d)
 {
     acq_source *src = NULL;
     synvec_pipe *p = NULL;
@@ -40,6 +41,12 @@ static int read_log(const rig *r, const char *path, synvec_list *l, amb_diag *d)
             break;
     if (rc == AMB_EOF)
         rc = synvec_pipe_finish(p, l, d);
+    if (rc == AMB_OK && kf) {
+        key_faults one;
+        if ((rc = key_faults_from_pipe(&one, p)) == AMB_OK)
+            rc = key_faults_merge(kf, &one);
+        key_faults_release(&one);
+    }
     if (rc == AMB_OK && l->zero_arbitrary)
         rc = amb_diag_set(d, 0, 0, "no keyphasor: the phases of the vectors are arbitrary; "
                           "expected a log with the key channel '%s' (balancing needs it)",
@@ -72,6 +79,17 @@ static int usable(const synvec_rev *rv, size_t nchan)
 int bal_runs_log(const rig *r, const char *paths, const double *speed, size_t nspeed,
                  size_t nrev, double tol, double complex *v, bal_runs_speed *st, amb_diag *d)
 {
+    return bal_runs_log_kf(r, paths, speed, nspeed, nrev, tol, v, st, NULL, d);
+}
+
+int bal_runs_log_kf(const rig *r, const char *paths, const double *speed, size_t nspeed,
+                    size_t nrev, double tol, double complex *v, bal_runs_speed *st,
+                    key_faults *kf, amb_diag *d)
+{
+    if (kf) {
+        memset(kf, 0, sizeof *kf);
+        kf->scatter_s = NAN;
+    }
     size_t nchan = 2 * r->map.nstation, nlog = 0, ntot = 0;
     synvec_list l[LOGS_MAX];
     char *path[LOGS_MAX];
@@ -89,7 +107,7 @@ int bal_runs_log(const rig *r, const char *paths, const double *speed, size_t ns
     }
     for (size_t k = 0; k < nlog; k++) {
         amb_diag_init(d, path[k]);
-        if ((rc = read_log(r, path[k], &l[k], d)) != AMB_OK)
+        if ((rc = read_log(r, path[k], &l[k], kf, d)) != AMB_OK)
             goto done;
         if (l[k].nchan != nchan) {
             rc = amb_diag_set(d, 0, 0, "%zu channels tracked; expected %zu", l[k].nchan, nchan);

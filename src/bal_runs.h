@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include "amb_base.h"
+#include "key_faults.h"
 #include "rig.h"
 
 typedef struct bal_runs_speed {
@@ -32,5 +33,10 @@ typedef struct bal_runs_speed {
  * revolution within tol of a speed (d names the nearest one); AMB_EIO, AMB_ENOMEM. */
 int bal_runs_log(const rig *r, const char *paths, const double *speed, size_t nspeed,
                  size_t nrev, double tol, double complex *v, bal_runs_speed *st, amb_diag *d);
+/* The same, with the key faults and scatter of all the run's logs in kf (zeroed here;
+ * release with key_faults_release, also on error). */
+int bal_runs_log_kf(const rig *r, const char *paths, const double *speed, size_t nspeed,
+                    size_t nrev, double tol, double complex *v, bal_runs_speed *st,
+                    key_faults *kf, amb_diag *d);
 
 #endif

@@ -118,6 +118,7 @@ typedef struct run_report {
     long plane;                 /* -1: the reference run */
     double complex w;           /* kg, trial mass */
     bal_runs_speed *sp;         /* nspeed */
+    key_faults kf;              /* the run's key faults and scatter */
 } run_report;
 
 typedef struct runs {
@@ -355,8 +356,10 @@ static int save_coefficients(const amb_env *env, const bal_problem *p, const cha
 
 static void runs_release(runs *rs)
 {
-    for (size_t k = 0; rs->run && k < rs->nrun; k++)
+    for (size_t k = 0; rs->run && k < rs->nrun; k++) {
         free(rs->run[k].sp);
+        key_faults_release(&rs->run[k].kf);
+    }
     free(rs->run);
 }
 
@@ -494,8 +497,8 @@ static int rig_problem(const amb_env *env, const args *a, bal_problem **out, run
         rr->plane = k == 0 ? -1 : (long)(k - 1);
         rr->w = k == 0 ? 0 : w[k - 1];
         rr->sp = xcalloc(nspeed, sizeof *rr->sp);
-        int st = bal_runs_log(r, rr->log, speed, nspeed, (size_t)a->revs, a->speed_tol,
-                              k == 0 ? p->v : vt + (k - 1) * nrow, rr->sp, &d);
+        int st = bal_runs_log_kf(r, rr->log, speed, nspeed, (size_t)a->revs, a->speed_tol,
+                                 k == 0 ? p->v : vt + (k - 1) * nrow, rr->sp, &rr->kf, &d);
         if (st != AMB_OK) {
             rc = amb_env_fail(env, st, &d);
             break;
@@ -659,6 +662,8 @@ static void print_runs(FILE *f, const bal_problem *p, const runs *rs)
                     rr->sp[s].target * RPM, rr->sp[s].nrev, rr->sp[s].mean * RPM,
                     rr->sp[s].worst * RPM, s ? "" : rr->log);
     }
+    for (size_t k = 0; k < rs->nrun; k++)
+        key_faults_print_run(f, k + 1, &rs->run[k].kf);
 }
 
 static void print_table(FILE *f, const bal_problem *p, const args *a, const runs *rs,
@@ -809,7 +814,8 @@ static int print_json(FILE *f, const bal_problem *p, const args *a, const runs *
                                       jnum(rr->sp[s].target * RPM), "revs", (int)rr->sp[s].nrev,
                                       "mean_rpm", jnum(rr->sp[s].mean * RPM), "worst_rpm_off",
                                       jnum(rr->sp[s].worst * RPM)));
-            json_t *one = json_pack("{s:s, s:o, s:o}", "log", rr->log, "speeds", sp, "trial",
+            json_t *one = json_pack("{s:s, s:o, s:o, s:o}", "log", rr->log, "speeds", sp,
+                                    "key_faults", key_faults_json_or_null(&rr->kf), "trial",
                                     rr->plane < 0 ? json_null() :
                                     json_pack("{s:s, s:o, s:o}", "plane",
                                               p->plane[rr->plane].name, "mass_g",

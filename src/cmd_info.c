@@ -12,6 +12,7 @@
 #include "cli_logargs.h"
 #include "cli_units.h"
 #include "commands.h"
+#include "key_faults.h"
 #include "rig.h"
 
 const char cmd_info_help[] =
@@ -29,23 +30,32 @@ const char cmd_info_help[] =
     "hysteresis of a tenth of that range. The speed channel is the rig's, else the first\n"
     "channel with a speed unit (rad/s, rpm, Hz).\n"
     "\n"
+    "The revolutions and the speed range come from the key's edges smoothed by a local\n"
+    "fit (docs/signals.md); the 'key' line gives the edges' timing scatter about the fit\n"
+    "(us rms: a step key sampled at fs has 1/(fs sqrt 12), 58 us at 5 kHz) and the key\n"
+    "faults, each listed with its time: a spurious pulse or a double trigger (dropped), a\n"
+    "missed pulse (re-inserted from the fit), a jump (no smooth speed explains the edge:\n"
+    "the run of revolutions ends there).\n"
+    "\n"
     "A log that cannot be read to its end (a bad row, a damaged .amb block) is summarised\n"
     "up to the error, marked incomplete, and the error is reported (exit 2). So is a\n"
-    "keyphasor whose edges come faster than --max-speed allows.\n"
+    "keyphasor with no consistent pulse train left (a fault in more than one revolution\n"
+    "in four).\n"
     "\n"
     "options:\n"
     "  --key NAME         keyphasor channel (default: the rig's, else 'key')\n"
     "  --threshold V      key rising-edge level in V (default: see above); hysteresis is\n"
     "                     then a tenth of it\n"
-    "  --max-speed SPEED  edges closer than one revolution at SPEED are an error\n"
-    "                     (rad/s, or with a unit: 30000rpm; default 3000 rad/s)\n"
+    "  --max-speed SPEED  an edge closer than one revolution at SPEED to the last is an\n"
+    "                     extra pulse, a fault (rad/s, or with a unit: 30000rpm;\n"
+    "                     default 3000 rad/s)\n"
     "  --json             print one JSON document instead of the table; channel ranges\n"
     "                     in the channel's unit and in SI\n"
     "  -h, --help         this text\n"
     "\n"
     "examples:\n"
-    "  ambkit info run3.csv\n"
-    "  ambkit info samples/bath-rig.yaml run3.amb --json\n";
+    "  ambkit info samples/runup-kp15900.amb\n"
+    "  ambkit info samples/bath-rig.yaml samples/runup-kp15900.amb --json\n";
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 
@@ -97,7 +107,7 @@ static double in_unit(const acq_channel *ch, double si)
 }
 
 static void print_table(FILE *f, const char *log, const acq_info *in, const acq_logstat *st,
-                        int speed_chan, int complete)
+                        const key_faults *kf, int speed_chan, int complete)
 {
     double dur = (double)st->nsamp / in->fs_hz;
     fprintf(f, "log         %s (%s)%s\n", log, in->format, complete ? "" : "  INCOMPLETE: "
@@ -125,7 +135,8 @@ static void print_table(FILE *f, const char *log, const acq_info *in, const acq_
         fprintf(f, "  edges        %lld", st->nedges);
         if (st->nedges)
             fprintf(f, " (first at %.6f s, last at %.6f s)", st->t_edge_first, st->t_edge_last);
-        fprintf(f, "\n  revolutions  %lld (complete, between consecutive edges)\n", st->nperiods);
+        fprintf(f, "\n  revolutions  %lld (complete, between consecutive marks of the smoothed "
+                "angle)\n", st->nperiods);
         if (st->nperiods)
             fprintf(f, "  speed        %.6g to %.6g rad/s (%.6g to %.6g rpm), from the periods\n",
                     2 * M_PI / st->period_max, 2 * M_PI / st->period_min,
@@ -134,6 +145,7 @@ static void print_table(FILE *f, const char *log, const acq_info *in, const acq_
         else if (st->nedges == 0 && !st->key_rc)
             fprintf(f, "  note         the key never rose through its threshold: no revolution "
                     "to count\n");
+        key_faults_print(f, "  ", kf);
         if (st->key_rc)
             fprintf(f, "  ERROR        %s\n", st->key_diag.what);
     }
@@ -163,7 +175,8 @@ static json_t *diag_json(const amb_diag *d)
 }
 
 static json_t *info_json(const char *log, const acq_info *in, const acq_logstat *st,
-                         int key_chan, int speed_chan, const amb_diag *err)
+                         const key_faults *kf, int key_chan, int speed_chan,
+                         const amb_diag *err)
 {
     json_t *o = json_object(), *chans = json_array(), *meta = json_object();
     if (!o || !chans || !meta) {
@@ -208,6 +221,8 @@ static json_t *info_json(const char *log, const acq_info *in, const acq_logstat 
             json_object_set_new(k, "speed_min_rad_s", json_real(2 * M_PI / st->period_max));
             json_object_set_new(k, "speed_max_rad_s", json_real(2 * M_PI / st->period_min));
         }
+        json_t *jf = key_faults_json(kf);
+        json_object_set_new(k, "faults", jf ? jf : json_null());
         if (st->key_rc)
             json_object_set_new(k, "error", json_string(st->key_diag.what));
         json_object_set_new(o, "key", k);
@@ -299,6 +314,16 @@ int cmd_info(int argc, char **argv, const amb_env *env)
             status = amb_env_fail(env, rc, NULL);
             goto done;
         }
+    if ((rc = acq_logstat_finish(st)) != AMB_OK) {
+        status = amb_env_fail(env, rc, NULL);
+        goto done;
+    }
+    key_faults kf;
+    memset(&kf, 0, sizeof kf);
+    if (st->key_started && key_faults_from(&kf, &st->angle, st->faults, st->nfaults) != AMB_OK) {
+        status = amb_env_fail(env, AMB_ENOMEM, NULL);
+        goto done;
+    }
     if (in->time_chan >= 0 && st->nsamp) {   /* the time column says exactly */
         st->t_first = st->min[in->time_chan];
         st->t_last = st->max[in->time_chan];
@@ -307,7 +332,7 @@ int cmd_info(int argc, char **argv, const amb_env *env)
         snprintf(st->key_diag.file, sizeof st->key_diag.file, "%s", log);
     int complete = rrc == AMB_EOF;
     if (o.json) {
-        json_t *j = info_json(log, in, st, lo.key_chan, speed_chan, complete ? NULL : &d);
+        json_t *j = info_json(log, in, st, &kf, lo.key_chan, speed_chan, complete ? NULL : &d);
         if (!j || json_dumpf(j, env->out, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0) {
             fprintf(env->err, "%s: info: cannot write the JSON document\n", env->argv0);
             status = EXIT_INTERNAL;
@@ -316,12 +341,13 @@ int cmd_info(int argc, char **argv, const amb_env *env)
         }
         json_decref(j);
     } else {
-        print_table(env->out, log, in, st, speed_chan, complete);
+        print_table(env->out, log, in, st, &kf, speed_chan, complete);
     }
     if (!complete)
         status = amb_env_fail(env, rrc, &d);
     else if (st->key_rc)
         status = amb_env_fail(env, st->key_rc, &st->key_diag);
+    key_faults_release(&kf);
 done:
     acq_logstat_free(st);
     acq_block_release(&b);

@@ -22,7 +22,7 @@ const char cmd_sync_help[] =
     "description RIG (.yaml): an amplitude-phase-time (APHT) table with, for every N\n"
     "revolutions, the time (s, middle of the span), the mean speed (rad/s and rpm) and,\n"
     "for each channel and order, the amplitude (um zero-to-peak for displacements) and\n"
-    "the phase (deg). Convention (docs: DESIGN.md): x(t) ~ Re{X e^{i n theta(t)}}, theta\n"
+    "the phase (deg). Convention (docs/signals.md): x(t) ~ Re{X e^{i n theta(t)}}, theta\n"
     "= 0 at each keyphasor rising edge and growing with rotation; the phase is a LEAD\n"
     "(arg X) unless --lag. Each revolution, key edge to key edge, is resampled to\n"
     "--points points in angle with a speed-tracking anti-alias filter and transformed\n"
@@ -30,6 +30,13 @@ const char cmd_sync_help[] =
     "are calibrated with the rig's polynomials first. Without a keyphasor the angle is\n"
     "the integral of the speed channel and the phase zero is arbitrary (the output says\n"
     "so). The log streams through in bounded memory.\n"
+    "\n"
+    "The key's edge times are smoothed by a local fit over up to 301 revolutions (an edge\n"
+    "sampled at 5 kHz is known to +-half a sample; the fit brings the angle error well\n"
+    "below that), and the 'key' line gives their timing scatter about the fit (us rms).\n"
+    "Key faults are data: a spurious pulse or a double trigger is dropped, a missed\n"
+    "pulse re-inserted from the fit, each listed with its time; only a log with no\n"
+    "consistent key left is bad input (docs/signals.md).\n"
     "\n"
     "options:\n"
     "  --revs N          revolutions averaged per vector (default 20, as thesis App. E)\n"
@@ -39,8 +46,8 @@ const char cmd_sync_help[] =
     "  --slow-roll SPEED subtract the mean vector of the revolutions within 5% of SPEED\n"
     "                    (rad/s, or with a unit: 300rpm, 5Hz) from every vector\n"
     "  --no-key          ignore the keyphasor and integrate the speed channel\n"
-    "  --max-speed SPEED key edges closer than one revolution at SPEED are bad input\n"
-    "                    (default: 8 samples per revolution)\n"
+    "  --max-speed SPEED a key edge closer than one revolution at SPEED to the last is\n"
+    "                    an extra pulse (a fault; default: 8 samples per revolution)\n"
     "  --lag             print phases as lags (-arg X), labelled so\n"
     "  --orbit           also, for each station with x and y, the orbit ellipse of each\n"
     "                    order: semi-axes (um), inclination of the major axis from +x\n"
@@ -88,6 +95,7 @@ static void print_table(FILE *f, const sync_opts *o, const sig_run *r, const cha
             o->lag ? "LAG (-arg X), deg" : "lead (arg X), deg");
     fprintf(f, "revs      %lld used, %lld dropped, %lld in incomplete averages\n",
             r->st.sv.nrev_used, r->st.sv.nrev_dropped, r->st.sv.nrev_partial);
+    key_faults_print(f, "", &r->kf);
     if (srnote[0])
         fprintf(f, "slow roll %s\n", srnote);
     if (l->zero_arbitrary)
@@ -309,6 +317,8 @@ static json_t *sync_json(const sync_opts *o, const sig_run *r, const char *logp,
                         "used", (json_int_t)r->st.sv.nrev_used,
                         "dropped", (json_int_t)r->st.sv.nrev_dropped,
                         "incomplete", (json_int_t)r->st.sv.nrev_partial));
+    json_t *kf = key_faults_json(&r->kf);
+    json_object_set_new(j, "key_faults", kf ? kf : json_null());
     if (ref) {
         json_t *s = json_pack("{s:f, s:f}", "speed_rad_s", sr_speed, "speed_rpm",
                               sr_speed * RPM);

@@ -7,6 +7,7 @@
 
 #include "amb_env.h"
 #include "ident_run.h"
+#include "key_faults.h"
 #include "rig.h"
 #include "synvec.h"
 
@@ -59,6 +60,7 @@ typedef struct identify_log {
     int no_key;                 /* 1: phases arbitrary (no keyphasor): own unbalance */
     double noise;               /* m, noise level of the vectors (ident_fit_noise) */
     double read_s;              /* s, wall time spent reading and extracting */
+    key_faults kf;              /* the log's key faults and scatter (owned) */
 } identify_log;
 
 /* Read run i (path) with the rig's map, revs revolutions per vector; settings from the

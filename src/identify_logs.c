@@ -94,6 +94,8 @@ static void print_table(FILE *f, const report *R)
                 j + 1, R->lg[j].name, run->pid[0].kp, run->pid[1].kp, kint, kd, run->pid[0].fb,
                 lo, hi, run->n, R->lg[j].noise * 1e6, R->lg[j].no_key ? "  (no key)" : "");
     }
+    for (size_t j = 0; j < R->nrun; j++)
+        key_faults_print_run(f, j + 1, &R->lg[j].kf);
     /* settings taken from the rig */
     for (size_t j = 0; j < R->nrun; j++)
         for (int a = 0; a < 2; a++)
@@ -253,11 +255,12 @@ static json_t *report_json(const report *R)
     for (size_t j = 0; j < R->nrun; j++) {
         const ident_run *run = &pb->run[j];
         json_array_append_new(a, json_pack(
-            "{s:s,s:[f,f],s:[f,f],s:[f,f],s:[f,f],s:I,s:f,s:b}", "file", R->lg[j].name,
+            "{s:s,s:[f,f],s:[f,f],s:[f,f],s:[f,f],s:I,s:f,s:b,s:o}", "file", R->lg[j].name,
             "kp_A_per_m", run->pid[0].kp, run->pid[1].kp, "kint_A_per_m_s", run->pid[0].kint,
             run->pid[1].kint, "kd_A_s_per_m", run->pid[0].kd, run->pid[1].kd, "fb_rad_per_s",
             run->pid[0].fb, run->pid[1].fb, "vectors", (json_int_t)run->n, "noise_m",
-            R->lg[j].noise, "keyphasor", !R->lg[j].no_key));
+            R->lg[j].noise, "keyphasor", !R->lg[j].no_key, "key_faults",
+            key_faults_json_or_null(&R->lg[j].kf)));
     }
     json_object_set_new(doc, "runs", a);
     a = json_array();

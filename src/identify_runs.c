@@ -24,6 +24,7 @@ void identify_log_release(identify_log *lg)
     free(lg->X);
     lg->speed = lg->t = NULL;
     lg->X = NULL;
+    key_faults_release(&lg->kf);
 }
 
 
@@ -124,6 +125,8 @@ int identify_log_read(const identify_opts *o, size_t i, const rig *r, identify_l
     synvec_pipe_stats st;
     synvec_pipe_stats_get(pipe, &st);
     lg->nsamp = st.nsamp;
+    if ((rc = key_faults_from_pipe(&lg->kf, pipe)) != AMB_OK)
+        goto done;
 
     size_t ns = r->map.nstation, nc = 2 * ns;
     if (l.nchan != nc) {

@@ -56,6 +56,8 @@ int sig_run_log(const char *rigp, const char *logp, const synvec_pipe_params *pp
     if (rc != AMB_OK && !d->file[0])
         snprintf(d->file, sizeof d->file, "%s", logp);
     synvec_pipe_stats_get(p, &r->st);
+    if (key_faults_from_pipe(&r->kf, p) != AMB_OK && rc == AMB_OK)
+        rc = AMB_ENOMEM;
 done:
     synvec_pipe_free(p);
     acq_block_release(&b);
@@ -67,6 +69,7 @@ void sig_run_release(sig_run *r)
 {
     rig_free(r->rig);
     synvec_list_release(&r->l);
+    key_faults_release(&r->kf);
     free(r->qty);
     memset(r, 0, sizeof *r);
 }

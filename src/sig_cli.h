@@ -7,6 +7,7 @@
 
 #include "acq_source.h"
 #include "amb_base.h"
+#include "key_faults.h"
 #include "rig.h"
 #include "synvec.h"
 #include "synvec_pipe.h"
@@ -16,6 +17,7 @@ typedef struct sig_run {
     rig *rig;                  /* loaded description (owned) */
     synvec_list l;             /* the vector sets (owned) */
     synvec_pipe_stats st;
+    key_faults kf;             /* the key's faults and scatter (owned) */
     acq_quantity *qty;         /* l.nchan: what each channel is after calibration */
     double fs_hz;
     long long nsamp;           /* samples per channel read */

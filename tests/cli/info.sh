@@ -54,9 +54,11 @@ expect_grep '^samples +10000$' "$TMP/out"
 expect_status 0 "$AMBKIT" info --threshold 6 "$L"
 expect_grep '^  edges +0$' "$TMP/out"
 expect_grep 'never rose through its threshold' "$TMP/out"
-expect_status 2 "$AMBKIT" info --max-speed 300 "$L"   # 400 rad/s is faster than allowed
-expect_grep 'keyphasor edges at t = ' "$TMP/err"
-expect_grep 'ERROR +keyphasor edges' "$TMP/out"
+# 400 rad/s is faster than allowed: every other edge is an extra pulse, so no consistent
+# key is left (a fault in more than one revolution in four)
+expect_status 2 "$AMBKIT" info --max-speed 300 "$L"
+expect_grep 'no consistent keyphasor: ' "$TMP/err"
+expect_grep 'ERROR +no consistent keyphasor' "$TMP/out"
 expect_status 2 "$AMBKIT" info --key nokey "$L"
 expect_grep "no keyphasor channel 'nokey'" "$TMP/err"
 # no key channel at all: no keyphasor section

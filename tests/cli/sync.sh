@@ -96,8 +96,8 @@ expect_grep '^orbit of station B' "$TMP/out"
 awk -v mode=flat -v fs=2000 -v nokey=1 -v dur=1 -f "$G" > "$TMP/dead.csv"
 expect_status 2 "$AMBKIT" sync "$R" "$TMP/dead.csv"
 expect_grep "keyphasor channel 'key' never rose through its threshold 2\.5 V" "$TMP/err"
-expect_status 2 "$AMBKIT" sync "$R" "$L" --max-speed 50
-expect_grep 'keyphasor edges at t = ' "$TMP/err"
+expect_status 2 "$AMBKIT" sync "$R" "$L" --max-speed 50     # every other edge extra
+expect_grep "no consistent keyphasor in 'key'" "$TMP/err"
 expect_status 2 "$AMBKIT" sync "$R" "$L" --channels xA,nope
 expect_grep "no channel 'nope'" "$TMP/err"
 expect_status 1 "$AMBKIT" sync "$L"

@@ -27,7 +27,7 @@ static double edge(int k)
 static void test_key_constant_acceleration(void **state)
 {
     (void)state;
-    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0 };
+    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0, 0 };
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     double te[60];
@@ -82,7 +82,7 @@ static void test_key_missed_and_spurious(void **state)
         if (k == 20)
             te[ne++] = P * k + 0.3 * P;        /* spurious */
     }
-    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0 };
+    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0, 0 };
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     amb_diag d;
@@ -117,7 +117,7 @@ static void test_key_missed_and_spurious(void **state)
 static void test_key_advance_and_order(void **state)
 {
     (void)state;
-    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 2 * M_PI / 0.5, 0, 0 };   /* 0.5 s at most */
+    acq_angle_params p = { ACQ_ANGLE_KEY, 0, 2 * M_PI / 0.5, 0, 0, 0 };   /* 0.5 s at most */
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     double te[4] = { 0.0, 0.1, 0.2, 0.3 };
@@ -147,7 +147,7 @@ static void test_speed_mode(void **state)
 {
     (void)state;
     const double fs = 1000.0;
-    acq_angle_params p = { ACQ_ANGLE_SPEED, fs, 5.0, 0, 0 };
+    acq_angle_params p = { ACQ_ANGLE_SPEED, fs, 5.0, 0, 0, 0 };
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     assert_int_equal(acq_angle_zero_arbitrary(a), 1);
@@ -183,7 +183,7 @@ static void test_fault_injection(void **state)
     int ok = 0;
     for (long f = 0; f < 20 && !ok; f++) {
         amb_alloc_fail_after(f);
-        acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0 };
+        acq_angle_params p = { ACQ_ANGLE_KEY, 0, 0, 0, 0, 0 };
         acq_angle *a = NULL;
         amb_diag d;
         int rc = acq_angle_create(&p, &a);
@@ -217,7 +217,7 @@ static void step_marks(int faults, double *sd, double *scatter, acq_angle_stats 
                        acq_key_fault *fl3)
 {
     const double fs = 5000;
-    acq_angle_params p = { ACQ_ANGLE_KEY, fs, 0, 0, 0 };
+    acq_angle_params p = { ACQ_ANGLE_KEY, fs, 0, 0, 0, 0 };
     acq_angle *a = NULL;
     assert_int_equal(acq_angle_create(&p, &a), AMB_OK);
     amb_diag d;

@@ -146,7 +146,7 @@ static void test_ramp_exact_edges(void **state)
         x[i] = model(&MX, th);
         x[N + i] = model(&MY, th);
     }
-    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0, 0.0 };
+    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0, 0.0, 0.0 };
     acq_angle *ang = NULL;
     assert_int_equal(acq_angle_create(&ap, &ang), AMB_OK);
     synvec_params sp = { 64, 4, 1, 1.0, acq_angle_lag_s(ang, 1.0) };   /* the fit's look-ahead */
@@ -521,7 +521,7 @@ static void test_rs(void **state)
         x[N + i] = yv;
         x[2 * N + i] = (xv + yv) / sqrt(2.0);          /* r = (x + y)/sqrt 2 */
     }
-    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0, 0.0 };
+    acq_angle_params ap = { ACQ_ANGLE_KEY, fs, 0.0, 0.0, 0.0, 0.0 };
     acq_angle *ang = NULL;
     assert_int_equal(acq_angle_create(&ap, &ang), AMB_OK);
     double te[80];
