@@ -4,7 +4,9 @@
 # simulator was given, 95% intervals containing them (Method 2; Method 1 to the same
 # tolerances here, its intervals from 1 degree of freedom); --update-rig; a single run;
 # a log without its controller settings.
-# (--key ideal until the smoothed key angle lands.)
+# The ideal key on purpose: the tolerances are the identification's at 0.1 um noise; with
+# the sampled step key at 2.5 kHz (smoothed angle) Method 2's ks is 1.4 % off and its
+# interval misses it (measured on these runs), the open part of issue 11 for `interval`.
 set -u
 . "$(dirname "$0")/lib.bash"
 A="$AMBKIT"; R="$AMBKIT_SAMPLES/bath-rig.yaml"

@@ -141,7 +141,12 @@ static int simdata_make(const simset *set, simdata *s)
         o.nonlinear = set->nonlinear;
         o.speed_step = set->speed_step;
         o.wmax = set->wmax > 0 ? set->wmax : 5e4;
-        o.key_model = SIM_KEY_IDEAL;   /* until the smoothed key angle lands */
+        /* the ideal key on purpose: these sets test the identification to the noise
+         * limit (residual within 1.1 x noise, ks to its interval); with the sampled step
+         * key and the smoothed angle the residual is 1.08-1.26 x noise and ks is biased
+         * ~1.4 % at 2.5 kHz (the angle's slowly varying error, 0.05 sample rms), which is
+         * issue 11's open part for the identification */
+        o.key_model = SIM_KEY_IDEAL;
         simulate *sim = NULL;
         synvec_pipe *pipe = NULL;
         synvec_list l;
