@@ -1,7 +1,7 @@
 /* synvec.h - synchronous (1X, nX) vectors: the public type shared by acquisition,
  * identification and balancing.
  *
- * Convention (DESIGN.md): the synchronous vector X of a channel at order n is the complex
+ * Convention (docs/signals.md): the synchronous vector X of a channel at order n is the complex
  * amplitude with
  *
  *     x(t) ~ Re{ X e^{i n theta(t)} }

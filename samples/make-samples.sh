@@ -15,6 +15,10 @@ TRUE="--ki-r 92 --ki-s 101 --ks-r 0.29e6 --ks-s 0.33e6"
 # The rotor's residual unbalance (what balancing should find and cancel), 35 mm radius:
 RESID="--unbalance disk1:4g@60 --unbalance disk2:3g@200 --unbalance disk3:5g@300"
 NOISE="--noise-um 1.5"
+# The keyphasor as the rig's A/D records it: the 0/5 V step of a probe over a notch of
+# 90 deg, sampled at the log's rate (an edge known to +-half a sample), each edge with
+# 10 us rms of probe jitter (docs/signals.md). Kept in NOISE so every log gets it.
+NOISE="$NOISE --key step --key-width 90 --key-jitter 10us"
 
 # Three run-ups 200 -> 600 rad/s in 20 s at 5 kHz, kp the same on both axes.
 seed=11
