@@ -12,6 +12,7 @@
 #include "expm.h"
 #include "fe_dense.h"
 #include "fe_reduce.h"
+#include "sim_noise.h"
 
 /* Discretisation at one speed of the grid. */
 typedef struct grid_pt {
@@ -37,9 +38,7 @@ struct simulate {
     grid_pt g[2];
     double *x, *xn, *tmp;
     long long k;            /* next sample */
-    uint64_t rng[4];
-    int have_spare;
-    double spare;
+    sim_noise noise;        /* sensor noise generator */
     /* nonlinear */
     amb_nl *nl;             /* naxis */
     double *bf;             /* naxis x nx force inputs */
@@ -76,54 +75,6 @@ static double speed_rate(const simulate_opts *o, double t)
 {
     double tr = o->ramp_time > 0 ? o->ramp_time : o->duration;
     return tr > 0 && t < tr ? (o->w1 - o->w0) / tr : 0.0;
-}
-
-/* ---------------------------------------------------------------- noise */
-
-static uint64_t rotl(uint64_t x, int k)
-{
-    return (x << k) | (x >> (64 - k));
-}
-
-/* xoshiro256** (Blackman & Vigna 2018), seeded by splitmix64. */
-static uint64_t rng_next(uint64_t s[4])
-{
-    uint64_t r = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-    return r;
-}
-
-static void rng_seed(uint64_t s[4], uint64_t seed)
-{
-    for (int k = 0; k < 4; k++) {
-        uint64_t z = (seed += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        s[k] = z ^ (z >> 31);
-    }
-}
-
-/* A standard normal deviate (Box-Muller, both values used). */
-static double gauss(simulate *s)
-{
-    if (s->have_spare) {
-        s->have_spare = 0;
-        return s->spare;
-    }
-    double u1, u2;
-    do
-        u1 = (double)(rng_next(s->rng) >> 11) * 0x1.0p-53;
-    while (u1 <= 0.0);
-    u2 = (double)(rng_next(s->rng) >> 11) * 0x1.0p-53;
-    double r = sqrt(-2.0 * log(u1));
-    s->spare = r * sin(2.0 * M_PI * u2);
-    s->have_spare = 1;
-    return r * cos(2.0 * M_PI * u2);
 }
 
 /* ---------------------------------------------------------------- discretisation */
@@ -803,7 +754,7 @@ int simulate_create(const fe_model *m, const fe_damping *dmp, const simulate_opt
     for (size_t r = 0; r < nx; r++)
         s->x[r] = creal(c0 * F[r]);
 
-    rng_seed(s->rng, o->seed);
+    sim_noise_seed(&s->noise, o->seed);
     s->info.nchan = 2 * s->nsta + 3;
     s->info.nsamp = (long long)floor(o->duration * o->fs_hz + 0.5);
     s->info.nmode = nq;
@@ -886,7 +837,7 @@ int simulate_next(simulate *s, size_t nmax, acq_block *b)
             for (size_t r = 0; r < s->nq; r++)
                 y += row[r] * s->x[r];
             if (s->o.noise > 0)
-                y += s->o.noise * gauss(s);
+                y += s->o.noise * sim_noise_gauss(&s->noise);
             b->x[(1 + c) * st + q] = y;
         }
         b->x[(nch - 2) * st + q] = w;

@@ -315,6 +315,105 @@ static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
     return EXIT_DONE;
 }
 
+/* What the run was made of, for the summary. */
+typedef struct run_summary {
+    const char *path;           /* the rig file */
+    const rig *r;
+    const rotor_desc *d;
+    const simulate_info *in;
+    const amb_axis *ax;
+    const double *peak;         /* m, 2 nsta: peak |x|, |y| per station */
+    double fs;                  /* Hz */
+    long long nsamp;
+    const char *unb_text, *keytxt;
+    double elapsed;             /* s */
+} run_summary;
+
+static int summary_json(FILE *f, const run_args *a, const run_summary *u)
+{
+    const char *path = u->path, *unb_text = u->unb_text;
+    const rig *r = u->r;
+    const rotor_desc *d = u->d;
+    const simulate_info *in = u->in;
+    const double *peak = u->peak, fs = u->fs, elapsed = u->elapsed;
+    const long long nsamp = u->nsamp;
+    const size_t nsta = d->nsensor;
+    int status = EXIT_DONE;
+    json_t *root = json_object(), *st = json_array();
+    json_object_set_new(root, "log", json_string(a->out));
+    json_object_set_new(root, "rig", json_string(path));
+    json_object_set_new(root, "simulated", json_true());
+    json_object_set_new(root, "samples", json_integer(nsamp));
+    json_object_set_new(root, "fs_Hz", json_real(fs));
+    json_object_set_new(root, "duration_s", json_real(a->duration));
+    json_object_set_new(root, "speed_start_rad_per_s", json_real(a->w0));
+    json_object_set_new(root, "speed_end_rad_per_s", json_real(a->w1));
+    json_object_set_new(root, "unbalance", json_string(a->nunb ? unb_text : "none"));
+    json_object_set_new(root, "key_model", json_string(a->key_ideal ? "ideal" : "step"));
+    json_object_set_new(root, "key_width_deg", json_real(a->key_width));
+    json_object_set_new(root, "key_jitter_s", json_real(a->key_jitter));
+    json_object_set_new(root, "modes", json_integer((json_int_t)in->nmode));
+    json_object_set_new(root, "states", json_integer((json_int_t)in->nstate));
+    json_object_set_new(root, "max_real_part_per_s", json_real(in->max_real));
+    for (size_t k = 0; k < nsta; k++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "station", json_string(d->sensor[k].name));
+        json_object_set_new(o, "peak_x_m", json_real(peak[2 * k]));
+        json_object_set_new(o, "peak_y_m", json_real(peak[2 * k + 1]));
+        json_object_set_new(o, "clearance_m", json_real(clearance_of(r, &d->sensor[k])));
+        json_array_append_new(st, o);
+    }
+    json_object_set_new(root, "stations", st);
+    json_object_set_new(root, "elapsed_s", json_real(elapsed));
+    if (json_dumpf(root, f, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0)
+        status = EXIT_INTERNAL;
+    else
+        fputc('\n', f);
+    json_decref(root);
+    return status;
+}
+
+static void summary_text(FILE *f, const run_args *a, const run_summary *u)
+{
+    const char *path = u->path, *unb_text = u->unb_text, *keytxt = u->keytxt;
+    const rig *r = u->r;
+    const rotor_desc *d = u->d;
+    const simulate_info *in = u->in;
+    const amb_axis *ax = u->ax;
+    const double *peak = u->peak, fs = u->fs, elapsed = u->elapsed;
+    const long long nsamp = u->nsamp;
+    const size_t nsta = d->nsensor;
+    fprintf(f, "log          %s (SIMULATED)\n", a->out);
+    fprintf(f, "rig          %s (%s)\n", r->name[0] ? r->name : "(no name)", path);
+    fprintf(f, "samples      %lld at %.6g Hz, %.6g s\n", nsamp, fs, a->duration);
+    if (a->runup)
+        fprintf(f, "speed        %.6g -> %.6g rad/s (%.6g -> %.6g rpm)\n", a->w0, a->w1,
+                a->w0 * 30 / M_PI, a->w1 * 30 / M_PI);
+    else
+        fprintf(f, "speed        %.6g rad/s (%.6g rpm)\n", a->w0, a->w0 * 30 / M_PI);
+    fprintf(f, "unbalance    %s\n", a->nunb ? unb_text : "none");
+    fprintf(f, "noise        %.6g um rms, seed %llu\n", a->noise, a->seed);
+    fprintf(f, "key          %s\n", keytxt);
+    for (size_t j = 0; j < 2 * d->namb; j++)
+        fprintf(f, "bearing %s-%c  kp %.6g A/m, kint %.6g A/(m s), kd %.6g A s/m, fb %.6g rad/s, "
+                "ki %.6g N/A, ks %.6g N/m\n", d->amb[j / 2].name, j % 2 ? 's' : 'r',
+                ax[j].pid.kp, ax[j].pid.kint, ax[j].pid.kd, ax[j].pid.fb, ax[j].ki, ax[j].ks);
+    fprintf(f, "model        %zu modes (to %.4g rad/s), %zu states, %s; largest "
+            "eigenvalue real part %.4g 1/s\n", in->nmode, in->wmode_max, in->nstate,
+            a->nonlinear ? "nonlinear bearings, Runge-Kutta" : a->digital
+            ? "digital controller, exact discretisation" : "exact discretisation",
+            in->max_real);
+    fprintf(f, "\nstation  peak |x| [mm]  peak |y| [mm]  clearance [mm]\n");
+    for (size_t k = 0; k < nsta; k++) {
+        double cl = clearance_of(r, &d->sensor[k]);
+        fprintf(f, "%-7s  %13.4f  %13.4f  %14.3f%s\n", d->sensor[k].name, peak[2 * k] * 1e3,
+                peak[2 * k + 1] * 1e3, cl * 1e3,
+                cl > 0 && fmax(peak[2 * k], peak[2 * k + 1]) > cl
+                    ? "  the rotor would touch down here (no contact modelled)" : "");
+    }
+    fprintf(f, "\nelapsed      %.2f s\n", elapsed);
+}
+
 int cmd_simulate(int argc, char **argv, const amb_env *env)
 {
     run_args a;
@@ -505,70 +604,11 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
     double elapsed = (double)(clock() - c0) / CLOCKS_PER_SEC;
 
     /* summary */
-    FILE *f = env->out;
-    if (a.json) {
-        json_t *root = json_object(), *st = json_array();
-        json_object_set_new(root, "log", json_string(a.out));
-        json_object_set_new(root, "rig", json_string(path));
-        json_object_set_new(root, "simulated", json_true());
-        json_object_set_new(root, "samples", json_integer(nsamp));
-        json_object_set_new(root, "fs_Hz", json_real(so.fs_hz));
-        json_object_set_new(root, "duration_s", json_real(a.duration));
-        json_object_set_new(root, "speed_start_rad_per_s", json_real(a.w0));
-        json_object_set_new(root, "speed_end_rad_per_s", json_real(a.w1));
-        json_object_set_new(root, "unbalance", json_string(a.nunb ? unb_text : "none"));
-        json_object_set_new(root, "key_model", json_string(a.key_ideal ? "ideal" : "step"));
-        json_object_set_new(root, "key_width_deg", json_real(a.key_width));
-        json_object_set_new(root, "key_jitter_s", json_real(a.key_jitter));
-        json_object_set_new(root, "modes", json_integer((json_int_t)in->nmode));
-        json_object_set_new(root, "states", json_integer((json_int_t)in->nstate));
-        json_object_set_new(root, "max_real_part_per_s", json_real(in->max_real));
-        for (size_t k = 0; k < nsta; k++) {
-            json_t *o = json_object();
-            json_object_set_new(o, "station", json_string(d->sensor[k].name));
-            json_object_set_new(o, "peak_x_m", json_real(peak[2 * k]));
-            json_object_set_new(o, "peak_y_m", json_real(peak[2 * k + 1]));
-            json_object_set_new(o, "clearance_m", json_real(clearance_of(r, &d->sensor[k])));
-            json_array_append_new(st, o);
-        }
-        json_object_set_new(root, "stations", st);
-        json_object_set_new(root, "elapsed_s", json_real(elapsed));
-        if (json_dumpf(root, f, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0)
-            status = EXIT_INTERNAL;
-        else
-            fputc('\n', f);
-        json_decref(root);
-    } else {
-        fprintf(f, "log          %s (SIMULATED)\n", a.out);
-        fprintf(f, "rig          %s (%s)\n", r->name[0] ? r->name : "(no name)", path);
-        fprintf(f, "samples      %lld at %.6g Hz, %.6g s\n", nsamp, so.fs_hz, a.duration);
-        if (a.runup)
-            fprintf(f, "speed        %.6g -> %.6g rad/s (%.6g -> %.6g rpm)\n", a.w0, a.w1,
-                    a.w0 * 30 / M_PI, a.w1 * 30 / M_PI);
-        else
-            fprintf(f, "speed        %.6g rad/s (%.6g rpm)\n", a.w0, a.w0 * 30 / M_PI);
-        fprintf(f, "unbalance    %s\n", a.nunb ? unb_text : "none");
-        fprintf(f, "noise        %.6g um rms, seed %llu\n", a.noise, a.seed);
-        fprintf(f, "key          %s\n", keytxt);
-        for (size_t j = 0; j < 2 * d->namb; j++)
-            fprintf(f, "bearing %s-%c  kp %.6g A/m, kint %.6g A/(m s), kd %.6g A s/m, fb %.6g rad/s, "
-                    "ki %.6g N/A, ks %.6g N/m\n", d->amb[j / 2].name, j % 2 ? 's' : 'r',
-                    ax[j].pid.kp, ax[j].pid.kint, ax[j].pid.kd, ax[j].pid.fb, ax[j].ki, ax[j].ks);
-        fprintf(f, "model        %zu modes (to %.4g rad/s), %zu states, %s; largest "
-                "eigenvalue real part %.4g 1/s\n", in->nmode, in->wmode_max, in->nstate,
-                a.nonlinear ? "nonlinear bearings, Runge-Kutta" : a.digital
-                ? "digital controller, exact discretisation" : "exact discretisation",
-                in->max_real);
-        fprintf(f, "\nstation  peak |x| [mm]  peak |y| [mm]  clearance [mm]\n");
-        for (size_t k = 0; k < nsta; k++) {
-            double cl = clearance_of(r, &d->sensor[k]);
-            fprintf(f, "%-7s  %13.4f  %13.4f  %14.3f%s\n", d->sensor[k].name, peak[2 * k] * 1e3,
-                    peak[2 * k + 1] * 1e3, cl * 1e3,
-                    cl > 0 && fmax(peak[2 * k], peak[2 * k + 1]) > cl
-                        ? "  the rotor would touch down here (no contact modelled)" : "");
-        }
-        fprintf(f, "\nelapsed      %.2f s\n", elapsed);
-    }
+    run_summary u = { path, r, d, in, ax, peak, so.fs_hz, nsamp, unb_text, keytxt, elapsed };
+    if (a.json)
+        status = summary_json(env->out, &a, &u);
+    else
+        summary_text(env->out, &a, &u);
     for (size_t k = 0; k < nmeta; k++) {
         amb_free(meta[k].key);
         amb_free(meta[k].value);
