@@ -1,11 +1,11 @@
-# The Bath AMB / touchdown-bearing rig of Li (2015), as /work/shared/rigs/bath-rig.md
-# reconstructs it from the thesis (Chapter 2, Figure 3.1, Tables 2.1-2.2, 3.1-3.2).
+# The Bath AMB / touchdown-bearing rig of Li (2015), as reconstructed
+# from the thesis (Chapter 2, Figure 3.1, Tables 2.1-2.2, 3.1-3.2).
 # Every key is described in docs/rig.md. z runs from the drive (motor) end; nodes are
 # numbered from 1 at z = 0 to 15 at z = 800 mm. Check it with: ambkit rig bath-rig.yaml
 version: 1
 name: Bath AMB/TDB rig (Li 2015)
 sample_rate: 5 kHz            # dSPACE controller and logging rate
-axis_angle: 45 deg            # AMB r axis from +x; s is 90 deg further (DESIGN.md)
+axis_angle: 45 deg            # AMB r axis from +x; s is 90 deg further (docs/signals.md)
 
 materials:
   steel:   {E: 200 GPa, nu: 0.3, density: 7850 kg/m^3}   # stainless shaft
@@ -76,7 +76,7 @@ ambs:
     # s: {kp: 13500 A/m}
 
 # Displacement sensor stations, between each touchdown bearing and its AMB. The log
-# channels are already in mm (DESIGN.md's CSV example), so no calibration. Probes
+# channels are already in mm (the CSV of docs/logs.md), so no calibration. Probes
 # logged in volts would take a polynomial volts -> length per channel, e.g.
 # x_cal: [0 mm, 0.12706 mm/V]   (7.87 mV/um nominal, thesis section 2.8)
 sensors:

@@ -315,6 +315,101 @@ static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
     return EXIT_DONE;
 }
 
+/* The log's metadata: the controller keys of docs/logs.md first, then what made the
+ * run. 0, or -1 out of memory. */
+static int make_meta(acq_meta_item *meta, size_t *pn, const run_args *a,
+                     const simulate_opts *so, const model_cli *mc, const simulate_info *in,
+                     const char *path, const char *unb_text, char *keytxt, size_t nk)
+{
+    const rig *r = mc->r;
+    const rotor_desc *d = mc->desc;
+    char buf[256], seedtxt[32];
+    snprintf(seedtxt, sizeof seedtxt, "%llu", a->seed);
+    if (add_meta(meta, pn, "fs_hz", "%.10g", so->fs_hz) != 0 ||
+        bearing_meta(meta, pn, d, so->ax) != 0)
+        return -1;
+    if (a->runup)
+        snprintf(buf, sizeof buf, "run-up %.10g rad/s to %.10g rad/s in %.10g s (linear ramp)",
+                 a->w0, a->w1, a->duration);
+    else
+        snprintf(buf, sizeof buf, "constant %.10g rad/s (%.8g rpm)", a->w0, a->w0 * 30 / M_PI);
+    if (add_meta_s(meta, pn, "speed_profile", buf) != 0 ||
+        add_meta_s(meta, pn, "unbalance", a->nunb ? unb_text : "none") != 0 ||
+        add_meta(meta, pn, "noise_um", "%.10g", a->noise) != 0 ||
+        add_meta_s(meta, pn, "seed", seedtxt) != 0 ||
+        add_meta_s(meta, pn, "key_model", key_text(a, keytxt, nk)) != 0 ||
+        add_meta_s(meta, pn, "source", "SIMULATED by ambkit simulate (not measured)") != 0 ||
+        add_meta_s(meta, pn, "rig", r->name[0] ? r->name : path) != 0)
+        return -1;
+    snprintf(buf, sizeof buf, "Timoshenko FE %zu elements, %zu free-free modes to %.4g rad/s, "
+             "modal damping %.3g, %s bearings, %s", d->nelem, in->nmode,
+             in->wmode_max, mc->dmp ? mc->dmp->zeta : 0.0, a->nonlinear ? "nonlinear (eq. 2.8)"
+                                                                       : "linearised",
+             a->digital ? "digital PID at the sample rate (Tustin, hold, computation delay)"
+                        : "continuous PID");
+    return add_meta_s(meta, pn, "model", buf) != 0 ? -1 : 0;
+}
+
+/* Every block of the run into the writer (and the live stream), with the peak |x|, |y|
+ * of the 2 nsta displacement channels. AMB_EOF at the end (or on Ctrl-C while serving),
+ * else the error. */
+static int run_blocks(simulate *sim, size_t bs, acq_block *blk, acq_writer *w,
+                      cli_serve *srv, size_t ndisp, double *peak, long long *nsamp,
+                      amb_diag *diag)
+{
+    int rc;
+    while ((rc = simulate_next(sim, bs, blk)) == AMB_OK) {
+        for (size_t c = 0; c < ndisp; c++)
+            for (size_t k = 0; k < blk->nsamp; k++) {
+                double v = fabs(blk->x[(1 + c) * blk->stride + k]);
+                if (v > peak[c])
+                    peak[c] = v;
+            }
+        if ((rc = acq_writer_write(w, blk, diag)) != AMB_OK)
+            return rc;
+        *nsamp += (long long)blk->nsamp;
+        if (srv && (rc = cli_serve_push(srv, blk, diag)) != AMB_OK)
+            return rc == AMB_EOF ? AMB_EOF : rc;   /* Ctrl-C: end here, keep the log */
+    }
+    return rc;
+}
+
+/* The log's channels: t, x/y per station (the rig's names), speed, key. */
+static int set_channels(acq_channel *ch, size_t nch, const rig *r, const rotor_desc *d)
+{
+    int rc = acq_channel_set(&ch[0], "t", "s");
+    for (size_t k = 0; k < d->nsensor && rc == AMB_OK; k++) {
+        char xc[ACQ_NAME_MAX], yc[ACQ_NAME_MAX];
+        station_channels(r, &d->sensor[k], xc, yc, sizeof xc);
+        rc = acq_channel_set(&ch[1 + 2 * k], xc, "mm");
+        if (rc == AMB_OK)
+            rc = acq_channel_set(&ch[2 + 2 * k], yc, "mm");
+    }
+    if (rc == AMB_OK)
+        rc = acq_channel_set(&ch[nch - 2], r->map.speedchan[0] ? r->map.speedchan : "speed",
+                             "rad/s");
+    if (rc == AMB_OK)
+        rc = acq_channel_set(&ch[nch - 1], r->map.keychan[0] ? r->map.keychan : "key", "V");
+    return rc;
+}
+
+/* The --unbalance masses, and their description for the metadata. 0, or -1 with err. */
+static int parse_unbalances(const run_args *a, const model_cli *mc, rotor_unbalance *unb,
+                            char *text, size_t ntext, char *err, size_t nerr)
+{
+    text[0] = 0;
+    for (size_t k = 0; k < a->nunb; k++) {
+        char name[32];
+        if (model_cli_unbalance(mc, a->unb_spec[k], &unb[k], name, sizeof name, err,
+                                nerr) != 0)
+            return -1;
+        size_t used = strlen(text);
+        snprintf(text + used, ntext - used, "%s%s:%.6gg@%.6g:%.6gmm", k ? "; " : "", name,
+                 unb[k].m * 1e3, unb[k].alpha * 180 / M_PI, unb[k].e * 1e3);
+    }
+    return 0;
+}
+
 /* What the run was made of, for the summary. */
 typedef struct run_summary {
     const char *path;           /* the rig file */
@@ -436,7 +531,7 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
     amb_diag diag;
     amb_diag_init(&diag, path);
     rotor_unbalance unb[MAX_UNB];
-    char unb_name[MAX_UNB][32], unb_text[MAX_UNB * 48] = "";
+    char unb_text[MAX_UNB * 48] = "";
     amb_axis *ax = calloc(2 * d->namb + 1, sizeof *ax);
     acq_channel *ch = NULL;
     acq_meta_item meta[64];
@@ -450,18 +545,11 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
     memset(meta, 0, sizeof meta);
     if (!ax)
         goto fail;
-    for (size_t k = 0; k < a.nunb; k++) {
-        char err[256];
-        if (model_cli_unbalance(&mc, a.unb_spec[k], &unb[k], unb_name[k], sizeof unb_name[k],
-                                err, sizeof err) != 0) {
-            free(ax);
-            model_cli_release(&mc);
-            return amb_env_usage(env, "simulate", "--unbalance %s", err);
-        }
-        size_t used = strlen(unb_text);
-        snprintf(unb_text + used, sizeof unb_text - used, "%s%s:%.6gg@%.6g:%.6gmm",
-                 k ? "; " : "", unb_name[k], unb[k].m * 1e3, unb[k].alpha * 180 / M_PI,
-                 unb[k].e * 1e3);
+    char err[256];
+    if (parse_unbalances(&a, &mc, unb, unb_text, sizeof unb_text, err, sizeof err) != 0) {
+        free(ax);
+        model_cli_release(&mc);
+        return amb_env_usage(env, "simulate", "--unbalance %s", err);
     }
     model_cli_axes_apply(&ov, d, ax);
     if (nsta == 0) {
@@ -510,51 +598,14 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
     peak = calloc(2 * nsta, sizeof *peak);
     if (!ch || !peak)
         goto fail;
-    rc = acq_channel_set(&ch[0], "t", "s");
-    for (size_t k = 0; k < nsta && rc == AMB_OK; k++) {
-        char xc[ACQ_NAME_MAX], yc[ACQ_NAME_MAX];
-        station_channels(r, &d->sensor[k], xc, yc, sizeof xc);
-        rc = acq_channel_set(&ch[1 + 2 * k], xc, "mm");
-        if (rc == AMB_OK)
-            rc = acq_channel_set(&ch[2 + 2 * k], yc, "mm");
-    }
-    if (rc == AMB_OK)
-        rc = acq_channel_set(&ch[nch - 2], r->map.speedchan[0] ? r->map.speedchan : "speed",
-                             "rad/s");
-    if (rc == AMB_OK)
-        rc = acq_channel_set(&ch[nch - 1], r->map.keychan[0] ? r->map.keychan : "key", "V");
-    if (rc != AMB_OK) {
+    if ((rc = set_channels(ch, nch, r, d)) != AMB_OK) {
         rc = amb_diag_set(&diag, 0, 0, "bad channel name in the rig's sensor map");
         goto fail;
     }
 
-    /* metadata: the controller keys of docs/logs.md first, then what made the run */
-    char buf[256], seedtxt[32], keytxt[160];
-    snprintf(seedtxt, sizeof seedtxt, "%llu", a.seed);
+    char keytxt[160];
     rc = AMB_ENOMEM;
-    if (add_meta(meta, &nmeta, "fs_hz", "%.10g", so.fs_hz) != 0 ||
-        bearing_meta(meta, &nmeta, d, ax) != 0)
-        goto fail;
-    if (a.runup)
-        snprintf(buf, sizeof buf, "run-up %.10g rad/s to %.10g rad/s in %.10g s (linear ramp)",
-                 a.w0, a.w1, a.duration);
-    else
-        snprintf(buf, sizeof buf, "constant %.10g rad/s (%.8g rpm)", a.w0, a.w0 * 30 / M_PI);
-    if (add_meta_s(meta, &nmeta, "speed_profile", buf) != 0 ||
-        add_meta_s(meta, &nmeta, "unbalance", a.nunb ? unb_text : "none") != 0 ||
-        add_meta(meta, &nmeta, "noise_um", "%.10g", a.noise) != 0 ||
-        add_meta_s(meta, &nmeta, "seed", seedtxt) != 0 ||
-        add_meta_s(meta, &nmeta, "key_model", key_text(&a, keytxt, sizeof keytxt)) != 0 ||
-        add_meta_s(meta, &nmeta, "source", "SIMULATED by ambkit simulate (not measured)") != 0 ||
-        add_meta_s(meta, &nmeta, "rig", r->name[0] ? r->name : path) != 0)
-        goto fail;
-    snprintf(buf, sizeof buf, "Timoshenko FE %zu elements, %zu free-free modes to %.4g rad/s, "
-             "modal damping %.3g, %s bearings, %s", d->nelem, in->nmode,
-             in->wmode_max, mc.dmp ? mc.dmp->zeta : 0.0, a.nonlinear ? "nonlinear (eq. 2.8)"
-                                                                     : "linearised",
-             a.digital ? "digital PID at the sample rate (Tustin, hold, computation delay)"
-                       : "continuous PID");
-    if (add_meta_s(meta, &nmeta, "model", buf) != 0)
+    if (make_meta(meta, &nmeta, &a, &so, &mc, in, path, unb_text, keytxt, sizeof keytxt) != 0)
         goto fail;
 
     acq_writer_spec spec;
@@ -574,24 +625,7 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
         goto fail;
     long long nsamp = 0;
     size_t bs = srv ? (size_t)ceil(CLI_SERVE_BLOCK_S * so.fs_hz) : acq_block_samples(nch);
-    while ((rc = simulate_next(sim, bs, &blk)) == AMB_OK) {
-        for (size_t c = 0; c < 2 * nsta; c++)
-            for (size_t k = 0; k < blk.nsamp; k++) {
-                double v = fabs(blk.x[(1 + c) * blk.stride + k]);
-                if (v > peak[c])
-                    peak[c] = v;
-            }
-        rc = acq_writer_write(w, &blk, &diag);
-        if (rc != AMB_OK)
-            goto fail;
-        nsamp += (long long)blk.nsamp;
-        if (srv && (rc = cli_serve_push(srv, &blk, &diag)) != AMB_OK) {
-            if (rc == AMB_EOF)
-                break;          /* Ctrl-C: end the run here, keep the log so far */
-            goto fail;
-        }
-    }
-    if (rc != AMB_EOF)
+    if ((rc = run_blocks(sim, bs, &blk, w, srv, 2 * nsta, peak, &nsamp, &diag)) != AMB_EOF)
         goto fail;
     rc = cli_serve_close(srv, &diag);
     srv = NULL;
@@ -609,17 +643,7 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
         status = summary_json(env->out, &a, &u);
     else
         summary_text(env->out, &a, &u);
-    for (size_t k = 0; k < nmeta; k++) {
-        amb_free(meta[k].key);
-        amb_free(meta[k].value);
-    }
-    acq_block_release(&blk);
-    simulate_free(sim);
-    free(ch);
-    free(peak);
-    free(ax);
-    model_cli_release(&mc);
-    return status;
+    rc = AMB_OK;
 fail:
     cli_serve_close(srv, NULL);
     acq_writer_abort(w);
@@ -633,5 +657,5 @@ fail:
     free(peak);
     free(ax);
     model_cli_release(&mc);
-    return amb_env_fail(env, rc, &diag);
+    return rc == AMB_OK ? status : amb_env_fail(env, rc, &diag);
 }
