@@ -12,6 +12,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "acq_csv_row.h"
 #include "acq_meta.h"
 #include "acq_num.h"
 #include "acq_writer.h"
@@ -29,7 +30,11 @@ typedef struct csv {
     int eof;                   /* the input has no more bytes beyond len */
     long line;                 /* number of the last line taken */
     char sep;
-    size_t ncol;
+    char dec;                  /* decimal separator: '.', or ',' when sep is ';' */
+    size_t ncol;               /* channels: fields less the skipped ones */
+    size_t nfield;             /* fields per row; 0: ncol (none skipped) */
+    unsigned char *skip;       /* nfield flags (amb_alloc'd), nonzero: a field that is not
+                                  a channel (a leading pandas index); NULL: none */
     double *to_si;             /* ncol */
     int tcol;                  /* time column, -1 if none */
     double prev_t;             /* s, time of the last row delivered or parsed */
@@ -100,126 +105,21 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
     }
 }
 
-/* 1-based column of field k of the line (for messages only). */
-static long field_col(const char *ls, const char *le, char sep, size_t k)
-{
-    const char *p = ls;
-    while (k > 0 && p < le) {
-        if (*p == sep)
-            k--;
-        p++;
-    }
-    while (p < le && is_blank(*p, sep))
-        p++;
-    return (long)(p - ls) + 1;
-}
-
 static size_t count_fields(const char *ls, const char *le, char sep)
 {
-    size_t n = 1;
-    for (const char *p = ls; p < le; p++)
-        n += *p == sep;
-    return n;
-}
-
-/* Describe a field that is not a number (first bytes, printable). */
-static void show_field(const char *p, const char *le, char sep, char *out, size_t n)
-{
-    size_t k = 0;
-    while (p < le && *p != sep && k + 1 < n && k < 24) {
-        unsigned char ch = (unsigned char)*p++;
-        out[k++] = (ch >= 0x20 && ch < 0x7f) ? (char)ch : '?';
-    }
-    out[k] = '\0';
-}
-
-/* Parse one data row into dst[col * stride]. AMB_OK or AMB_EINPUT with d filled. */
-static int parse_row(csv *c, const char *ls, const char *le, double *dst, size_t stride,
-                     amb_diag *d)
-{
-    const char *p = ls;
-    const char sep = c->sep;
-    for (size_t col = 0; col < c->ncol; col++) {
-        while (p < le && is_blank(*p, sep))
-            p++;
-        double v;
-        const char *q, *fstart = p;
-        int r = acq_num_parse_term(p, &v, &q);   /* the line ends in a non-number byte */
-        if (r != ACQ_NUM_OK) {
-            long at = (long)(p - ls) + 1;
-            if (p == le || *p == sep)
-                return acq_diag_put(d, c->name, c->line, at, -1,
-                                    "empty field in column %zu ('%s'); expected a number",
-                                    col + 1, c->chan[col].name);
-            if (r == ACQ_NUM_NONFINITE)
-                return acq_diag_put(d, c->name, c->line, at, -1,
-                                    "NaN or Inf in column %zu ('%s'); expected a finite number",
-                                    col + 1, c->chan[col].name);
-            if (r == ACQ_NUM_RANGE)
-                return acq_diag_put(d, c->name, c->line, at, -1,
-                                    "number out of range in column %zu ('%s'); expected a finite number",
-                                    col + 1, c->chan[col].name);
-            char txt[32];
-            show_field(p, le, sep, txt, sizeof txt);
-            return acq_diag_put(d, c->name, c->line, at, -1,
-                                "'%s' in column %zu ('%s') is not a number; expected a number "
-                                "with '.' as decimal point", txt, col + 1, c->chan[col].name);
-        }
-        p = q;
-        while (p < le && is_blank(*p, sep))
-            p++;
-        v *= c->to_si[col];
-        if (c->to_si[col] > 1 && !(v - v == 0))   /* 1e308 Hz overflows in rad/s */
-            return acq_diag_put(d, c->name, c->line, (long)(fstart - ls) + 1, -1,
-                                "number out of range in column %zu ('%s'); expected a finite "
-                                "number", col + 1, c->chan[col].name);
-        dst[col * stride] = v;
-        if (col + 1 < c->ncol) {
-            if (p < le && *p == sep) {
-                p++;
-                continue;
-            }
-            if (p == le)
-                return acq_diag_put(d, c->name, c->line, (long)(p - ls) + 1, -1,
-                                    "%zu fields; expected %zu (one per column of the header)",
-                                    col + 1, c->ncol);
-            if (*p == ',' && p + 1 < le && (unsigned char)(p[1] - '0') < 10)
-                return acq_diag_put(d, c->name, c->line, (long)(p - ls) + 1, -1,
-                                    "decimal comma in column %zu; expected '.' as decimal point",
-                                    col + 1);
-            char txt[32];
-            show_field(p, le, sep, txt, sizeof txt);
-            return acq_diag_put(d, c->name, c->line, (long)(p - ls) + 1, -1,
-                                "'%s' after the number in column %zu; expected '%c' and the next field",
-                                txt, col + 1, sep == '\t' ? 't' : sep);
-        }
-    }
-    if (p != le) {
-        if (*p == ',' && sep != ',' && p + 1 < le && (unsigned char)(p[1] - '0') < 10)
-            return acq_diag_put(d, c->name, c->line, (long)(p - ls) + 1, -1,
-                                "decimal comma in column %zu; expected '.' as decimal point",
-                                c->ncol);
-        if (*p == sep)
-            return acq_diag_put(d, c->name, c->line, (long)(p - ls) + 1, -1,
-                                "%zu fields; expected %zu (one per column of the header)",
-                                count_fields(ls, le, sep), c->ncol);
-        char txt[32];
-        show_field(p, le, sep, txt, sizeof txt);
-        return acq_diag_put(d, c->name, c->line, (long)(p - ls) + 1, -1,
-                            "'%s' after the last number; expected the end of the line", txt);
-    }
-    return AMB_OK;
+    return acq_csv_row_nfields(ls, le, sep);
 }
 
 /* Check the time t (s) of the row on line `line` against the previous one. */
-static int check_time(csv *c, double t, const char *ls, const char *le, long line, amb_diag *d)
+static int check_time(csv *c, const acq_csv_row *row, double t, const char *ls, const char *le,
+                      long line, amb_diag *d)
 {
     if (!(fabs(t) <= ACQ_TIME_MAX))
-        return acq_diag_put(d, c->name, line, ls ? field_col(ls, le, c->sep, (size_t)c->tcol) : 0,
+        return acq_diag_put(d, c->name, line, ls ? acq_csv_row_col(row, ls, le, (size_t)c->tcol) : 0,
                             -1, "time %g s; expected |t| <= 1e12 s", t);
     if (c->have_prev) {
         double dt = t - c->prev_t;
-        long col = ls ? field_col(ls, le, c->sep, (size_t)c->tcol) : 0;
+        long col = ls ? acq_csv_row_col(row, ls, le, (size_t)c->tcol) : 0;
         if (!(dt > 0))
             return acq_diag_put(d, c->name, line, col, -1,
                                 "time %.9g s %s the previous sample's %.9g s; expected "
@@ -274,6 +174,9 @@ static int fill_block(csv *c, acq_block *b, amb_diag *d)
     b->first = c->nrow;
     b->seq = c->seq;
     b->gap_before = 0;
+    const acq_csv_row row = { c->name, c->sep, c->dec ? c->dec : '.',
+                              c->nfield ? c->nfield : c->ncol, c->skip, c->ncol, c->to_si,
+                              c->chan };
     size_t n = 0;
     while (n < c->blk) {
         const char *ls, *le;
@@ -292,11 +195,11 @@ static int fill_block(csv *c, acq_block *b, amb_diag *d)
                               "before the header row");
             goto fail;
         }
-        rc = parse_row(c, ls, le, b->x + n, b->stride, d);
+        rc = acq_csv_row_parse(&row, c->line, ls, le, b->x + n, b->stride, d);
         if (rc != AMB_OK)
             goto fail;
         if (c->tcol >= 0) {
-            rc = check_time(c, b->x[(size_t)c->tcol * b->stride + n], ls, le, c->line, d);
+            rc = check_time(c, &row, b->x[(size_t)c->tcol * b->stride + n], ls, le, c->line, d);
             if (rc != AMB_OK)
                 goto fail;
         }
@@ -363,6 +266,7 @@ static void csv_close(void *impl)
     amb_free(c->first_lines);
     amb_free(c->chan);
     amb_free(c->to_si);
+    amb_free(c->skip);
     amb_free(c->buf);
     amb_free(c);
 }

@@ -41,7 +41,7 @@ static size_t nonfinite_word(const char *p, const char *e)
     return 0;
 }
 
-static int slow_path(const char *p, const char *q, double *v)
+static int slow_path(const char *p, const char *q, char dec, double *v)
 {
     char buf[NUM_TEXT_MAX + 1];
     size_t n = (size_t)(q - p);
@@ -49,6 +49,11 @@ static int slow_path(const char *p, const char *q, double *v)
         return ACQ_NUM_SYNTAX;
     memcpy(buf, p, n);
     buf[n] = '\0';
+    if (dec != '.') {   /* strtod (C locale) wants '.' */
+        char *c = memchr(buf, dec, n);
+        if (c)
+            *c = '.';
+    }
     errno = 0;
     char *end;
     double x = strtod(buf, &end);
@@ -60,7 +65,7 @@ static int slow_path(const char *p, const char *q, double *v)
     return ACQ_NUM_OK;
 }
 
-int acq_num_parse_term(const char *p, double *v, const char **end)
+int acq_num_parse_dec(const char *p, char dec, double *v, const char **end)
 {
     const char *s = p;
     int neg = 0;
@@ -71,7 +76,7 @@ int acq_num_parse_term(const char *p, double *v, const char **end)
     while (is_digit(*s))
         m = m * 10 + (uint64_t)(*s++ - '0');
     long nint = (long)(s - d0), nfrac = 0;
-    if (*s == '.') {
+    if (*s == dec) {
         const char *f0 = ++s;
         while (is_digit(*s))
             m = m * 10 + (uint64_t)(*s++ - '0');
@@ -112,7 +117,12 @@ int acq_num_parse_term(const char *p, double *v, const char **end)
             return ACQ_NUM_OK;
         }
     }
-    return slow_path(p, s, v);
+    return slow_path(p, s, dec, v);
+}
+
+int acq_num_parse_term(const char *p, double *v, const char **end)
+{
+    return acq_num_parse_dec(p, '.', v, end);
 }
 
 /* The bounded form: the text goes through a terminated copy (numbers are short). */

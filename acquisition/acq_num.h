@@ -31,6 +31,8 @@ int acq_num_parse(const char *p, const char *e, double *v, const char **end);
 /* The same for text that is followed by a byte that cannot continue a number (a
  * separator, '\n', '\r', NUL, ...), so no end is needed: the CSV reader's fast path. */
 int acq_num_parse_term(const char *p, double *v, const char **end);
+/* The same with dec as the decimal separator ('.' or ','; '.' is then not one). */
+int acq_num_parse_dec(const char *p, char dec, double *v, const char **end);
 
 #ifdef __cplusplus
 }

@@ -55,6 +55,16 @@ static void check_same(const char *s)
         print_error("'%s' (terminated): got %.17g, strtod %.17g\n", t, c, b);
         fail();
     }
+    /* the same number with a decimal comma (European logs, fields split by ';') */
+    char *pt = strchr(t, '.');
+    if (pt)
+        *pt = ',';
+    t[strlen(s)] = ';';
+    if (acq_num_parse_dec(t, ',', &c, &end) != ACQ_NUM_OK || end != t + strlen(s)
+        || memcmp(&c, &b, sizeof c) != 0) {
+        print_error("'%s' (decimal comma): got %.17g, strtod %.17g\n", t, c, b);
+        fail();
+    }
 }
 
 /* A random decimal: sign, 1..25 digits (with leading zeros sometimes), a point
@@ -143,9 +153,13 @@ static void test_edges(void **state)
     assert_int_equal(parse_all("1e+", &v), ACQ_NUM_SYNTAX);
     assert_int_equal(parse_all("0x10", &v), 99);   /* stops after the 0 */
     assert_int_equal(parse_all("1,5", &v), 99);
+    const char *end;
+    assert_int_equal(acq_num_parse_dec("1.5;", ',', &v, &end), ACQ_NUM_OK);
+    assert_true(v == 1.0 && *end == '.');   /* with ',' as decimal separator '.' ends it */
+    assert_int_equal(acq_num_parse_dec(",25e1;", ',', &v, &end), ACQ_NUM_OK);
+    assert_true(v == 2.5 && *end == ';');
     /* the parser stops at the end it is given, not at a NUL */
     const char *s = "12345";
-    const char *end;
     assert_int_equal(acq_num_parse(s, s + 3, &v, &end), ACQ_NUM_OK);
     assert_true(v == 123.0 && end == s + 3);
 }

@@ -1,0 +1,46 @@
+/* acq_csv_row.h - one data row of a CSV rig log into numbers (the reader's inner loop).
+ *
+ * A row is nfield fields separated by sep; each field is a number with dec as its
+ * decimal separator ('.', or ',' in European files whose fields are separated by ';'),
+ * blanks around it allowed. A field flagged in skip (a leading pandas index column, say)
+ * is passed over up to the next separator and not stored; the others are the channels,
+ * stored in order, each multiplied by its factor to SI.
+ */
+#ifndef ACQ_CSV_ROW_H
+#define ACQ_CSV_ROW_H
+
+#include <stddef.h>
+
+#include "acq_source.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct acq_csv_row {
+    const char *name;           /* file name for messages */
+    char sep;                   /* field separator: ',' ';' '\t' ' ' */
+    char dec;                   /* decimal separator: '.' or ',' (not equal to sep) */
+    size_t nfield;              /* fields per row, skipped ones included */
+    const unsigned char *skip;  /* nfield flags, nonzero: not a channel; NULL: none */
+    size_t nchan;               /* stored fields: nfield less the skipped ones */
+    const double *to_si;        /* nchan factors to SI (1 for SI units) */
+    const acq_channel *chan;    /* nchan channels (their names go into messages) */
+} acq_csv_row;
+
+/* Parse the row [ls, le) on line `line` into dst[k * stride], k = 0 .. nchan-1. le[0]
+ * must be readable and not part of a number ('\n' or NUL): the fast parser stops on it.
+ * AMB_OK, or AMB_EINPUT with d (if not NULL) filled with line, column and the reason. */
+int acq_csv_row_parse(const acq_csv_row *r, long line, const char *ls, const char *le,
+                      double *dst, size_t stride, amb_diag *d);
+
+/* Fields of the row [ls, le): separators + 1. */
+size_t acq_csv_row_nfields(const char *ls, const char *le, char sep);
+
+/* 1-based byte column of channel k's field in the row (for messages). */
+long acq_csv_row_col(const acq_csv_row *r, const char *ls, const char *le, size_t k);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
