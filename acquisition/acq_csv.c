@@ -1,6 +1,7 @@
 /* acq_csv.c - the CSV rig-log reader: metadata, header, rows of numbers, in blocks.
  *
- * The input goes through one buffer of BUF_BYTES; a line must fit in it. Rows are parsed
+ * The input goes through one buffer of BUF_BYTES (+ a sentinel and ACQ_NUM_PAD bytes the
+ * number parser may read past a line's end); a line must fit in it. Rows are parsed
  * in place with acq_num_parse (no copies, no strtod on the fast path) straight into the
  * block, channel-major, already multiplied by each channel's factor to SI.
  */
@@ -83,7 +84,7 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
             c->pos = 0;
         }
         if (c->len == c->bufcap && c->bufcap < BUF_BYTES) {   /* the input grew */
-            char *nb = amb_realloc(c->buf, BUF_BYTES + 1, 1);
+            char *nb = amb_realloc(c->buf, BUF_BYTES + 1 + ACQ_NUM_PAD, 1);
             if (!nb)
                 return AMB_ENOMEM;
             c->buf = nb;
@@ -101,7 +102,8 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
         if (got == 0)
             c->eof = 1;
         c->len += got;
-        c->buf[c->len] = '\n';   /* a sentinel: the last line ends in a non-number byte */
+        /* a sentinel: the last line ends in a non-number byte; then the row parser's pad */
+        memset(c->buf + c->len, '\n', 1 + ACQ_NUM_PAD);
     }
 }
 
@@ -504,7 +506,7 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
     c->bufcap = BUF_BYTES;
     if (acq_input_size(in) >= 0 && acq_input_size(in) < (long long)BUF_BYTES)
         c->bufcap = (size_t)acq_input_size(in) + 1;
-    c->buf = amb_alloc(c->bufcap + 1, 1);   /* + the sentinel */
+    c->buf = amb_alloc(c->bufcap + 1 + ACQ_NUM_PAD, 1);   /* + the sentinel, the pad */
     if (!c->buf)
         goto fail;
 

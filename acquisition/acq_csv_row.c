@@ -2,6 +2,11 @@
 #include "acq_csv_row.h"
 
 #include "acq_num.h"
+#include "acq_num_fast.h"
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 static int is_blank(char ch, char sep)
 {
@@ -115,7 +120,7 @@ static int bad_after(const acq_csv_row *r, long line, const char *ls, const char
                         txt, f + 1, r->sep == '\t' ? 't' : r->sep);
 }
 
-int acq_csv_row_parse(const acq_csv_row *r, long line, const char *ls, const char *le,
+static int parse_seq(const acq_csv_row *r, long line, const char *ls, const char *le,
                       double *dst, size_t stride, amb_diag *d)
 {
     const char *p = ls;
@@ -130,7 +135,7 @@ int acq_csv_row_parse(const acq_csv_row *r, long line, const char *ls, const cha
                 p++;
             double v;
             const char *q, *fstart = p;
-            int rc = acq_num_parse_dec(p, dec, &v, &q);   /* the line ends in a non-number byte */
+            int rc = acq_num_parse_padded(p, dec, &v, &q);   /* le + ACQ_NUM_PAD readable */
             if (rc != ACQ_NUM_OK)
                 return bad_number(r, line, ls, le, p, rc, f, ch, d);
             p = q;
@@ -156,4 +161,64 @@ int acq_csv_row_parse(const acq_csv_row *r, long line, const char *ls, const cha
     if (p != le)
         return bad_after(r, line, ls, le, p, r->nfield - 1, d);
     return AMB_OK;
+}
+
+#ifdef __SSE2__
+/* The byte offsets of the row's separators into at[] (16 bytes at a time: reads up to 15
+ * bytes past le, within the pad). Returns their number, or max + 1 if there are more. */
+static size_t find_seps(const char *ls, const char *le, char sep, unsigned *at, size_t max)
+{
+    const __m128i vs = _mm_set1_epi8(sep);
+    size_t n = 0;
+    for (const char *p = ls; p < le; p += 16) {
+        __m128i c = _mm_loadu_si128((const __m128i *)(const void *)p);
+        unsigned mask = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c, vs));
+        if (le - p < 16)
+            mask &= (1u << (le - p)) - 1;
+        while (mask) {
+            if (n == max)
+                return max + 1;
+            at[n++] = (unsigned)(p - ls) + (unsigned)__builtin_ctz(mask);
+            mask &= mask - 1;
+        }
+    }
+    return n;
+}
+
+/* The rows as loggers write them (no blanks, no skipped fields, every field a number
+ * that ends at its separator): the separators first, then each field on its own, so
+ * the fields' parses do not wait on each other. 0 if the row is not such a row. */
+static int parse_plain(const acq_csv_row *r, const char *ls, const char *le, double *dst,
+                       size_t stride)
+{
+    unsigned at[ACQ_CHAN_MAX + 1];
+    size_t nf = r->nfield;
+    if (nf > ACQ_CHAN_MAX + 1 || r->skip || (size_t)(le - ls) > 0xffffffffu
+        || find_seps(ls, le, r->sep, at, nf - 1) != nf - 1)
+        return 0;
+    at[nf - 1] = (unsigned)(le - ls);
+    const char *p = ls;
+    int ok = 1;
+    for (size_t f = 0; f < nf; f++) {
+        double v = 0;
+        const char *q = NULL;
+        ok &= acq_num_fast(p, r->dec, &v, &q) == ACQ_NUM_OK;
+        ok &= q == ls + at[f];
+        v *= r->to_si[f];
+        ok &= v - v == 0;   /* finite (1e308 Hz in rad/s is not): else parse_seq says so */
+        dst[f * stride] = v;
+        p = ls + at[f] + 1;
+    }
+    return ok;
+}
+#endif
+
+int acq_csv_row_parse(const acq_csv_row *r, long line, const char *ls, const char *le,
+                      double *dst, size_t stride, amb_diag *d)
+{
+#ifdef __SSE2__
+    if (parse_plain(r, ls, le, dst, stride))
+        return AMB_OK;
+#endif
+    return parse_seq(r, line, ls, le, dst, stride, d);
 }

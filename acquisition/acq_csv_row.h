@@ -29,7 +29,8 @@ typedef struct acq_csv_row {
 } acq_csv_row;
 
 /* Parse the row [ls, le) on line `line` into dst[k * stride], k = 0 .. nchan-1. le[0]
- * must be readable and not part of a number ('\n' or NUL): the fast parser stops on it.
+ * must not be part of a number ('\n' or NUL): the fast parser stops on it; it reads up
+ * to ACQ_NUM_PAD bytes past le (acq_num.h), which must be readable.
  * AMB_OK, or AMB_EINPUT with d (if not NULL) filled with line, column and the reason. */
 int acq_csv_row_parse(const acq_csv_row *r, long line, const char *ls, const char *le,
                       double *dst, size_t stride, amb_diag *d);

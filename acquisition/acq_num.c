@@ -1,5 +1,6 @@
-/* acq_num.c - Clinger's fast path with a strtod fallback (see acq_num.h). */
+/* acq_num.c - eight digits at a time, Clinger's fast path, a strtod fallback (acq_num.h). */
 #include "acq_num.h"
+#include "acq_num_fast.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -142,4 +143,10 @@ int acq_num_parse(const char *p, const char *e, double *v, const char **end)
         *end = p + (q - buf);
     }
     return rc;
+}
+
+int acq_num_parse_padded(const char *p, char dec, double *v, const char **end)
+{
+    int rc = acq_num_fast(p, dec, v, end);
+    return rc == ACQ_NUM_OK ? rc : acq_num_parse_dec(p, dec, v, end);
 }

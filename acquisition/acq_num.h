@@ -34,6 +34,12 @@ int acq_num_parse_term(const char *p, double *v, const char **end);
 /* The same with dec as the decimal separator ('.' or ','; '.' is then not one). */
 int acq_num_parse_dec(const char *p, char dec, double *v, const char **end);
 
+/* The same, faster: reads the ACQ_NUM_PAD bytes from p whatever the number's length
+ * (so they must be readable), and takes up to 7 integer and 7 fraction digits without
+ * an exponent eight bytes at a time (acq_num_fast.h); the others go to acq_num_parse_dec. */
+#define ACQ_NUM_PAD 24
+int acq_num_parse_padded(const char *p, char dec, double *v, const char **end);
+
 #ifdef __cplusplus
 }
 #endif

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "acq_csv_row.h"
+#include "acq_num.h"
 
 static acq_channel chan[3] = { { "t", "s", ACQ_Q_TIME, 1 }, { "xA", "mm", ACQ_Q_LENGTH, 1e-3 },
                                { "v", "V", ACQ_Q_VOLTAGE, 1 } };
@@ -19,8 +20,13 @@ static const double to_si[3] = { 1, 1e-3, 1 };
 /* Parse the text (its own NUL is the terminator) with row r; dst gets 3 values. */
 static int parse(const acq_csv_row *r, const char *text, double *dst, amb_diag *d)
 {
+    char buf[128 + ACQ_NUM_PAD];   /* the row parser reads up to ACQ_NUM_PAD bytes past */
+    size_t n = strlen(text);
+    assert_true(n < 128);
+    memcpy(buf, text, n);
+    memset(buf + n, '\n', ACQ_NUM_PAD);
     amb_diag_init(d, "row.csv");
-    return acq_csv_row_parse(r, 7, text, text + strlen(text), dst, 1, d);
+    return acq_csv_row_parse(r, 7, buf, buf + n, dst, 1, d);
 }
 
 static void test_decimal_comma(void **state)

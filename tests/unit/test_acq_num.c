@@ -55,6 +55,15 @@ static void check_same(const char *s)
         print_error("'%s' (terminated): got %.17g, strtod %.17g\n", t, c, b);
         fail();
     }
+    /* the padded form (eight digits at a time), as the CSV row parser calls it */
+    char pad[128 + ACQ_NUM_PAD];
+    memset(pad, '\n', sizeof pad);
+    memcpy(pad, t, strlen(t));
+    if (acq_num_parse_padded(pad, '.', &c, &end) != ACQ_NUM_OK || end != pad + strlen(s)
+        || memcmp(&c, &b, sizeof c) != 0) {
+        print_error("'%s' (padded): got %.17g, strtod %.17g\n", t, c, b);
+        fail();
+    }
     /* the same number with a decimal comma (European logs, fields split by ';') */
     char *pt = strchr(t, '.');
     if (pt)
@@ -63,6 +72,12 @@ static void check_same(const char *s)
     if (acq_num_parse_dec(t, ',', &c, &end) != ACQ_NUM_OK || end != t + strlen(s)
         || memcmp(&c, &b, sizeof c) != 0) {
         print_error("'%s' (decimal comma): got %.17g, strtod %.17g\n", t, c, b);
+        fail();
+    }
+    memcpy(pad, t, strlen(t));
+    if (acq_num_parse_padded(pad, ',', &c, &end) != ACQ_NUM_OK || end != pad + strlen(s)
+        || memcmp(&c, &b, sizeof c) != 0) {
+        print_error("'%s' (padded, decimal comma): got %.17g, strtod %.17g\n", t, c, b);
         fail();
     }
 }
