@@ -5,8 +5,10 @@ if(NOT COMEDI_FOUND)
 endif()
 add_library(amb_acq STATIC ${ACQ_SOURCES})
 target_include_directories(amb_acq PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)   # crc32 of .amb blocks
-target_link_libraries(amb_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB ${MATH_LIB})
+pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
+pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)   # crc32 of .amb blocks, folded
+target_link_libraries(amb_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB
+                      PkgConfig::ISAL ${MATH_LIB})
 if(COMEDI_FOUND)
   target_link_libraries(amb_acq PUBLIC PkgConfig::COMEDI)
   target_compile_definitions(amb_acq PUBLIC AMBKIT_HAVE_COMEDI=1)

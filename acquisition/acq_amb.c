@@ -4,7 +4,7 @@
 
 #include <math.h>
 #include <string.h>
-#include <zlib.h>
+#include <isa-l/crc.h>
 
 static const unsigned char blk_magic[4] = { 'A', 'B', 'L', 'K' };
 static const unsigned char end_magic[4] = { 'A', 'E', 'N', 'D' };
@@ -63,17 +63,11 @@ float acq_amb_get_f32(const unsigned char *p)
     return v;
 }
 
-/* zlib's crc32 takes a uInt length: feed large buffers in pieces. */
+/* The CRC-32 of zlib and gzip, by ISA-L's folded (carry-less multiply) form: tens of
+ * GB/s, against zlib's 1.5 GB/s; the same numbers (tests/unit/test_acq_amb.c checks). */
 static uint32_t crc_of(const unsigned char *p, size_t n)
 {
-    uLong c = crc32(0L, Z_NULL, 0);
-    while (n > 0) {
-        uInt k = n > (1u << 30) ? (1u << 30) : (uInt)n;
-        c = crc32(c, p, k);
-        p += k;
-        n -= k;
-    }
-    return (uint32_t)c;
+    return crc32_gzip_refl(0, p, (uint64_t)n);
 }
 
 int acq_amb_prefix_decode(const unsigned char *p, size_t *len, amb_diag *d)
@@ -337,17 +331,25 @@ int acq_amb_block_decode(const acq_amb_header *h, const acq_amb_head *hd,
         for (size_t i = 0; i < n; i++)
             t[i] = hd->t0 + (double)i * dt;
     }
-    /* One pass over the frames (frame-major), each value to its channel's row in SI;
-     * a float's exponent bits all set means NaN or Inf, collected and checked after. */
+    /* Channel by channel (the block is in cache), each value to SI with no branch: a
+     * float's exponent bits all set means NaN or Inf, collected and checked after. The
+     * locals keep the compiler from reloading the tables after every store. */
     uint32_t bad = 0;
-    for (size_t i = 0; i < n; i++)
-        for (size_t k = 0; k < ns; k++, q += 4) {
-            uint32_t u = get32(q);
+    const size_t stride = b->stride, step = 4 * ns;
+    for (size_t k = 0; k < ns; k++) {
+        double *restrict x = b->x + h->col[k] * stride;
+        const double s = h->scale[k];
+        const unsigned char *qk = q + 4 * k;
+        uint32_t bk = 0;
+        for (size_t i = 0; i < n; i++, qk += step) {
+            uint32_t u = get32(qk);
             float v;
             memcpy(&v, &u, sizeof v);
-            bad |= (u & 0x7f800000u) == 0x7f800000u;
-            b->x[h->col[k] * b->stride + i] = (double)v * h->scale[k];
+            bk |= (u & 0x7f800000u) == 0x7f800000u;
+            x[i] = (double)v * s;
         }
+        bad |= bk;
+    }
     if (bad)
         for (size_t k = 0; k < ns; k++) {
             const double *x = b->x + h->col[k] * b->stride;

@@ -9,6 +9,7 @@ PKGS=(
   libarpack2-dev libmatio-dev libfyaml-dev libjansson-dev libcmocka-dev libcomedi-dev
   libopencv-dev libopencv-contrib-dev fonts-dejavu-core
   libpng-dev python3 python3-numpy zlib1g-dev jq time
+  libisal-dev
 )
 
 missing=()
