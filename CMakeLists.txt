@@ -38,6 +38,7 @@ pkg_check_modules(COMEDI IMPORTED_TARGET comedilib)
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIB cholmod REQUIRED)
 find_library(UMFPACK_LIB umfpack REQUIRED)
+find_library(KLU_LIB klu REQUIRED)
 find_library(SSCONFIG_LIB suitesparseconfig REQUIRED)
 find_library(LAPACKE_LIB lapacke REQUIRED)
 find_library(LAPACK_LIB lapack REQUIRED)
@@ -47,7 +48,7 @@ find_library(MATH_LIB m)
 
 add_library(amb_linalg INTERFACE)
 target_include_directories(amb_linalg INTERFACE ${SUITESPARSE_INCLUDE_DIR})
-target_link_libraries(amb_linalg INTERFACE ${UMFPACK_LIB} ${CHOLMOD_LIB} ${SSCONFIG_LIB}
+target_link_libraries(amb_linalg INTERFACE ${KLU_LIB} ${UMFPACK_LIB} ${CHOLMOD_LIB} ${SSCONFIG_LIB}
   ${ARPACK_LIB} ${LAPACKE_LIB} ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
 
 enable_testing()

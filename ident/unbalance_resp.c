@@ -5,13 +5,12 @@
 #include <math.h>
 #include <string.h>
 
-#include <cholmod.h>
 #include <lapacke.h>
-#include <umfpack.h>
 
 #include "amb_base.h"
 #include "fe_dense.h"
 #include "fe_reduce.h"
+#include "unbalance_sparse.h"
 
 struct unbalance_resp {
     const fe_model *m;
@@ -38,13 +37,7 @@ struct unbalance_resp {
     double *sen_rows;       /* naxis x nc */
     double *brg_rows;       /* naxis x nc (also the bearing force inputs) */
     double *unb_rows;       /* 2 nl x nc: x, y of each table unbalance node */
-    /* sparse path: union pattern of the FE matrices and the bearing couplings */
-    size_t nnz;
-    SuiteSparse_long *p, *i;
-    double *mx, *kx, *gx;
-    long *pos;              /* naxis x 8: [row a][col b] sensor block then bearing block */
-    void *symbolic;
-    double control[UMFPACK_CONTROL];
+    unbalance_sparse *sp;   /* sparse path: pattern, values, ordering (KLU or UMFPACK) */
 };
 
 struct unbalance_resp_work {
@@ -53,7 +46,7 @@ struct unbalance_resp_work {
     double complex *Y;      /* n x ncolmax solutions */
     double complex *Z;      /* dense: n x n */
     lapack_int *ipiv;
-    double *zx, *zz, *bx, *bz, *xx, *xz;   /* sparse */
+    unbalance_sparse_work *sw;             /* sparse */
     double complex *RY, *VY;               /* readouts of the last solve */
     double complex *F;                     /* n */
 };
@@ -68,109 +61,6 @@ struct unbalance_resp_table {
 };
 
 /* ---------------------------------------------------------------- plan */
-
-static long find_pos(const SuiteSparse_long *p, const SuiteSparse_long *i, size_t row, size_t col)
-{
-    SuiteSparse_long lo = p[col], hi = p[col + 1];
-    while (lo < hi) {
-        SuiteSparse_long mid = lo + (hi - lo) / 2;
-        if ((size_t)i[mid] < row)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo < p[col + 1] && (size_t)i[lo] == row ? (long)lo : -1;
-}
-
-/* Union pattern: FE pattern plus the 2x2 blocks bearing rows x sensor columns. */
-static int build_sparse(unbalance_resp *r)
-{
-    const fe_model *m = r->m;
-    int rc = AMB_ENOMEM;
-    cholmod_common cc;
-    cholmod_triplet *t = NULL;
-    cholmod_sparse *a = NULL;
-    cholmod_l_start(&cc);
-    cc.print = 0;
-    size_t nz = m->nnz + 4 * r->naxis;
-    t = cholmod_l_allocate_triplet(r->n, r->n, nz, 0, CHOLMOD_PATTERN, &cc);
-    if (!t)
-        goto done;
-    SuiteSparse_long *ti = t->i, *tj = t->j;
-    size_t k = 0;
-    for (size_t c = 0; c < r->n; c++)
-        for (fe_idx q = m->p[c]; q < m->p[c + 1]; q++) {
-            ti[k] = m->i[q];
-            tj[k++] = (SuiteSparse_long)c;
-        }
-    for (size_t j = 0; j < r->naxis; j++)
-        for (int ra = 0; ra < 2; ra++)
-            for (int cb = 0; cb < 2; cb++) {
-                ti[k] = (SuiteSparse_long)(4 * r->brg_node[j] + (size_t)ra);
-                tj[k++] = (SuiteSparse_long)(4 * r->sen_node[j] + (size_t)cb);
-            }
-    t->nnz = k;
-    a = cholmod_l_triplet_to_sparse(t, nz, &cc);
-    if (!a)
-        goto done;
-    const SuiteSparse_long *ap = a->p, *ai = a->i;
-    r->nnz = (size_t)ap[r->n];
-    r->p = amb_alloc(r->n + 1, sizeof *r->p);
-    r->i = amb_alloc(r->nnz, sizeof *r->i);
-    r->mx = amb_calloc(r->nnz, sizeof *r->mx);
-    r->kx = amb_calloc(r->nnz, sizeof *r->kx);
-    r->gx = amb_calloc(r->nnz, sizeof *r->gx);
-    r->pos = amb_alloc(8 * r->naxis + 1, sizeof *r->pos);
-    if (!r->p || !r->i || !r->mx || !r->kx || !r->gx || !r->pos)
-        goto done;
-    memcpy(r->p, ap, (r->n + 1) * sizeof *r->p);
-    memcpy(r->i, ai, r->nnz * sizeof *r->i);
-    for (size_t c = 0; c < r->n; c++)
-        for (fe_idx q = m->p[c]; q < m->p[c + 1]; q++) {
-            long at = find_pos(r->p, r->i, (size_t)m->i[q], c);
-            r->mx[at] += m->mx[q];
-            r->kx[at] += m->kx[q];
-            r->gx[at] += m->gx[q];
-        }
-    for (size_t j = 0; j < r->naxis; j++)
-        for (int ra = 0; ra < 2; ra++)
-            for (int cb = 0; cb < 2; cb++) {
-                size_t row = 4 * r->brg_node[j] + (size_t)ra;
-                r->pos[8 * j + 2 * (size_t)ra + (size_t)cb] =
-                    find_pos(r->p, r->i, row, 4 * r->sen_node[j] + (size_t)cb);
-                r->pos[8 * j + 4 + 2 * (size_t)ra + (size_t)cb] =
-                    find_pos(r->p, r->i, row, 4 * r->brg_node[j] + (size_t)cb);
-            }
-    rc = AMB_OK;
-done:
-    cholmod_l_free_sparse(&a, &cc);
-    cholmod_l_free_triplet(&t, &cc);
-    cholmod_l_finish(&cc);
-    return rc;
-}
-
-/* Z values of the sparse path at speed w with axes ax: K - w^2 M + i w^2 G + bearings
- * (the damping is the low-rank term). */
-static void sparse_values(const unbalance_resp *r, double w, const amb_axis *ax, double *zx,
-                          double *zz)
-{
-    for (size_t k = 0; k < r->nnz; k++) {
-        zx[k] = r->kx[k] - w * w * r->mx[k];
-        zz[k] = w * w * r->gx[k];
-    }
-    for (size_t j = 0; j < r->naxis; j++) {
-        double complex al = ax[j].ki * amb_model_ctrl(&ax[j], I * w), be = -ax[j].ks;
-        for (int a = 0; a < 2; a++)
-            for (int b = 0; b < 2; b++) {
-                double uu = r->u[j][a] * r->u[j][b];
-                long ps = r->pos[8 * j + 2 * a + b], pb = r->pos[8 * j + 4 + 2 * a + b];
-                zx[ps] += creal(al) * uu;
-                zz[ps] += cimag(al) * uu;
-                zx[pb] += creal(be) * uu;
-                zz[pb] += cimag(be) * uu;
-            }
-    }
-}
 
 int unbalance_resp_create(const fe_model *m, const fe_damping *dmp,
                           const unbalance_resp_opts *o, unbalance_resp **out, amb_diag *diag)
@@ -263,32 +153,11 @@ int unbalance_resp_create(const fe_model *m, const fe_damping *dmp,
     } else {
         size_t nd = o && o->ndamp ? o->ndamp : 16;
         r->rd = dmp ? (dmp->nmode < nd ? dmp->nmode : nd) : 0;
-        rc = build_sparse(r);
+        rc = unbalance_sparse_create(m, r->naxis, r->brg_node, r->sen_node,
+                                     (const double (*)[2])r->u, r->ax0,
+                                     o ? o->sparse_umfpack : 0, &r->sp);
         if (rc != AMB_OK)
             goto done;
-        rc = AMB_ENOMEM;
-        double *zx = amb_alloc(r->nnz, sizeof *zx), *zz = amb_alloc(r->nnz, sizeof *zz);
-        if (!zx || !zz) {
-            amb_free(zx);
-            amb_free(zz);
-            goto done;
-        }
-        sparse_values(r, 100.0, r->ax0, zx, zz);
-        umfpack_zl_defaults(r->control);
-        r->control[UMFPACK_IRSTEP] = 0;    /* partial pivoting is accurate enough here */
-        /* the pattern is symmetric but for the bearing-sensor blocks: the symmetric
-         * strategy keeps the band of the FE chain (AMD on A + A^T) */
-        r->control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
-        double info[UMFPACK_INFO];
-        SuiteSparse_long st = umfpack_zl_symbolic((SuiteSparse_long)r->n, (SuiteSparse_long)r->n,
-                                                  r->p, r->i, zx, zz, &r->symbolic, r->control,
-                                                  info);
-        amb_free(zx);
-        amb_free(zz);
-        if (st != UMFPACK_OK) {
-            rc = st == UMFPACK_ERROR_out_of_memory ? AMB_ENOMEM : AMB_ESINGULAR;
-            goto done;
-        }
     }
     rc = AMB_OK;
 done:
@@ -312,14 +181,7 @@ unbalance_resp *unbalance_resp_free(unbalance_resp *r)
         amb_free(r->sen_rows);
         amb_free(r->brg_rows);
         amb_free(r->unb_rows);
-        amb_free(r->p);
-        amb_free(r->i);
-        amb_free(r->mx);
-        amb_free(r->kx);
-        amb_free(r->gx);
-        amb_free(r->pos);
-        if (r->symbolic)
-            umfpack_zl_free_symbolic(&r->symbolic);
+        unbalance_sparse_free(r->sp);
         amb_free(r);
     }
     return NULL;
@@ -362,13 +224,7 @@ int unbalance_resp_work_create(const unbalance_resp *p, unbalance_resp_work **ou
         w->ipiv = amb_alloc(n, sizeof *w->ipiv);
         ok = ok && w->Z && w->ipiv;
     } else {
-        w->zx = amb_alloc(p->nnz, sizeof *w->zx);
-        w->zz = amb_alloc(p->nnz, sizeof *w->zz);
-        w->bx = amb_alloc(n, sizeof *w->bx);
-        w->bz = amb_alloc(n, sizeof *w->bz);
-        w->xx = amb_alloc(n, sizeof *w->xx);
-        w->xz = amb_alloc(n, sizeof *w->xz);
-        ok = ok && w->zx && w->zz && w->bx && w->bz && w->xx && w->xz;
+        ok = ok && unbalance_sparse_work_create(p->sp, &w->sw) == AMB_OK;
     }
     if (!ok) {
         unbalance_resp_work_free(w);
@@ -387,12 +243,7 @@ unbalance_resp_work *unbalance_resp_work_free(unbalance_resp_work *w)
         amb_free(w->VY);
         amb_free(w->Z);
         amb_free(w->ipiv);
-        amb_free(w->zx);
-        amb_free(w->zz);
-        amb_free(w->bx);
-        amb_free(w->bz);
-        amb_free(w->xx);
-        amb_free(w->xz);
+        unbalance_sparse_work_free(w->sw);
         amb_free(w);
     }
     return NULL;
@@ -460,34 +311,24 @@ static int solve_dense(const unbalance_resp *p, unbalance_resp_work *w, double o
     return info == 0 ? AMB_OK : info < 0 ? AMB_EINTERNAL : AMB_ESINGULAR;
 }
 
-/* Sparse path: UMFPACK numeric factorisation of Z(w; ax) and one solve per column. */
-static int solve_sparse(const unbalance_resp *p, unbalance_resp_work *w, double om,
-                        const amb_axis *ax, size_t ncol)
+/* sum a[r] y[r] over n: two running sums of real and imaginary parts each, in plain
+ * doubles the compiler keeps in registers (one add chain would wait on each add). */
+static double complex dot_real(const double *a, const double complex *y, size_t n)
 {
-    size_t n = p->n;
-    double complex *Y = w->Y;
-    sparse_values(p, om, ax, w->zx, w->zz);
-    void *num = NULL;
-    double info[UMFPACK_INFO];
-    SuiteSparse_long st = umfpack_zl_numeric(p->p, p->i, w->zx, w->zz, p->symbolic, &num,
-                                             p->control, info);
-    if (st != UMFPACK_OK) {
-        if (num)
-            umfpack_zl_free_numeric(&num);
-        return st == UMFPACK_ERROR_out_of_memory ? AMB_ENOMEM : AMB_ESINGULAR;
+    const double *v = (const double *)y;   /* (re, im) pairs (C11 6.2.5) */
+    double r0 = 0, i0 = 0, r1 = 0, i1 = 0;
+    size_t r = 0;
+    for (; r + 2 <= n; r += 2) {
+        r0 += a[r] * v[2 * r];
+        i0 += a[r] * v[2 * r + 1];
+        r1 += a[r + 1] * v[2 * r + 2];
+        i1 += a[r + 1] * v[2 * r + 3];
     }
-    for (size_t c = 0; c < ncol && st == UMFPACK_OK; c++) {
-        for (size_t r = 0; r < n; r++) {
-            w->bx[r] = creal(Y[c * n + r]);
-            w->bz[r] = cimag(Y[c * n + r]);
-        }
-        st = umfpack_zl_solve(UMFPACK_A, p->p, p->i, w->zx, w->zz, w->xx, w->xz, w->bx,
-                              w->bz, num, p->control, info);
-        for (size_t r = 0; r < n; r++)
-            Y[c * n + r] = w->xx[r] + I * w->xz[r];
+    if (r < n) {
+        r0 += a[r] * v[2 * r];
+        i0 += a[r] * v[2 * r + 1];
     }
-    umfpack_zl_free_numeric(&num);
-    return st == UMFPACK_OK ? AMB_OK : AMB_ESINGULAR;
+    return (r0 + r1) + I * (i0 + i1);
 }
 
 /* Columns of the right-hand side, in order: the force columns (u given: one column, the
@@ -524,7 +365,8 @@ static int solve(const unbalance_resp *p, unbalance_resp_work *w, double om, con
     for (size_t k = 0; k < p->rd; k++)
         for (size_t r = 0; r < n; r++)
             Y[(nf + na + k) * n + r] = p->dmp->psi[k * n + r];
-    int rc = p->sparse ? solve_sparse(p, w, om, ax, ncol) : solve_dense(p, w, om, ax, ncol);
+    int rc = p->sparse ? unbalance_sparse_solve(p->sp, w->sw, om, ax, Y, ncol)
+                       : solve_dense(p, w, om, ax, ncol);
     if (rc != AMB_OK)
         return rc;
     /* readouts */
@@ -541,13 +383,8 @@ static int solve(const unbalance_resp *p, unbalance_resp_work *w, double om, con
                 w->VY[c * nv + j] = p->u[j][0] * y[ds] + p->u[j][1] * y[ds + 1];
                 w->VY[c * nv + na + j] = p->u[j][0] * y[db] + p->u[j][1] * y[db + 1];
             }
-            for (size_t k = 0; k < p->rd; k++) {
-                const double *psi = p->dmp->psi + k * n;
-                double complex s = 0;
-                for (size_t r = 0; r < n; r++)
-                    s += psi[r] * y[r];
-                w->VY[c * nv + 2 * na + k] = s;
-            }
+            for (size_t k = 0; k < p->rd; k++)
+                w->VY[c * nv + 2 * na + k] = dot_real(p->dmp->psi + k * n, y, n);
         } else {
             for (size_t q = 0; q < nr; q++) {
                 const double *row = p->sta_rows + q * n;

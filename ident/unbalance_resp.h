@@ -28,9 +28,10 @@
  * LAPACK zgesv on the full model (small models) or on a modal reduction (large models:
  * the lowest free-free modes from ARPACK shift-invert, a cost linear in the model's size;
  * the truncation at 40 modes changes the 1X response of the thesis rig by ~1.3e-4), or
- * UMFPACK on the full sparse model (complex, one symbolic analysis in the plan, numeric
- * per speed; the modal damping there is a low-rank Woodbury term on the ndamp lowest
- * modes, which costs one solve each).  A table stores, per speed, the solution of the
+ * KLU on the full sparse model (complex, one ordering in the plan, a factorisation at a
+ * work's first speed and refactorisations with the same pivots after it; the modal
+ * damping there is a low-rank Woodbury term on the ndamp lowest modes, which costs one
+ * solve each).  A table stores, per speed, the solution of the
  * nominal Z for unit forces at the unbalance nodes and at the bearings; a change of any
  * axis's parameters is then a rank-4-per-bearing update solved by the Woodbury identity
  * (a few small complex solves), exactly equal to the direct result.
@@ -63,11 +64,14 @@ typedef struct unbalance_resp_opts {
     size_t nnodes;          /* 0: every disk node of the description */
     int solver;             /* 0 automatic: 1 up to UNBALANCE_RESP_DENSE_MAX DOFs, else 3;
                                1 dense LAPACK on the full model (exact);
-                               2 sparse UMFPACK on the full model (exact but for the
+                               2 sparse KLU on the full model (exact but for the
                                  damping of modes above the ndamp lowest);
                                3 dense on a modal reduction to nmode free-free modes */
     size_t nmode;           /* solver 3: modes kept (0: 40) */
     size_t ndamp;           /* solver 2: damped modes in the low-rank term (0: 16) */
+    int sparse_umfpack;     /* solver 2: 0 KLU, refactorised with the same pivots from
+                               speed to speed (unbalance_sparse.h); 1 UMFPACK, one full
+                               factorisation per speed (the former path, 5-10x slower) */
 } unbalance_resp_opts;
 
 /* Directions of a response component at a station. */
@@ -84,7 +88,7 @@ typedef struct unbalance_resp_peak_spec {
 } unbalance_resp_peak_spec;
 
 /* dmp: structural damping (NULL: undamped).  AMB_OK, AMB_EINPUT (a node out of range,
- * no sensor station), AMB_ENOMEM, AMB_ESINGULAR (UMFPACK analysis failed). */
+ * no sensor station), AMB_ENOMEM, AMB_ESINGULAR (sparse analysis failed). */
 int unbalance_resp_create(const fe_model *m, const fe_damping *dmp,
                           const unbalance_resp_opts *o, unbalance_resp **out, amb_diag *diag);
 unbalance_resp *unbalance_resp_free(unbalance_resp *p);

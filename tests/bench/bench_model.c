@@ -1,8 +1,8 @@
 /* bench_model.c - one measurement of the model benchmark (run by bench_model.sh, one
  * process per measurement so that the peak memory is the measurement's own):
  *     bench_model modes K        first 10 free-free modes of the rig refined K times
- *     bench_model resp K SOLVER  1X unbalance response at 500 speeds (SOLVER: sparse,
- *                                modal, dense)
+ *     bench_model resp K SOLVER  1X unbalance response at 500 speeds (SOLVER: sparse
+ *                                (KLU), sparse-umfpack (the former path), modal, dense)
  *     bench_model sim            a 20 s run-up of the 14-element rig at 5 kHz
  * Prints "elements seconds detail". */
 #include <complex.h>
@@ -64,7 +64,8 @@ int main(int argc, char **argv)
     } else if (strcmp(argv[1], "resp") == 0) {
         const char *sv = argc > 3 ? argv[3] : "sparse";
         unbalance_resp_opts o = { NULL, 0, strcmp(sv, "dense") == 0 ? 1 :
-                                  strcmp(sv, "modal") == 0 ? 3 : 2 };
+                                  strcmp(sv, "modal") == 0 ? 3 : 2, 0, 0,
+                                  strcmp(sv, "sparse-umfpack") == 0 };
         fe_damping *dm = NULL;
         unbalance_resp *p = NULL;
         unbalance_resp_work *w = NULL;
@@ -81,7 +82,7 @@ int main(int argc, char **argv)
         if (rc == AMB_OK)
             rc = unbalance_resp_eval(p, w, NULL, &u, 1, om, 500, X);
         if (rc == AMB_OK)
-            snprintf(detail, sizeof detail, "%s, |xA| at 420 rad/s %.6e m", sv,
+            snprintf(detail, sizeof detail, "%s, |xA| at 420 rad/s %.12e m", sv,
                      cabs(X[209 * 4]));
         free(X);
         unbalance_resp_work_free(w);

@@ -1,5 +1,5 @@
 /* test_unbalance_resp.c - 1X unbalance response: an analytic rigid rotor on PID bearings,
- * dense against sparse (UMFPACK + low-rank damping), tables with per-axis overrides
+ * dense against sparse (KLU and UMFPACK + low-rank damping), tables with per-axis overrides
  * against direct solves, and the response peak. */
 #include <complex.h>
 #include <math.h>
@@ -117,8 +117,11 @@ static void test_peak_analytic(void **state)
     fe_model_free(m);
 }
 
-/* The thesis rig: dense LAPACK and sparse UMFPACK (with the modal damping as a low-rank
- * Woodbury term) solve the same equations: 1e-9 relative. */
+/* The thesis rig: dense LAPACK, sparse KLU (refactorised from speed to speed with the
+ * first speed's pivots) and sparse UMFPACK (a full factorisation per speed), the last two
+ * with the modal damping as a low-rank Woodbury term, solve the same equations: 1e-9
+ * relative, on a sweep of 250 speeds through both critical speeds (the refactorised
+ * pivots meet every kind of value), and on 5 speeds in a fresh work. */
 static void test_dense_vs_sparse(void **state)
 {
     (void)state;
@@ -128,27 +131,42 @@ static void test_dense_vs_sparse(void **state)
     fe_damping *dm = NULL;
     assert_int_equal(fe_model_create(&f.d, &m, NULL), AMB_OK);
     assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
-    unbalance_resp *pd = NULL, *ps = NULL;
-    unbalance_resp_work *wd = NULL, *ws = NULL;
-    unbalance_resp_opts o = { NULL, 0, 1, 0, (size_t)-1 };
-    assert_int_equal(unbalance_resp_create(m, dm, &o, &pd, NULL), AMB_OK);
-    o.solver = 2;
-    assert_int_equal(unbalance_resp_create(m, dm, &o, &ps, NULL), AMB_OK);
-    assert_false(unbalance_resp_is_sparse(pd));
-    assert_true(unbalance_resp_is_sparse(ps));
-    assert_int_equal(unbalance_resp_work_create(pd, &wd), AMB_OK);
-    assert_int_equal(unbalance_resp_work_create(ps, &ws), AMB_OK);
+    unbalance_resp *pl[3] = { NULL, NULL, NULL };
+    unbalance_resp_work *wk[3] = { NULL, NULL, NULL };
+    for (int k = 0; k < 3; k++) {   /* dense, KLU, UMFPACK */
+        unbalance_resp_opts o = { NULL, 0, k ? 2 : 1, 0, (size_t)-1, k == 2 };
+        assert_int_equal(unbalance_resp_create(m, dm, &o, &pl[k], NULL), AMB_OK);
+        assert_int_equal(unbalance_resp_is_sparse(pl[k]), k > 0);
+        assert_int_equal(unbalance_resp_work_create(pl[k], &wk[k]), AMB_OK);
+    }
     rotor_unbalance u[2] = { { 1, 7e-3, 0.035, 0.0 }, { 13, 5e-3, 0.035, 2.0 } };
-    double om[5] = { 150, 300, 450, 800, 1000 };
+    enum { NW = 250 };
+    double om[NW];
+    for (int q = 0; q < NW; q++)
+        om[q] = 4.0 * (q + 1);
+    static double complex X[3][4 * NW];
+    for (int k = 0; k < 3; k++)
+        assert_int_equal(unbalance_resp_eval(pl[k], wk[k], NULL, u, 2, om, NW, X[k]), AMB_OK);
+    double worst[3] = { 0, 0, 0 };
+    for (int q = 0; q < 4 * NW; q++)
+        for (int k = 1; k < 3; k++)
+            worst[k] = fmax(worst[k], cabs(X[k][q] - X[0][q]) / cabs(X[0][q]));
+    printf("# sparse vs dense, 250 speeds: KLU %.1e, UMFPACK %.1e relative\n", worst[1],
+           worst[2]);
+    assert_true(worst[1] <= 1e-9 && worst[2] <= 1e-9);
+    /* a fresh work factorises at its first speed: the same numbers */
+    double om5[5] = { 150, 300, 450, 800, 1000 };
     double complex Xd[20], Xs[20];
-    assert_int_equal(unbalance_resp_eval(pd, wd, NULL, u, 2, om, 5, Xd), AMB_OK);
-    assert_int_equal(unbalance_resp_eval(ps, ws, NULL, u, 2, om, 5, Xs), AMB_OK);
+    unbalance_resp_work_free(wk[1]);
+    assert_int_equal(unbalance_resp_work_create(pl[1], &wk[1]), AMB_OK);
+    assert_int_equal(unbalance_resp_eval(pl[0], wk[0], NULL, u, 2, om5, 5, Xd), AMB_OK);
+    assert_int_equal(unbalance_resp_eval(pl[1], wk[1], NULL, u, 2, om5, 5, Xs), AMB_OK);
     for (int k = 0; k < 20; k++)
         assert_true(cabs(Xd[k] - Xs[k]) <= 1e-9 * cabs(Xd[k]));
-    unbalance_resp_work_free(wd);
-    unbalance_resp_work_free(ws);
-    unbalance_resp_free(pd);
-    unbalance_resp_free(ps);
+    for (int k = 0; k < 3; k++) {
+        unbalance_resp_work_free(wk[k]);
+        unbalance_resp_free(pl[k]);
+    }
     fe_damping_free(dm);
     fe_model_free(m);
 }
@@ -167,7 +185,7 @@ static void test_modal_vs_full(void **state)
     assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
     unbalance_resp *pd = NULL, *pm = NULL;
     unbalance_resp_work *wd = NULL, *wm = NULL;
-    unbalance_resp_opts o = { NULL, 0, 1, 0, 0 };
+    unbalance_resp_opts o = { NULL, 0, 1, 0, 0, 0 };
     assert_int_equal(unbalance_resp_create(m, dm, &o, &pd, NULL), AMB_OK);
     o.solver = 3;
     assert_int_equal(unbalance_resp_create(m, dm, &o, &pm, NULL), AMB_OK);
@@ -219,7 +237,7 @@ static void test_table_overrides(void **state)
     for (int k = 0; k < 60; k++)
         om[k] = 150 + 10.0 * k;
     for (int solver = 1; solver <= 3; solver++) {
-        unbalance_resp_opts o = { NULL, 0, solver, 0, (size_t)-1 };
+        unbalance_resp_opts o = { NULL, 0, solver, 0, (size_t)-1, 0 };
         unbalance_resp *p = NULL;
         unbalance_resp_work *w = NULL;
         unbalance_resp_table *t = NULL;
@@ -279,7 +297,7 @@ static void test_fault_injection(void **state)
             unbalance_resp *p = NULL;
             unbalance_resp_work *w = NULL;
             unbalance_resp_table *t = NULL;
-            unbalance_resp_opts o = { NULL, 0, solver, 0, 0 };
+            unbalance_resp_opts o = { NULL, 0, solver, 0, 0, 0 };
             amb_alloc_fail_after(k);
             int rc = fe_model_create(&f.d, &m, NULL);
             if (rc == AMB_OK)
