@@ -3,8 +3,6 @@
 
 #include <string.h>
 
-#include <cholmod.h>
-
 #include "fe_element.h"
 
 /* Check every node index in the description. */
@@ -29,35 +27,55 @@ static int check_nodes(const rotor_desc *d, amb_diag *diag)
     return AMB_OK;
 }
 
-/* Triplets of one matrix (which = 0 M, 1 G, 2 K), every 8x8 element block and 4x4 disk
- * block written in full (zeros too) so that all three share one pattern. */
-static void fill_triplet(const rotor_desc *d, const fe_element_mats *em, int which,
-                         cholmod_triplet *t)
+/* The shared pattern: element e couples nodes e and e + 1 in a full 8 x 8 block (zeros
+ * stored too), disks sit in the diagonal 4 x 4 blocks, so column c of node n holds the
+ * rows of nodes n - 1 .. n + 1 (those that exist), sorted. */
+static void chain_pattern(size_t nn, fe_idx *p, fe_idx *i)
 {
-    SuiteSparse_long *ti = t->i, *tj = t->j;
-    double *tx = t->x;
-    size_t nz = 0;
+    size_t k = 0;
+    for (size_t c = 0; c < 4 * nn; c++) {
+        size_t n = c / 4, lo = n ? n - 1 : 0, hi = n + 1 < nn ? n + 1 : n;
+        p[c] = (fe_idx)k;
+        for (size_t r = 4 * lo; r < 4 * hi + 4; r++)
+            i[k++] = (fe_idx)r;
+    }
+    p[4 * nn] = (fe_idx)k;
+}
+
+/* Position of (r, c) in the chain pattern (r within the column's rows). */
+static size_t chain_at(const fe_idx *p, size_t r, size_t c)
+{
+    size_t n = c / 4, lo = n ? n - 1 : 0;
+    return (size_t)p[c] + (r - 4 * lo);
+}
+
+/* Values of one matrix (which = 0 M, 1 G, 2 K): every element block, then every disk
+ * block, added in that order into entries that start as -0 (so that the first addition
+ * is exact, sign of zero included): the sums a triplet list summed in its order gives. */
+static void fill_values(const rotor_desc *d, const fe_element_mats *em, int which,
+                        const fe_idx *p, size_t nnz, double *x)
+{
+    for (size_t k = 0; k < nnz; k++)
+        x[k] = -0.0;
     for (size_t e = 0; e < d->nelem; e++) {
         const double *a = which == 0 ? em[e].m : which == 1 ? em[e].g : em[e].k;
-        for (int c = 0; c < 8; c++)
-            for (int r = 0; r < 8; r++) {
-                ti[nz] = (SuiteSparse_long)(4 * e + r);
-                tj[nz] = (SuiteSparse_long)(4 * e + c);
-                tx[nz++] = a[c * 8 + r];
-            }
+        for (size_t c = 0; c < 8; c++) {
+            double *col = x + chain_at(p, 4 * e, 4 * e + c);   /* rows 4e .. 4e + 7 */
+            for (size_t r = 0; r < 8; r++)
+                col[r] += a[c * 8 + r];
+        }
     }
     for (size_t k = 0; k < d->ndisk; k++) {
         double m[16], g[16];
         fe_element_disk(&d->disk[k], m, g);
         const double *a = which == 0 ? m : which == 1 ? g : NULL;
-        for (int c = 0; c < 4; c++)
-            for (int r = 0; r < 4; r++) {
-                ti[nz] = (SuiteSparse_long)(4 * d->disk[k].node + r);
-                tj[nz] = (SuiteSparse_long)(4 * d->disk[k].node + c);
-                tx[nz++] = a ? a[c * 4 + r] : 0.0;
-            }
+        size_t q = 4 * d->disk[k].node;
+        for (size_t c = 0; c < 4; c++) {
+            double *col = x + chain_at(p, q, q + c);
+            for (size_t r = 0; r < 4; r++)
+                col[r] += a ? a[c * 4 + r] : 0.0;
+        }
     }
-    t->nnz = nz;
 }
 
 int fe_model_create(const rotor_desc *desc, fe_model **out, amb_diag *diag)
@@ -68,10 +86,6 @@ int fe_model_create(const rotor_desc *desc, fe_model **out, amb_diag *diag)
         return rc;
     fe_model *m = NULL;
     fe_element_mats *em = NULL;
-    cholmod_common cc;
-    cholmod_triplet *t = NULL;
-    cholmod_sparse *a = NULL;
-    int started = 0;
 
     rc = AMB_ENOMEM;
     em = amb_alloc(desc->nelem, sizeof *em);
@@ -89,56 +103,21 @@ int fe_model_create(const rotor_desc *desc, fe_model **out, amb_diag *diag)
     m->nnode = desc->nelem + 1;
     m->ndof = 4 * m->nnode;
 
-    cholmod_l_start(&cc);
-    started = 1;
-    cc.print = 0;
-    size_t nzmax = 64 * desc->nelem + 16 * desc->ndisk;
-    t = cholmod_l_allocate_triplet(m->ndof, m->ndof, nzmax, 0, CHOLMOD_REAL, &cc);
-    if (!t)
+    size_t nn = m->nnode;
+    m->nnz = 16 * (3 * nn - 2);   /* 4 x 4 blocks: nn diagonal, 2 (nn - 1) beside it */
+    m->p = amb_alloc(m->ndof + 1, sizeof *m->p);
+    m->i = amb_alloc(m->nnz, sizeof *m->i);
+    m->mx = amb_alloc(m->nnz, sizeof *m->mx);
+    m->gx = amb_alloc(m->nnz, sizeof *m->gx);
+    m->kx = amb_alloc(m->nnz, sizeof *m->kx);
+    if (!m->p || !m->i || !m->mx || !m->gx || !m->kx)
         goto done;
-    for (int which = 0; which < 3; which++) {
-        fill_triplet(desc, em, which, t);
-        a = cholmod_l_triplet_to_sparse(t, nzmax, &cc);
-        if (!a)
-            goto done;
-        const SuiteSparse_long *ap = a->p, *ai = a->i;
-        size_t nnz = (size_t)ap[m->ndof];
-        if (which == 0) {
-            m->nnz = nnz;
-            m->p = amb_alloc(m->ndof + 1, sizeof *m->p);
-            m->i = amb_alloc(nnz, sizeof *m->i);
-            m->mx = amb_alloc(nnz, sizeof *m->mx);
-            m->gx = amb_alloc(nnz, sizeof *m->gx);
-            m->kx = amb_alloc(nnz, sizeof *m->kx);
-            if (!m->p || !m->i || !m->mx || !m->gx || !m->kx)
-                goto done;
-            for (size_t c = 0; c <= m->ndof; c++)
-                m->p[c] = (fe_idx)ap[c];
-            for (size_t k = 0; k < nnz; k++)
-                m->i[k] = (fe_idx)ai[k];
-        } else {
-            /* Same entries in, same pattern out: CHOLMOD sorts and keeps zeros. */
-            int same = nnz == m->nnz;
-            for (size_t c = 0; same && c <= m->ndof; c++)
-                same = m->p[c] == (fe_idx)ap[c];
-            for (size_t k = 0; same && k < nnz; k++)
-                same = m->i[k] == (fe_idx)ai[k];
-            if (!same) {
-                rc = AMB_EINTERNAL;
-                goto done;
-            }
-        }
-        double *dst = which == 0 ? m->mx : which == 1 ? m->gx : m->kx;
-        memcpy(dst, a->x, nnz * sizeof *dst);
-        cholmod_l_free_sparse(&a, &cc);
-    }
+    chain_pattern(nn, m->p, m->i);
+    fill_values(desc, em, 0, m->p, m->nnz, m->mx);
+    fill_values(desc, em, 1, m->p, m->nnz, m->gx);
+    fill_values(desc, em, 2, m->p, m->nnz, m->kx);
     rc = AMB_OK;
 done:
-    if (started) {
-        cholmod_l_free_sparse(&a, &cc);
-        cholmod_l_free_triplet(&t, &cc);
-        cholmod_l_finish(&cc);
-    }
     amb_free(em);
     if (rc != AMB_OK)
         m = fe_model_free(m);

@@ -43,6 +43,7 @@ int main(int argc, char **argv)
     fe_model *m = NULL;
     if (fe_model_create(d, &m, NULL) != AMB_OK)
         return 3;
+    double t_asm = now() - t0;
     int rc = AMB_OK;
     char detail[200] = "";
     if (strcmp(argv[1], "modes") == 0) {
@@ -58,7 +59,8 @@ int main(int argc, char **argv)
                     w3 = r->mode[q].wd;
                     break;
                 }
-            snprintf(detail, sizeof detail, "mode3 %.4f rad/s, %s", w3, r->method);
+            snprintf(detail, sizeof detail, "mode3 %.6f rad/s, %s, assembly %.3f s", w3,
+                     r->method, t_asm);
         }
         fe_modes_free(r);
     } else if (strcmp(argv[1], "resp") == 0) {
