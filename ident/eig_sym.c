@@ -40,14 +40,23 @@ done:
     return rc;
 }
 
-/* y = M x on the shared pattern. */
+/* y = M x on the shared pattern, M symmetric (pattern and values): row r of M is its
+ * column r, so each y[r] is one dot product over a column (gathers, no scattered
+ * read-modify-writes that wait on each other). */
 static void spmv(size_t n, const fe_idx *p, const fe_idx *i, const double *ax,
                  const double *x, double *y)
 {
-    memset(y, 0, n * sizeof *y);
-    for (size_t c = 0; c < n; c++)
-        for (fe_idx k = p[c]; k < p[c + 1]; k++)
-            y[i[k]] += ax[k] * x[c];
+    for (size_t c = 0; c < n; c++) {
+        double s0 = 0, s1 = 0;
+        fe_idx k = p[c];
+        for (; k + 1 < p[c + 1]; k += 2) {
+            s0 += ax[k] * x[i[k]];
+            s1 += ax[k + 1] * x[i[k + 1]];
+        }
+        if (k < p[c + 1])
+            s0 += ax[k] * x[i[k]];
+        y[c] = s0 + s1;
+    }
 }
 
 int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
@@ -98,7 +107,7 @@ int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
     workd = amb_alloc(3 * n, sizeof *workd);
     workl = amb_alloc((size_t)lworkl, sizeof *workl);
     d = amb_alloc((size_t)ncv, sizeof *d);
-    z = amb_alloc(n * (size_t)nev, sizeof *z);
+    z = amb_alloc(vec ? n * (size_t)nev : 1, sizeof *z);
     select = amb_alloc((size_t)ncv, sizeof *select);
     if (!resid || !v || !workd || !workl || !d || !z || !select)
         goto done;
@@ -136,8 +145,8 @@ int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
         rc = AMB_ESINGULAR;
         goto done;
     }
-    a_int ierr = 0;
-    dseupd_c(1, "A", select, d, z, (a_int)n, sigma, "G", (a_int)n, "LM", nev, tol, resid,
+    a_int ierr = 0;   /* Ritz vectors only if they are wanted: n x nev less work */
+    dseupd_c(vec != NULL, "A", select, d, z, (a_int)n, sigma, "G", (a_int)n, "LM", nev, tol, resid,
              ncv, v, (a_int)n, iparam, ipntr, workd, workl, lworkl, &ierr);
     if (ierr != 0 || iparam[4] < nev) {
         rc = AMB_ESINGULAR;
@@ -153,7 +162,7 @@ int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
             double t = d[a];
             d[a] = d[best];
             d[best] = t;
-            for (size_t k = 0; k < n; k++) {
+            for (size_t k = 0; vec && k < n; k++) {
                 t = z[a * n + k];
                 z[a * n + k] = z[best * n + k];
                 z[best * n + k] = t;

@@ -59,7 +59,7 @@ int main(int argc, char **argv)
                     w3 = r->mode[q].wd;
                     break;
                 }
-            snprintf(detail, sizeof detail, "mode3 %.6f rad/s, %s, assembly %.3f s", w3,
+            snprintf(detail, sizeof detail, "mode3 %.10f rad/s, %s, assembly %.3f s", w3,
                      r->method, t_asm);
         }
         fe_modes_free(r);

@@ -2,7 +2,7 @@
  * triplet assembly it replaced (every 8 x 8 element block and 4 x 4 disk block as CHOLMOD
  * triplets, summed by cholmod_l_triplet_to_sparse): the same pattern and the same bits,
  * on the thesis rig, the rig refined 7 times (refined elements, disks between) and a
- * rotor of one element. */
+ * rotor of one element; and M, K symmetric, G skew-symmetric, exactly. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -72,6 +72,13 @@ static void check_same(const rotor_desc *d)
         assert_memory_equal(a->i, m->i, nnz * sizeof *m->i);
         const double *x = which == 0 ? m->mx : which == 1 ? m->gx : m->kx;
         assert_memory_equal(a->x, x, nnz * sizeof *x);   /* bit for bit, zeros' signs too */
+        /* M and K are symmetric to the bit (eig_sym's M x reads rows as columns), G skew */
+        for (size_t c = 0; c < n; c++)
+            for (fe_idx q = m->p[c]; q < m->p[c + 1]; q++) {
+                double t = x[fe_model_find(m, (size_t)m->i[q], c)];
+                double u = x[fe_model_find(m, c, (size_t)m->i[q])];
+                assert_true(which == 1 ? t == -u : t == u);
+            }
         cholmod_l_free_sparse(&a, &cc);
     }
     cholmod_l_finish(&cc);
