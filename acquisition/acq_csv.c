@@ -121,12 +121,13 @@ static int check_time(csv *c, const acq_csv_row *row, double t, const char *ls, 
                             -1, "time %g s; expected |t| <= 1e12 s", t);
     if (c->have_prev) {
         double dt = t - c->prev_t;
-        long col = ls ? acq_csv_row_col(row, ls, le, (size_t)c->tcol) : 0;
-        if (!(dt > 0))
+        int back = !(dt > 0), off = c->dt_hi > 0 && (dt < c->dt_lo || dt > c->dt_hi);
+        long col = (back || off) && ls ? acq_csv_row_col(row, ls, le, (size_t)c->tcol) : 0;
+        if (back)
             return acq_diag_put(d, c->name, line, col, -1,
                                 "time %.9g s %s the previous sample's %.9g s; expected "
                                 "increasing time", t, dt == 0 ? "repeats" : "is before", c->prev_t);
-        if (c->dt_hi > 0 && (dt < c->dt_lo || dt > c->dt_hi))
+        if (off)
             return acq_diag_put(d, c->name, line, col, -1,
                                 "time step %.9g s from %.9g s; expected 1/fs = %.9g s "
                                 "(within 50%%): samples missing or the time column is not uniform",

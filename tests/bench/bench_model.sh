@@ -6,7 +6,7 @@
 #   - the 1X unbalance response at 500 speeds, 2..1000 rad/s, with the PID bearings and
 #     the modal damping: the modal path (automatic for large models: 40 free-free modes
 #     from ARPACK, then dense 40 x 40 solves) and, up to 1e3 elements (1e4 with --full,
-#     a few minutes), the exact sparse UMFPACK path;
+#     a few minutes), the exact sparse KLU path;
 #   - one 20 s run-up (200 -> 600 rad/s) of the 14-element rig at 5 kHz.
 # Each measurement runs in its own process: wall time and peak resident memory
 # (/usr/bin/time). The growth exponent is the least-squares slope of log(time) and
@@ -25,7 +25,7 @@ ss=$(pkg-config --cflags-only-I cholmod 2>/dev/null || echo -I/usr/include/suite
 cc -O2 -std=c11 -D_DEFAULT_SOURCE -I "$root/ident" -I "$root/acquisition" -I "$root/tests/unit" \
    -I /usr/include/suitesparse $ss "$here/bench_model.c" -o "$tmp/bench_model" \
    "$build/ident/libamb_ident.a" "$build/acquisition/libamb_acq.a" \
-   -lmatio -lz -lfftw3 -lumfpack -lcholmod -lsuitesparseconfig -larpack -llapacke -llapack \
+   -lmatio -lz -lisal -lfftw3 -lklu -lumfpack -lcholmod -lsuitesparseconfig -larpack -llapacke -llapack \
    -lopenblas -lm
 export OPENBLAS_NUM_THREADS=1
 

@@ -12,9 +12,11 @@
 #          np.fromfile + a block walk (.amb), each with per-channel min/max
 # with the files in the page cache ("hot") and, for cat and ambkit, evicted from it
 # before each run with posix_fadvise(DONTNEED) ("cold", read from disk). Prints MB/s,
-# ambkit's time over cat's, ambkit's speed over numpy's, peak RSS, and the targets
-# (CSV >= 250 MB/s and >= 5x numpy; .amb within 1.5x of cat; peak RSS < 64 MB).
+# ambkit's time over cat's, ambkit's speed over numpy's, peak RSS, and the targets of
+# issue 17 (CSV >= 800 MB/s and >= 10x numpy loadtxt on one core; .amb within 3x of cat;
+# peak RSS < 64 MB), then one line "RESULT key=value ..." for tests/bench/run-all.sh.
 # Last, 2 GB of CSV go through a pipe into `ambkit info -` to show the memory stays flat.
+#   QUICK=1: hot cache only (no cold runs) and no pipe case (run-all.sh's sizes).
 # Generated files live in tests/bench/work/ (gitignored) and are deleted at the end.
 #
 #   AMBKIT=path/to/ambkit (default build/src/ambkit)   PYTHON=python with numpy
@@ -23,6 +25,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 MB=${1:-1024}
 AMBKIT=${AMBKIT:-$root/build/src/ambkit}
+QUICK=${QUICK:-0}
 PY=${PYTHON:-/usr/bin/python3}
 W=$here/work
 [ -x "$AMBKIT" ] || { echo "no ambkit at $AMBKIT (set AMBKIT=...)" >&2; exit 1; }
@@ -72,8 +75,12 @@ start=$(median3 "$AMBKIT" --version)
 cat "$W/log.csv" "$W/log.amb" > /dev/null   # hot
 cat_csv=$(median3 cat "$W/log.csv"); info_csv=$(median3 "$AMBKIT" info "$W/log.csv")
 cat_amb=$(median3 cat "$W/log.amb"); info_amb=$(median3 "$AMBKIT" info "$W/log.amb")
-ccat_csv=$(median3 cold "$W/log.csv" cat "$W/log.csv"); cinfo_csv=$(median3 cold "$W/log.csv" "$AMBKIT" info "$W/log.csv")
-ccat_amb=$(median3 cold "$W/log.amb" cat "$W/log.amb"); cinfo_amb=$(median3 cold "$W/log.amb" "$AMBKIT" info "$W/log.amb")
+if [ "$QUICK" = 1 ]; then   # no cold runs: the hot figures stand in
+  ccat_csv=$cat_csv; cinfo_csv=$info_csv; ccat_amb=$cat_amb; cinfo_amb=$info_amb
+else
+  ccat_csv=$(median3 cold "$W/log.csv" cat "$W/log.csv"); cinfo_csv=$(median3 cold "$W/log.csv" "$AMBKIT" info "$W/log.csv")
+  ccat_amb=$(median3 cold "$W/log.amb" cat "$W/log.amb"); cinfo_amb=$(median3 cold "$W/log.amb" "$AMBKIT" info "$W/log.amb")
+fi
 cat "$W/log.csv" "$W/log.amb" > /dev/null
 np_csv=$(numpy3 csv "$W/log.csv" 500000)
 np_amb=$(numpy3 amb "$W/log.amb")
@@ -111,11 +118,17 @@ rss=$(( ($(r "$info_csv") > $(r "$info_amb") ? $(r "$info_csv") : $(r "$info_amb
 verdict() { if awk -v a="$1" -v op="$2" -v b="$3" 'BEGIN { exit !(op == ">=" ? a >= b : a <= b) }'; then echo PASS; else echo FAIL; fi; }
 echo
 echo "targets:"
-echo "  CSV >= 250 MB/s (hot):             $(verdict "$csv_mbps" ">=" 250)  $csv_mbps MB/s ($(mbps "$csvb" "$(net "$info_csv")") MB/s net of start-up)"
-echo "  CSV >= 5x numpy loadtxt:           $(verdict "$csv_np" ">=" 5)  ${csv_np}x"
-echo "  .amb within 1.5x of cat (hot):     $(verdict "$amb_x" "<=" 1.5)  ${amb_x}x (${amb_xn}x net of ambkit's $sw s start-up)"
-echo "  .amb within 1.5x of cat (cold):    $(verdict "$amb_xc" "<=" 1.5)  ${amb_xc}x"
+csv_net=$(mbps "$csvb" "$(net "$info_csv")")
+echo "  CSV >= 800 MB/s (hot, one core):   $(verdict "$csv_mbps" ">=" 800)  $csv_mbps MB/s ($csv_net MB/s net of start-up)"
+echo "  CSV >= 10x numpy loadtxt:          $(verdict "$csv_np" ">=" 10)  ${csv_np}x"
+echo "  .amb within 3x of cat (hot):       $(verdict "$amb_x" "<=" 3)  ${amb_x}x (${amb_xn}x net of ambkit's $sw s start-up)"
+[ "$QUICK" = 1 ] || echo "  .amb within 3x of cat (cold):      $(verdict "$amb_xc" "<=" 3)  ${amb_xc}x"
 echo "  peak RSS < 64 MB:                  $(verdict "$rss" "<=" 63)  $rss MB (of which $(( $(r "$start") / 1024 )) MB are ambkit's start-up: its libraries)"
+echo "RESULT csv_mbps=$csv_mbps csv_net_mbps=$csv_net numpy_mbps=$np_csv csv_x_numpy=$csv_np" \
+     "amb_mbps=$(mbps "$ambb" "$(w "$info_amb")") amb_x_cat=$amb_x amb_x_cat_net=$amb_xn" \
+     "startup_s=$sw csv_mb=$((csvb / 1000000)) amb_mb=$((ambb / 1000000))" \
+     "csv_cpu_mbps=$(mbps "$csvb" "$(c "$info_csv")")"
+[ "$QUICK" = 1 ] && exit 0
 
 echo
 echo "== 2 GB of CSV through a pipe (no time column, so no file size is known)"

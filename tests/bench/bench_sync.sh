@@ -30,7 +30,7 @@ echo "== build bench_sync against $BUILD"
 cc -O2 -std=c11 -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=700 -Iacquisition -Isrc -Iident -Ibalance \
    -Iplots tests/bench/bench_sync.c "$BUILD/src/libambkit_core.a" "$BUILD/ident/libamb_ident.a" \
    "$BUILD/balance/libamb_balance.a" "$BUILD/plots/libamb_plots.a" "$BUILD/acquisition/libamb_acq.a" \
-   $(pkg-config --libs fftw3 matio libfyaml jansson) -lm -o "$W/bench_sync"
+   $(pkg-config --libs fftw3 matio libfyaml jansson libisal) -lm -o "$W/bench_sync"
 
 LOG=$W/long.amb
 if [ ! -f "$LOG.$SECS" ]; then

@@ -22,7 +22,7 @@ mkdir -p "$W"
 echo "== build bench_waterfall against $BUILD"
 cc -O2 -std=c11 -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=700 -Iacquisition \
    tests/bench/bench_waterfall.c "$BUILD/acquisition/libamb_acq.a" \
-   $(pkg-config --libs fftw3 matio) -lm -o "$W/bench_waterfall"
+   $(pkg-config --libs fftw3 matio libisal) -lm -o "$W/bench_waterfall"
 for s in 60 "$SECS"; do
   if [ ! -f "$W/wf-$s.amb" ]; then
     echo "== generate $W/wf-$s.amb ($s s)"
