@@ -201,9 +201,11 @@ static int parse_plain(const acq_csv_row *r, const char *ls, const char *le, dou
     int ok = 1;
     for (size_t f = 0; f < nf; f++) {
         double v = 0;
-        const char *q = NULL;
-        ok &= acq_num_fast(p, r->dec, &v, &q) == ACQ_NUM_OK;
-        ok &= q == ls + at[f];
+        const char *q = NULL, *e = ls + at[f];
+        if (acq_num_fast_field(p, e, r->dec, &v) != ACQ_NUM_OK) {   /* 9+ digits, 1e5 */
+            ok &= acq_num_fast(p, r->dec, &v, &q) == ACQ_NUM_OK;
+            ok &= q == e;
+        }
         v *= r->to_si[f];
         ok &= v - v == 0;   /* finite (1e308 Hz in rad/s is not): else parse_seq says so */
         dst[f * stride] = v;

@@ -72,7 +72,51 @@ static inline int acq_num_fast(const char *p, char dec, double *v, const char **
     *end = s;
     return ACQ_NUM_OK;
 }
+/* The number that is all of [p, e) (a CSV field between its separators): a sign, then
+ * at most 8 bytes of digits with at most one dec among them, no exponent. One 8-byte load: the dec
+ * byte is found as a zero byte of w ^ dec (the lowest one is exact), the fraction digits
+ * are moved down over it, all the digits are checked at once and summed. ACQ_NUM_OK, or
+ * ACQ_NUM_SYNTAX for anything else (longer numbers go to acq_num_fast). Reads the 9 bytes
+ * from p. */
+static inline int acq_num_fast_field(const char *p, const char *e, char dec, double *v)
+{
+    static const double d10[9] = { 1, 10, 100, 1000, 10000, 100000, 1000000, 10000000,
+                                   100000000 };
+    const uint64_t ones = 0x0101010101010101ULL;
+    const char *s = p;
+    int neg = *s == '-';
+    s += neg | (*s == '+');
+    size_t len = (size_t)(e - s);
+    if (e < s || len == 0 || len > 8)
+        return ACQ_NUM_SYNTAX;
+    uint64_t keep = len == 8 ? ~0ULL : (1ULL << (8 * len)) - 1;
+    uint64_t w = acq_num_load8(s) & keep;
+    uint64_t dm = w ^ (ones * (unsigned char)dec);
+    uint64_t z = (dm - ones) & ~dm & 0x8080808080808080ULL & keep;
+    unsigned nd = (unsigned)len, nf = 0;
+    if (z) {   /* the dec at byte k: bytes above it move down one */
+        unsigned k = (unsigned)__builtin_ctzll(z) >> 3;
+        uint64_t lo = k ? (1ULL << (8 * k)) - 1 : 0;
+        w = (w & lo) | ((w >> 8) & ~lo);
+        nd--;
+        nf = nd - k;
+    }
+    uint64_t x;
+    if (nd == 0 || acq_num_lead_digits(w, &x) < nd)   /* the bytes above nd are 0 */
+        return ACQ_NUM_SYNTAX;
+    uint64_t m = nd == 8 ? acq_num_digits_value(x, 7) * 10 + (x >> 56)
+                         : acq_num_digits_value(x, nd);
+    double r = (double)m / d10[nf];
+    *v = neg ? -r : r;
+    return ACQ_NUM_OK;
+}
 #else
+static inline int acq_num_fast_field(const char *p, const char *e, char dec, double *v)
+{
+    (void)p, (void)e, (void)dec, (void)v;
+    return ACQ_NUM_SYNTAX;
+}
+
 static inline int acq_num_fast(const char *p, char dec, double *v, const char **end)
 {
     (void)p, (void)dec, (void)v, (void)end;

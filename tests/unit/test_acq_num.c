@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "acq_num.h"
+#include "acq_num_fast.h"
 
 static uint64_t rng = 0x9e3779b97f4a7c15ULL;
 static uint64_t next_rand(void)
@@ -62,6 +63,12 @@ static void check_same(const char *s)
     if (acq_num_parse_padded(pad, '.', &c, &end) != ACQ_NUM_OK || end != pad + strlen(s)
         || memcmp(&c, &b, sizeof c) != 0) {
         print_error("'%s' (padded): got %.17g, strtod %.17g\n", t, c, b);
+        fail();
+    }
+    /* the field form (the whole of [p, e), eight bytes at once), where it takes it */
+    if (acq_num_fast_field(pad, pad + strlen(s), '.', &c) == ACQ_NUM_OK
+        && memcmp(&c, &b, sizeof c) != 0) {
+        print_error("'%s' (field): got %.17g, strtod %.17g\n", s, c, b);
         fail();
     }
     /* the same number with a decimal comma (European logs, fields split by ';') */
@@ -179,10 +186,52 @@ static void test_edges(void **state)
     assert_true(v == 123.0 && end == s + 3);
 }
 
+/* The field form takes every number of at most 8 bytes (after the sign: digits and at
+ * most one point) that fills its field, bit for bit as strtod, and leaves everything
+ * else to the other forms (1234.5678 is 9 bytes: acq_num_fast's). */
+static void test_field_form(void **state)
+{
+    (void)state;
+    static const char *const ok[] = {
+        "5.", ".5", "-0.0", "-0", "0", "12345678", "123.4567", "99999999", "-.5", "+7.25",
+        "0.000001", "999999.9", "-41.6352", "240.123", ".1234567", "1234567.",
+    };
+    static const char *const no[] = {
+        ".", "1.2.3", "1e5", "123456789", "", "-", "+", "1,5", "1 5", "12.34x", "--1",
+        "1234.5678", "0.00000001",
+    };
+    char pad[64];
+    double v;
+    for (size_t k = 0; k < sizeof ok / sizeof ok[0]; k++) {
+        memset(pad, '\n', sizeof pad);
+        memcpy(pad, ok[k], strlen(ok[k]));
+        double b = strtod(ok[k], NULL);
+        if (acq_num_fast_field(pad, pad + strlen(ok[k]), '.', &v) != ACQ_NUM_OK
+            || memcmp(&v, &b, sizeof v) != 0) {
+            print_error("field '%s': got %.17g, strtod %.17g\n", ok[k], v, b);
+            fail();
+        }
+        char *pt = strchr(pad, '.');   /* and with a decimal comma */
+        if (pt)
+            *pt = ',';
+        assert_int_equal(acq_num_fast_field(pad, pad + strlen(ok[k]), ',', &v), ACQ_NUM_OK);
+        assert_memory_equal(&v, &b, sizeof v);
+    }
+    for (size_t k = 0; k < sizeof no / sizeof no[0]; k++) {
+        memset(pad, '\n', sizeof pad);
+        memcpy(pad, no[k], strlen(no[k]));
+        if (acq_num_fast_field(pad, pad + strlen(no[k]), '.', &v) != ACQ_NUM_SYNTAX) {
+            print_error("field '%s' taken\n", no[k]);
+            fail();
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_edges),
+        cmocka_unit_test(test_field_form),
         cmocka_unit_test(test_random_against_strtod),
         cmocka_unit_test(test_printed_doubles),
     };
