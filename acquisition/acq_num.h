@@ -7,7 +7,8 @@
  * multiplication or division rounds correctly (W. D. Clinger, "How to read floating
  * point numbers accurately", PLDI 1990). Everything else goes to strtod, which rounds
  * correctly too, so every result equals strtod's. Numbers longer than 1024 bytes are
- * refused (ACQ_NUM_SYNTAX).
+ * refused (ACQ_NUM_SYNTAX). The CSV rows use the padded forms of acq_num_fast.h, which
+ * read the digits eight at a time.
  */
 #ifndef ACQ_NUM_H
 #define ACQ_NUM_H

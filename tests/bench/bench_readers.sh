@@ -54,10 +54,12 @@ median3() {
   for i in 1 2 3; do [ -n "$cold" ] && evict "$cold"; run "$@"; done \
     | sort -n | awk '{ w[NR] = $1; c[NR] = $2; if ($3 > m) m = $3 } END { print w[2], c[2], m }'
 }
-# numpy3 ARGS...: median MB/s of 3 runs of np_bench.py (prints "bytes seconds")
+# numpy3 ARGS...: median MB/s of 3 runs of np_bench.py (prints "bytes seconds cpu_s"),
+# by wall time; numpy3 cpu ARGS...: by CPU time
 numpy3() {
+  local f=2; if [ "$1" = cpu ]; then f=3; shift; fi
   for i in 1 2 3; do "$PY" "$here/np_bench.py" "$@"; done \
-    | awk '{ print $1 / $2 / 1e6 }' | sort -n | sed -n 2p
+    | awk -v f=$f '{ print $1 / $f / 1e6 }' | sort -n | sed -n 2p
 }
 mbps() { awk -v b="$1" -v t="$2" 'BEGIN { printf "%.0f", b / t / 1e6 }'; }
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
@@ -83,6 +85,7 @@ else
 fi
 cat "$W/log.csv" "$W/log.amb" > /dev/null
 np_csv=$(numpy3 csv "$W/log.csv" 500000)
+np_csv_cpu=$(numpy3 cpu csv "$W/log.csv" 500000)
 np_amb=$(numpy3 amb "$W/log.amb")
 
 w() { echo "$1" | cut -d' ' -f1; }
@@ -127,7 +130,9 @@ echo "  peak RSS < 64 MB:                  $(verdict "$rss" "<=" 63)  $rss MB (o
 echo "RESULT csv_mbps=$csv_mbps csv_net_mbps=$csv_net numpy_mbps=$np_csv csv_x_numpy=$csv_np" \
      "amb_mbps=$(mbps "$ambb" "$(w "$info_amb")") amb_x_cat=$amb_x amb_x_cat_net=$amb_xn" \
      "startup_s=$sw csv_mb=$((csvb / 1000000)) amb_mb=$((ambb / 1000000))" \
-     "csv_cpu_mbps=$(mbps "$csvb" "$(c "$info_csv")")"
+     "csv_cpu_mbps=$(mbps "$csvb" "$(c "$info_csv")") numpy_cpu_mbps=$np_csv_cpu" \
+     "csv_x_numpy_cpu=$(ratio "$(mbps "$csvb" "$(c "$info_csv")")" "$np_csv_cpu")" \
+     "amb_cpu_s=$(c "$info_amb") cat_amb_cpu_s=$(c "$cat_amb") startup_cpu_s=$(c "$start")"
 [ "$QUICK" = 1 ] && exit 0
 
 echo

@@ -8,8 +8,9 @@
                                      float32 frames as an array (np.frombuffer, reshape)
                                      and per-channel min/max; no CRC check (ambkit does one)
 
-Prints "<bytes> <seconds>": the bytes of the file that were parsed and the time the
-parsing took (perf_counter, numpy's import not counted).
+Prints "<bytes> <seconds> <cpu seconds>": the bytes of the file that were parsed, the
+time the parsing took (perf_counter) and the CPU time it took (process_time: on a shared,
+loaded machine the fairer figure), numpy's import not counted.
 """
 import struct
 import sys
@@ -30,16 +31,16 @@ def csv(path, max_rows):
             if i >= max_rows:
                 break
             nbytes += len(line)
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     a = np.loadtxt(path, delimiter=',', skiprows=skip, max_rows=max_rows)
     lo, hi = a.min(axis=0), a.max(axis=0)
-    dt = time.perf_counter() - t
+    dt, dc = time.perf_counter() - t, time.process_time() - c
     assert a.shape[0] == max_rows and np.all(lo <= hi)
-    return nbytes, dt
+    return nbytes, dt, dc
 
 
 def amb(path):
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     b = np.fromfile(path, dtype=np.uint8)
     (hlen, nchan, tch) = struct.unpack_from('<IIi', b, 12)
     ns = nchan - (1 if tch >= 0 else 0)
@@ -51,14 +52,14 @@ def amb(path):
         lo = l if lo is None else np.minimum(lo, l)
         hi = h if hi is None else np.maximum(hi, h)
         off += 32 + 4 * n * ns + 4
-    dt = time.perf_counter() - t
+    dt, dc = time.perf_counter() - t, time.process_time() - c
     assert b[off:off + 4].tobytes() == b'AEND'
-    return b.size, dt
+    return b.size, dt, dc
 
 
 if __name__ == '__main__':
     if sys.argv[1] == 'csv':
-        n, dt = csv(sys.argv[2], int(sys.argv[3]))
+        n, dt, dc = csv(sys.argv[2], int(sys.argv[3]))
     else:
-        n, dt = amb(sys.argv[2])
-    print(n, dt)
+        n, dt, dc = amb(sys.argv[2])
+    print(n, dt, dc)

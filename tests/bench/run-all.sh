@@ -40,11 +40,13 @@ compile_model() {
      -lmatio -lz -lisal -lfftw3 -lklu -lumfpack -lcholmod -lsuitesparseconfig -larpack \
      -llapacke -llapack -lopenblas -lm
 }
-# med3 PROG ARGS...: median of 3 runs of bench_model's own seconds, and the peak RSS (MB)
+# med3 PROG ARGS...: median of 3 runs of bench_model's own seconds, with that run's peak
+# RSS (MB) and CPU seconds (user + sys of the whole process: on a loaded machine the
+# steadier figure)
 med3() {
   for i in 1 2 3; do
-    /usr/bin/time -f "%M" -o "$W/mem" "$@" > "$W/out"
-    echo "$(awk '{ print $2 }' "$W/out") $(awk '{ printf "%.0f", $1 / 1024 }' "$W/mem")"
+    /usr/bin/time -f "%M %U %S" -o "$W/mem" "$@" > "$W/out"
+    echo "$(awk '{ print $2 }' "$W/out") $(awk '{ printf "%.0f %.2f", $1 / 1024, $2 + $3 }' "$W/mem")"
   done | sort -n | sed -n 2p
 }
 
@@ -69,7 +71,7 @@ fi
 echo "   free-free modes, k = $kmodes"
 modes_now=$(med3 "$W/bench_now" modes "$kmodes")
 el_modes=$(awk '{ print $1 }' "$W/out")
-modes_base="- -"
+modes_base="- - -"
 [ $have_base = 1 ] && modes_base=$(med3 "$W/bench_base" modes "$kmodes")
 echo "   unbalance response, k = $kresp"
 resp_klu=$(med3 "$W/bench_now" resp "$kresp" sparse)
@@ -90,7 +92,9 @@ printf '%-44s %-22s %-24s %-9s %-26s %s\n' "ambkit info, CSV ${csv_mb} MB (hot)"
 printf '%-44s %-22s %-24s %-9s %-26s %s\n' "  the same, MB/s on one core" "$(get csv_mbps) MB/s" \
   "(net of start-up $(get csv_net_mbps))" "" ">= 800 MB/s" "$(ok "$(get csv_mbps)" ">=" 800)"
 printf '%-44s %-22s %-24s %-9s %-26s %s\n' "  the same, by CPU time (user + sys)" "$(get csv_cpu_mbps) MB/s" \
-  "" "" "" ""
+  "numpy $(get numpy_cpu_mbps) MB/s" "$(get csv_x_numpy_cpu)x" "" ""
+printf '%-44s %-22s %-24s %-9s %-26s %s\n' "  .amb by CPU time" "$(get amb_cpu_s) s" \
+  "cat $(get cat_amb_cpu_s) s" "" "(start-up $(get startup_cpu_s) s)" ""
 printf '%-44s %-22s %-24s %-9s %-26s %s\n' "ambkit info, .amb $(get amb_mb) MB (hot)" "$(get amb_mbps) MB/s" \
   "cat" "$(get amb_x_cat)x cat" "<= 3x cat" "$(ok "$(get amb_x_cat)" "<=" 3)"
 printf '%-44s %-22s %-24s %-9s %-26s %s\n' "  the same, net of ambkit's start-up" "" \
@@ -99,9 +103,13 @@ printf '%-44s %-22s %-24s %-9s %-26s %s\n' "free-free modes, $el_modes elements"
   "$(m "$modes_now" 1) s, $(m "$modes_now" 2) MB" "$BASE: $(m "$modes_base" 1) s, $(m "$modes_base" 2) MB" \
   "$(ratio "$(m "$modes_now" 1)" "$(m "$modes_base" 1)")" "< 3 s (1e5 elements)" \
   "$( [ "$el_modes" -ge 99000 ] && ok "$(m "$modes_now" 1)" "<=" 3 || echo "(size)")"
+printf '%-44s %-22s %-24s %-9s %-26s %s\n' "  the same, CPU s" "$(m "$modes_now" 3) s" \
+  "$(m "$modes_base" 3) s" "$(ratio "$(m "$modes_now" 3)" "$(m "$modes_base" 3)")" "" ""
 printf '%-44s %-22s %-24s %-9s %-26s %s\n' "unbalance response, 500 speeds, $el_resp el." \
   "KLU $(m "$resp_klu" 1) s" "UMFPACK $(m "$resp_umf" 1) s" \
   "$(ratio "$(m "$resp_klu" 1)" "$(m "$resp_umf" 1)")" "< 1 s (994 elements)" \
   "$( [ "$el_resp" -ge 990 ] && ok "$(m "$resp_klu" 1)" "<=" 1 || echo "(size)")"
+printf '%-44s %-22s %-24s %-9s %-26s %s\n' "  the same, CPU s" "$(m "$resp_klu" 3) s" \
+  "$(m "$resp_umf" 3) s" "$(ratio "$(m "$resp_klu" 3)" "$(m "$resp_umf" 3)")" "" ""
 echo "  |xA| at 420 rad/s: KLU $xa_klu m, UMFPACK $xa_umf m (relative difference $(awk -v a="$xa_klu" -v b="$xa_umf" 'BEGIN { d = a - b; if (d < 0) d = -d; printf "%.1e", d / b }'))"
 echo "  (identification under 1 s: tests/bench/bench_ident.sh; the 2 GB pipe case: bench_readers.sh without QUICK)"
