@@ -211,7 +211,7 @@ static void test_field_form(void **state)
             print_error("field '%s': got %.17g, strtod %.17g\n", ok[k], v, b);
             fail();
         }
-        char *pt = strchr(pad, '.');   /* and with a decimal comma */
+        char *pt = memchr(pad, '.', strlen(ok[k]));   /* and with a decimal comma */
         if (pt)
             *pt = ',';
         assert_int_equal(acq_num_fast_field(pad, pad + strlen(ok[k]), ',', &v), ACQ_NUM_OK);
