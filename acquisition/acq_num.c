@@ -1,5 +1,6 @@
-/* acq_num.c - Clinger's fast path with a strtod fallback (see acq_num.h). */
+/* acq_num.c - eight digits at a time, Clinger's fast path, a strtod fallback (acq_num.h). */
 #include "acq_num.h"
+#include "acq_num_fast.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -41,7 +42,7 @@ static size_t nonfinite_word(const char *p, const char *e)
     return 0;
 }
 
-static int slow_path(const char *p, const char *q, double *v)
+static int slow_path(const char *p, const char *q, char dec, double *v)
 {
     char buf[NUM_TEXT_MAX + 1];
     size_t n = (size_t)(q - p);
@@ -49,6 +50,11 @@ static int slow_path(const char *p, const char *q, double *v)
         return ACQ_NUM_SYNTAX;
     memcpy(buf, p, n);
     buf[n] = '\0';
+    if (dec != '.') {   /* strtod (C locale) wants '.' */
+        char *c = memchr(buf, dec, n);
+        if (c)
+            *c = '.';
+    }
     errno = 0;
     char *end;
     double x = strtod(buf, &end);
@@ -60,7 +66,7 @@ static int slow_path(const char *p, const char *q, double *v)
     return ACQ_NUM_OK;
 }
 
-int acq_num_parse_term(const char *p, double *v, const char **end)
+int acq_num_parse_dec(const char *p, char dec, double *v, const char **end)
 {
     const char *s = p;
     int neg = 0;
@@ -71,7 +77,7 @@ int acq_num_parse_term(const char *p, double *v, const char **end)
     while (is_digit(*s))
         m = m * 10 + (uint64_t)(*s++ - '0');
     long nint = (long)(s - d0), nfrac = 0;
-    if (*s == '.') {
+    if (*s == dec) {
         const char *f0 = ++s;
         while (is_digit(*s))
             m = m * 10 + (uint64_t)(*s++ - '0');
@@ -112,7 +118,12 @@ int acq_num_parse_term(const char *p, double *v, const char **end)
             return ACQ_NUM_OK;
         }
     }
-    return slow_path(p, s, v);
+    return slow_path(p, s, dec, v);
+}
+
+int acq_num_parse_term(const char *p, double *v, const char **end)
+{
+    return acq_num_parse_dec(p, '.', v, end);
 }
 
 /* The bounded form: the text goes through a terminated copy (numbers are short). */
@@ -132,4 +143,10 @@ int acq_num_parse(const char *p, const char *e, double *v, const char **end)
         *end = p + (q - buf);
     }
     return rc;
+}
+
+int acq_num_parse_padded(const char *p, char dec, double *v, const char **end)
+{
+    int rc = acq_num_fast(p, dec, v, end);
+    return rc == ACQ_NUM_OK ? rc : acq_num_parse_dec(p, dec, v, end);
 }

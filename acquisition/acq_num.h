@@ -7,7 +7,8 @@
  * multiplication or division rounds correctly (W. D. Clinger, "How to read floating
  * point numbers accurately", PLDI 1990). Everything else goes to strtod, which rounds
  * correctly too, so every result equals strtod's. Numbers longer than 1024 bytes are
- * refused (ACQ_NUM_SYNTAX).
+ * refused (ACQ_NUM_SYNTAX). The CSV rows use the padded forms of acq_num_fast.h, which
+ * read the digits eight at a time.
  */
 #ifndef ACQ_NUM_H
 #define ACQ_NUM_H
@@ -31,6 +32,14 @@ int acq_num_parse(const char *p, const char *e, double *v, const char **end);
 /* The same for text that is followed by a byte that cannot continue a number (a
  * separator, '\n', '\r', NUL, ...), so no end is needed: the CSV reader's fast path. */
 int acq_num_parse_term(const char *p, double *v, const char **end);
+/* The same with dec as the decimal separator ('.' or ','; '.' is then not one). */
+int acq_num_parse_dec(const char *p, char dec, double *v, const char **end);
+
+/* The same, faster: reads the ACQ_NUM_PAD bytes from p whatever the number's length
+ * (so they must be readable), and takes up to 7 integer and 7 fraction digits without
+ * an exponent eight bytes at a time (acq_num_fast.h); the others go to acq_num_parse_dec. */
+#define ACQ_NUM_PAD 24
+int acq_num_parse_padded(const char *p, char dec, double *v, const char **end);
 
 #ifdef __cplusplus
 }

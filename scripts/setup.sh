@@ -11,6 +11,7 @@ PKGS=(
   libopencv-dev libopencv-contrib-dev fonts-dejavu-core
   libpng-dev python3 python3-numpy zlib1g-dev jq time
   man-db groff-base dpkg-dev bash-completion
+  libisal-dev
 )
 
 missing=()
