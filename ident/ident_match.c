@@ -53,6 +53,7 @@ typedef struct mctx {
     double complex *Qrun;    /* UNB_MAXPTS * nplane * nout */
     double wsub[UNB_MAXPTS], asub[UNB_MAXPTS];   /* decimated speeds, accelerations */
     ident_resp_grid *grid;   /* the model of the current run at the current axes */
+    size_t *ord;             /* nrun: the runs in canonical order (canonical_order) */
     int nfev;
 } mctx;
 
@@ -250,6 +251,18 @@ static double series_noise(const double complex *x, size_t n)
     return m ? sqrt(s / (12.0 * m)) : 0;
 }
 
+/* FNV-1a over the bytes of a series: a seed that follows the data */
+static uint64_t data_seed(const double complex *x, size_t n)
+{
+    const unsigned char *b = (const unsigned char *)x;
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (size_t i = 0; i < n * sizeof *x; i++) {
+        h ^= b[i];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
 /* u(Nc) of a measured peak by noise replicas: the series plus fresh noise of its own
  * level, through the same peak finder; the spread of the replica's Nc about the
  * measured one estimates the standard uncertainty (for an estimator that is locally
@@ -402,7 +415,10 @@ static int measure(mctx *c, amb_diag *diag)
                                run->speed[ip->mi1] <= mhi)
                             ip->mi1++;
                     }
-                    uint64_t seed = 0x9e3779b97f4a7c15ULL ^ (j * 1000003ULL + k * 101 + a * 7 + q);
+                    /* the replicas' seed from the data they replicate, not from where
+                     * the run stands in the argument list: the same run gives the same
+                     * u(Nc) and bias in any order */
+                    uint64_t seed = data_seed(comp + i0, i1 - i0) ^ (k * 101 + (uint64_t)a * 7);
                     if ((rc = boot_u(&cp, run, comp, xb, ip, seed, &ip->u, &ip->bias)) !=
                         AMB_OK) {
                         amb_free(pk);
@@ -433,6 +449,38 @@ done:
     amb_free(comp);
     amb_free(xb);
     return rc;
+}
+
+/* The runs sorted by (kp_r, kp_s, a hash of their vectors): the order in which the ke
+ * fit sums them, so that the result does not depend on the order of the arguments. */
+static int canonical_order(mctx *c)
+{
+    size_t n = c->pb->nrun;
+    c->ord = amb_alloc(n, sizeof *c->ord);
+    uint64_t *key = amb_alloc(n, sizeof *key);
+    if (!c->ord || !key) {
+        amb_free(key);
+        return AMB_ENOMEM;
+    }
+    for (size_t j = 0; j < n; j++) {
+        const ident_run *run = &c->pb->run[j];
+        c->ord[j] = j;
+        key[j] = data_seed(run->X, run->n * c->nout);
+    }
+    for (size_t i = 1; i < n; i++)          /* insertion sort: a handful of runs */
+        for (size_t k = i; k > 0; k--) {
+            const ident_run *a = &c->pb->run[c->ord[k - 1]], *b = &c->pb->run[c->ord[k]];
+            int gt = a->pid[0].kp != b->pid[0].kp ? a->pid[0].kp > b->pid[0].kp
+                   : a->pid[1].kp != b->pid[1].kp ? a->pid[1].kp > b->pid[1].kp
+                   : key[c->ord[k - 1]] > key[c->ord[k]];
+            if (!gt)
+                break;
+            size_t t = c->ord[k];
+            c->ord[k] = c->ord[k - 1];
+            c->ord[k - 1] = t;
+        }
+    amb_free(key);
+    return AMB_OK;
 }
 
 /* The model of run j at the current axes on a grid covering its speeds */
@@ -714,7 +762,8 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
                 goto done;
             ident_resp_accel(pb->run[j].speed, pb->run[j].t, pb->run[j].n, 10, c.acc[j]);
         }
-    if ((rc = ctx_cp(&c)) != AMB_OK || (rc = measure(&c, diag)) != AMB_OK)
+    if ((rc = ctx_cp(&c)) != AMB_OK || (rc = measure(&c, diag)) != AMB_OK ||
+        (rc = canonical_order(&c)) != AMB_OK)
         goto done;
     c.jcap = res->npeak + 1;
     c.jac = amb_alloc(pb->nrun * 2 * c.jcap, sizeof *c.jac);
@@ -761,13 +810,16 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
         double kirel = 0;      /* largest relative change of ki */
         for (int a = 0; a < 2; a++) {
             size_t n = 0;
-            for (size_t j = 0; j < pb->nrun; j++)
+            for (size_t jj = 0; jj < pb->nrun; jj++) {
+                size_t j = c.ord[jj];     /* canonical order: sums independent of the
+                                             argument order, to the last bit */
                 if (res->run[j].solved[a]) {
                     res->pairs[a][n] = (kefit_run){ pb->run[j].pid[a].kp, res->run[j].ke[a],
                                                     res->run[j].ke_sd[a] };
                     res->pair_run[a][n] = j;
                     n++;
                 }
+            }
             res->npairs[a] = n;
             res->ki[a] = ki[a];
             res->ks[a] = NAN;
@@ -827,6 +879,7 @@ done:
     amb_free(c.jac);
     amb_free(c.jn);
     amb_free(c.jnf);
+    amb_free(c.ord);
     ident_resp_grid_free(c.grid);
     if (rc < 0)
         ident_match_result_release(res);
