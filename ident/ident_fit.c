@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "ident_ci.h"
 #include "ident_fit.h"
 #include "stat_t.h"
 
@@ -468,38 +469,16 @@ int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
     res->cost = cost;
     res->sigma = sqrt(2 * cost / (double)res->dof);
     res->nfev = c.nfev;
-    res->quantile = stat_t_quantile(0.5 + 0.5 * res->level, (double)res->dof);
     int wcond = stop == IDENT_FIT_MAXITER;
-    {
-        /* (J^T J)^-1 by Cholesky; scaled back to SI */
-        double Hi[NPAR * NPAR];
-        memcpy(Hi, H, sizeof Hi);
-        if (LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', NPAR, Hi, NPAR) != 0 ||
-            LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', NPAR, Hi, NPAR) != 0) {
-            for (int k = 0; k < NPAR * NPAR; k++)
-                res->cov[k] = NAN;
-            wcond = 1;
-        } else {
-            for (int a = 0; a < NPAR; a++)
-                for (int b = 0; b < NPAR; b++) {
-                    double v = a >= b ? Hi[b * NPAR + a] : Hi[a * NPAR + b];
-                    res->cov[b * NPAR + a] = res->sigma * res->sigma * v * c.theta0[a] *
-                                             c.theta0[b];
-                }
-        }
-    }
+    if ((rc = fill_stats(&c, r, res)) != AMB_OK)
+        goto done;
     for (int a = 0; a < 2; a++) {
         res->ki[a] = x[2 * a] * c.theta0[2 * a];
         res->ks[a] = x[2 * a + 1] * c.theta0[2 * a + 1];
-        res->se_ki[a] = sqrt(res->cov[(2 * a) * NPAR + 2 * a]);
-        res->se_ks[a] = sqrt(res->cov[(2 * a + 1) * NPAR + 2 * a + 1]);
-        res->ci_ki[a][0] = res->ki[a] - res->quantile * res->se_ki[a];
-        res->ci_ki[a][1] = res->ki[a] + res->quantile * res->se_ki[a];
-        res->ci_ks[a][0] = res->ks[a] - res->quantile * res->se_ks[a];
-        res->ci_ks[a][1] = res->ks[a] + res->quantile * res->se_ks[a];
     }
-    if ((rc = fill_stats(&c, r, res)) != AMB_OK)
-        goto done;
+    /* covariance and intervals: the Birge-scaled one and the block jackknife */
+    if (ident_ci_fill(res, H, J, r, N, c.theta0, pb) != 0)
+        wcond = 1;
     rc = wcond ? AMB_WCOND : AMB_OK;
 done:
     amb_free(r);

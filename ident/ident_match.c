@@ -547,6 +547,41 @@ static double norm2(const double *e, size_t n)
     return s;
 }
 
+/* A first step for run j before any Jacobian is known: a rigid-body mode's speed goes
+ * with sqrt(ke), so each axis's ke scaled by the mean (measured / model)^2 of its used
+ * peaks. Needed where the start is degenerate: at the design values ke_r = ke_s, the r
+ * and s modes coincide, and a finite-difference Jacobian there mixes the two peaks (its
+ * signs can be wrong). Taken if it lowers the residual: ke, e, *f updated. */
+static int scale_start(mctx *c, size_t j, const double ki[2], double ke[2],
+                       double complex *U, double *e, double *et, size_t ne, double *f)
+{
+    const ident_match_result *res = c->res;
+    double sr[2] = { 0, 0 }, kt[2] = { ke[0], ke[1] };
+    int cnt[2] = { 0, 0 };
+    for (size_t q = 0; q < res->npeak; q++) {
+        const ident_peak *pk = &res->peak[q];
+        if (pk->run != j || !pk->used || !(pk->model > 0))
+            continue;
+        sr[pk->axis] += (pk->nc / pk->model) * (pk->nc / pk->model);
+        cnt[pk->axis]++;
+    }
+    for (int a = 0; a < 2; a++)
+        if (cnt[a])
+            kt[a] *= fmin(fmax(sr[a] / cnt[a], 0.7), 1.4);
+    size_t nt;
+    int rc = run_residual(c, j, ki, kt, U, et, &nt, 0);
+    if (rc == AMB_ESINGULAR || (rc == AMB_OK && norm2(et, nt) >= *f))
+        return run_residual(c, j, ki, ke, U, e, &nt, 0);   /* back to the start */
+    if (rc != AMB_OK)
+        return rc;
+    (void)ne;
+    memcpy(e, et, nt * sizeof *e);
+    *f = norm2(et, nt);
+    ke[0] = kt[0];
+    ke[1] = kt[1];
+    return AMB_OK;
+}
+
 /* Gauss-Newton for ke of run j (axes with peaks); U ends as the run's unbalance */
 static int solve_run(mctx *c, size_t j, const double ki[2], double ke[2],
                      double complex *U, ident_match_run *mr)
@@ -584,6 +619,8 @@ static int solve_run(mctx *c, size_t j, const double ki[2], double ke[2],
      * (the peaks move almost linearly with ke) and refreshed when a step fails */
     double *Jk = c->jac + j * 2 * c->jcap;
     int have = c->jn[j] == ne && c->jnf[j] == nf;
+    if (c->jn[j] == 0 && (rc = scale_start(c, j, ki, ke, U, e, et, ne, &f)) != AMB_OK)
+        goto done;
     for (it = 0; it < 30; it++) {
         if (have)
             memcpy(J, Jk, (size_t)nf * ne * sizeof *J);

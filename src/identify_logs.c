@@ -183,19 +183,7 @@ notes_done:
                 "Levenberg-Marquardt, unbalance by variable projection)\n");
         fprintf(f, "  %d iterations, %d model evaluations, stopped: %s\n", m->iter, m->nfev,
                 stop[m->stop]);
-        fprintf(f, "  %-4s %12s %12s   %-30s %s\n", "", "estimate", "std. error", "95% interval",
-                "design (eq. 2.10)");
-        for (int a = 0; a < 2; a++) {
-            if (!(o->axes & (1 << a)))
-                continue;
-            fprintf(f, "  ki_%s %9.5g N/A %8.3g N/A   [%.5g, %.5g] N/A%*s %.2f N/A (%+.2f%%)\n",
-                    axn[a], m->ki[a], m->se_ki[a], m->ci_ki[a][0], m->ci_ki[a][1], 6, "",
-                    KEFIT_KI_DESIGN, 100 * (m->ki[a] / KEFIT_KI_DESIGN - 1));
-            fprintf(f, "  ks_%s %8.5g MN/m %7.3g MN/m  [%.5g, %.5g] MN/m%*s %.3f MN/m (%+.2f%%)\n",
-                    axn[a], m->ks[a] * 1e-6, m->se_ks[a] * 1e-6, m->ci_ks[a][0] * 1e-6,
-                    m->ci_ks[a][1] * 1e-6, 4, "", KEFIT_KS_DESIGN * 1e-6,
-                    100 * (m->ks[a] / KEFIT_KS_DESIGN - 1));
-        }
+        identify_report_fit_ci(f, m, o->axes);
         double c01 = m->cov[1] / sqrt(m->cov[0] * m->cov[5]);
         double c23 = m->cov[11] / sqrt(m->cov[10] * m->cov[15]);
         fprintf(f, "  correlation ki-ks: r %.4f, s %.4f; residual %.4g um vs noise %.4g um per "
@@ -217,8 +205,9 @@ notes_done:
         if (m->sigma > 1.5 * m->noise)
             fprintf(f, "  WARNING: the fit residual is %.1f times the noise: the model does not "
                     "explain the data to the noise level (a nonlinear bearing, a wrong rig "
-                    "description, or a disturbance); the errors above assume it does\n",
-                    m->sigma / m->noise);
+                    "description, a key-angle error, or a disturbance); the intervals above "
+                    "are widened for it (Birge ratio, block jackknife) but a model error can "
+                    "also bias the values\n", m->sigma / m->noise);
     } else if ((o->method & IDENTIFY_FIT) && R->rc_m2 < 0) {
         fprintf(f, "\nMethod 2 failed: %s\n", amb_status_str(R->rc_m2));
     }
@@ -313,11 +302,8 @@ static json_t *report_json(const report *R)
         const ident_fit_result *m = &R->m2;
         json_t *o = json_object(), *cov = json_array(), *rr = json_array(), *u = json_array();
         for (int ax = 0; ax < 2; ax++)
-            json_object_set_new(o, axn[ax], json_pack(
-                "{s:f,s:f,s:f,s:f,s:[f,f],s:[f,f]}", "ki_N_per_A", m->ki[ax], "ks_N_per_m",
-                m->ks[ax], "se_ki_N_per_A", m->se_ki[ax], "se_ks_N_per_m", m->se_ks[ax],
-                "ci_ki_N_per_A", m->ci_ki[ax][0], m->ci_ki[ax][1], "ci_ks_N_per_m",
-                m->ci_ks[ax][0], m->ci_ks[ax][1]));
+            json_object_set_new(o, axn[ax], identify_report_fit_axis_json(m, ax));
+        identify_report_fit_ci_json(o, m);
         for (int k = 0; k < 16; k++)
             json_array_append_new(cov, identify_json_num(m->cov[k]));
         json_object_set_new(o, "covariance_ki_r_ks_r_ki_s_ks_s", cov);

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "ident_ci.h"
 #include "identify_report.h"
 
 json_t *identify_json_num(double v)
@@ -144,4 +145,63 @@ json_t *identify_report_kefit_json(const kefit_run *runs, size_t n,
                                                "ks_N_per_m", res->ks_design, "source",
                                                "thesis eq. 2.10-2.11"));
     return o;
+}
+
+static const char *fit_from(int from)
+{
+    return from == IDENT_CI_BLOCK ? "block" : "white";
+}
+
+void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes)
+{
+    static const char *const axn[2] = { "r", "s" };
+    int lvl = (int)lround(100 * m->level);
+    fprintf(f, "  %-4s %12s %12s   %d%% interval %-17s %-6s %s\n", "", "estimate", "std. error",
+            lvl, "", "from", "design (eq. 2.10)");
+    for (int a = 0; a < 2; a++) {
+        if (!(axes & (1 << a)))
+            continue;
+        char ci[64];
+        snprintf(ci, sizeof ci, "[%.5g, %.5g] N/A", m->ci_ki[a][0], m->ci_ki[a][1]);
+        fprintf(f, "  ki_%s %9.5g N/A %8.3g N/A   %-30s %-6s %.2f N/A (%+.2f%%)\n", axn[a],
+                m->ki[a], m->se_ki[a], ci, fit_from(m->from_ki[a]), KEFIT_KI_DESIGN,
+                100 * (m->ki[a] / KEFIT_KI_DESIGN - 1));
+        snprintf(ci, sizeof ci, "[%.5g, %.5g] MN/m", m->ci_ks[a][0] * 1e-6, m->ci_ks[a][1] * 1e-6);
+        fprintf(f, "  ks_%s %8.5g MN/m %7.3g MN/m  %-30s %-6s %.3f MN/m (%+.2f%%)\n", axn[a],
+                m->ks[a] * 1e-6, m->se_ks[a] * 1e-6, ci, fit_from(m->from_ks[a]),
+                KEFIT_KS_DESIGN * 1e-6, 100 * (m->ks[a] / KEFIT_KS_DESIGN - 1));
+    }
+    fprintf(f, "  intervals: the wider of 'white', s^2 (J^T J)^-1 with s the residual (%.3f "
+            "times the noise: the Birge ratio%s), t on %ld dof, and 'block', a jackknife "
+            "over %zu blocks of consecutive revolutions (a model error alike over a "
+            "revolution's channels and its neighbours), t on %zu dof (docs/identify.md)\n",
+            m->birge, m->birge > 1 ? ", applied" : "; below 1 the noise is used", m->dof,
+            m->nblock, m->nblock ? m->nblock - 1 : 0);
+}
+
+json_t *identify_report_fit_axis_json(const ident_fit_result *m, int ax)
+{
+    return json_pack("{s:f,s:f,s:o,s:o,s:[o,o],s:[o,o],s:s,s:s,s:o,s:o,s:o,s:o}",
+                     "ki_N_per_A", m->ki[ax], "ks_N_per_m", m->ks[ax],
+                     "se_ki_N_per_A", identify_json_num(m->se_ki[ax]),
+                     "se_ks_N_per_m", identify_json_num(m->se_ks[ax]),
+                     "ci_ki_N_per_A", identify_json_num(m->ci_ki[ax][0]),
+                     identify_json_num(m->ci_ki[ax][1]),
+                     "ci_ks_N_per_m", identify_json_num(m->ci_ks[ax][0]),
+                     identify_json_num(m->ci_ks[ax][1]),
+                     "ci_ki_from", fit_from(m->from_ki[ax]),
+                     "ci_ks_from", fit_from(m->from_ks[ax]),
+                     "se_ki_white_N_per_A", identify_json_num(m->se_ki_white[ax]),
+                     "se_ks_white_N_per_m", identify_json_num(m->se_ks_white[ax]),
+                     "se_ki_block_N_per_A", identify_json_num(m->se_ki_block[ax]),
+                     "se_ks_block_N_per_m", identify_json_num(m->se_ks_block[ax]));
+}
+
+void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m)
+{
+    json_object_set_new(o, "birge_ratio", identify_json_num(m->birge));
+    json_object_set_new(o, "level", json_real(m->level));
+    json_object_set_new(o, "quantile_white", identify_json_num(m->quantile_white));
+    json_object_set_new(o, "quantile_block", identify_json_num(m->quantile_block));
+    json_object_set_new(o, "blocks", json_integer((json_int_t)m->nblock));
 }

@@ -6,6 +6,7 @@
 #include <jansson.h>
 #include <stdio.h>
 
+#include "ident_fit.h"
 #include "kefit.h"
 
 /* Table of one axis: runs (kp, ke, +- ke_sd, residual, leverage), ki and ks with standard
@@ -18,6 +19,12 @@ void identify_report_kefit(FILE *f, const char *label, const kefit_run *runs, si
 json_t *identify_report_kefit_json(const kefit_run *runs, size_t n,
                                    const char *const *names, const kefit_result *res,
                                    const double *resid, const double *lev);
+/* Method 2's estimates and intervals (the wider of the Birge-scaled and the block
+ * jackknife one, and which) for the axes in the mask (bit 0 r, bit 1 s). */
+void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes);
+/* One axis of Method 2 as JSON (new reference); and the interval facts into o. */
+json_t *identify_report_fit_axis_json(const ident_fit_result *m, int axis);
+void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m);
 /* NaN-safe JSON number: null for NaN or infinity. */
 json_t *identify_json_num(double v);
 

@@ -35,6 +35,9 @@ typedef struct simset {
     double speed_step;          /* rad/s between the simulator's discretisation speeds */
     double wmax;                /* rad/s, free-free modes the simulator keeps (0: 5e4, its
                                    linear default, and the identification's) */
+    int step_key;               /* 1: the key thresholded to a 0/5 V step, sample by sample
+                                   (a probe over a notch as the A/D sees it) */
+    double theta0;              /* rad, added to every run's start angle (key phase) */
 } simset;
 
 typedef struct simdata {
@@ -132,7 +135,7 @@ static int simdata_make(const simset *set, simdata *s)
         o.duration = set->duration;
         o.w0 = set->w0;
         o.w1 = set->w1;
-        o.theta0 = 0.3 * (double)j;
+        o.theta0 = 0.3 * (double)j + set->theta0;
         o.unb = set->unb;
         o.nunb = set->nunb;
         o.ax = ax;
@@ -158,11 +161,17 @@ static int simdata_make(const simset *set, simdata *s)
             bad = 1;
         } else {
             int rc;
-            while ((rc = simulate_next(sim, 4096, &b)) == AMB_OK)
+            while ((rc = simulate_next(sim, 4096, &b)) == AMB_OK) {
+                if (set->step_key)           /* the key channel is the last */
+                    for (size_t i = 0; i < b.nsamp; i++) {
+                        double *v = &b.x[(b.nchan - 1) * b.stride + i];
+                        *v = *v > 2.5 ? 5.0 : 0.0;
+                    }
                 if (synvec_pipe_feed(pipe, &b, &l, NULL) != AMB_OK) {
                     bad = 1;
                     break;
                 }
+            }
             if (!bad && (rc != AMB_EOF || synvec_pipe_finish(pipe, &l, NULL) != AMB_OK))
                 bad = 1;
         }

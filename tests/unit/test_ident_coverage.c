@@ -1,0 +1,180 @@
+/* test_ident_coverage.c - an interval is a claim: the 95% intervals of ki and ks of both
+ * identification methods must hold the truth about 95% of the time.
+ *
+ * 20 replicas of a three-run set on the thesis rig (ident_simlib.h: the project's
+ * simulator, then the signal chain), as a rig records it: a step keyphasor (the 0/5 V
+ * pulse sampled at 5 kHz, its edge known to one sample), 1.5 um of sensor noise, r and s
+ * bearings different from each other and from the rig file's design values. The
+ * replicas differ in the noise (seed), in the unbalance (every mass turned by its own
+ * angle) and in the key's phase against the samples (start angle), so each is a new
+ * draw of everything the method does not know. Truth: the simulator's input.
+ *
+ * Required: for each method, axis and parameter, at least 17 of the 20 intervals hold
+ * the truth (a true 95% interval misses 3 or more of 20 with probability 0.075; 17 is
+ * the issue's acceptance). Under the sanitizers a reduced set (2 replicas) runs the same
+ * code; the count is then only printed with a weak check (at least one of 2).
+ * The whole-response residual over the noise is printed per replica.
+ *
+ * Also: Method 1 gives the same result, to the last bit, whatever the order of the
+ * runs (the replicas' seeds follow the data, the ke fit sums in a canonical order). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "ident_fit.h"
+#include "ident_match.h"
+#include "ident_simlib.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SANITIZED 1
+#endif
+#endif
+#ifndef SANITIZED
+#define SANITIZED 0
+#endif
+
+#define NREP (SANITIZED ? 2 : 20)
+
+/* the set of replica k: short run-ups (6 s, 250 -> 650 rad/s, through both rigid-body
+ * critical speeds) at the rig's 5 kHz */
+static simset replica(int k)
+{
+    simset s = { { 94.0, 100.0 }, { 2.95e5, 3.2e5 }, 3,
+                 { { 12400, 12400 }, { 15900, 15900 }, { 18400, 18400 } },
+                 { { 1, 4e-3, 0.035, 1.05 }, { 7, 3e-3, 0.035, 3.49 }, { 13, 5e-3, 0.035, 5.24 } },
+                 3, 1.5e-6, 250, 650, 6, 5000, 0, 0, 5 };
+    s.seed = 1000 + 37 * (unsigned long long)k;
+    for (size_t u = 0; u < s.nunb; u++)
+        s.unb[u].alpha += 0.9 * k + 0.4 * (double)u * k;
+    s.theta0 = 0.61 * k;
+    s.step_key = 1;
+    return s;
+}
+
+typedef struct tally {
+    int hit[2][2][2];     /* [method][axis][ki, ks] */
+    int n;
+} tally;
+
+static int inside(const double ci[2], double v)
+{
+    return ci[0] <= v && v <= ci[1];
+}
+
+static void problem(const simset *set, simdata *sd, ident_resp **r)
+{
+    assert_int_equal(simdata_make(set, sd), 0);
+    for (size_t j = 0; j < set->nrun; j++)
+        ident_run_deleak(sd->run[j].speed, sd->run[j].t, (double complex *)sd->run[j].X,
+                         sd->run[j].n, 4, 5);
+    amb_diag d;
+    ident_resp_params rp = { .wlo = 0.7 * set->w0, .whi = 1.3 * set->w1, .wmax = 5e4 };
+    assert_int_equal(ident_resp_create(&sd->f.d, &rp, sd->station_node, 2, sd->plane_node, 3,
+                                       r, &d), AMB_OK);
+}
+
+static void test_coverage(void **state)
+{
+    (void)state;
+    tally t;
+    memset(&t, 0, sizeof t);
+    static const char *const ax[2] = { "r", "s" };
+    for (int k = 0; k < NREP; k++) {
+        simset set = replica(k);
+        simdata sd;
+        ident_resp *r = NULL;
+        problem(&set, &sd, &r);
+        amb_diag d;
+        ident_match_result mr;
+        assert_true(ident_match_solve(NULL, &sd.pb, r, &mr, &d) >= 0);
+        ident_fit_params fp;
+        memset(&fp, 0, sizeof fp);
+        for (int a = 0; a < 2; a++) {      /* start where Method 1 ended, as identify does */
+            fp.ki0[a] = mr.fit[a].separable && mr.fit[a].ki > 0 ? mr.fit[a].ki : 0;
+            fp.ks0[a] = mr.fit[a].separable && mr.fit[a].ks > 0 ? mr.fit[a].ks : 0;
+        }
+        ident_fit_result fr;
+        assert_true(ident_fit_solve(&fp, &sd.pb, r, &fr) >= 0);
+        for (int a = 0; a < 2; a++) {
+            /* an axis Method 1 cannot separate has no interval: a miss */
+            t.hit[0][a][0] += inside(mr.fit[a].ci_ki, set.ki[a]);
+            t.hit[0][a][1] += inside(mr.fit[a].ci_ks, set.ks[a]);
+            t.hit[1][a][0] += inside(fr.ci_ki[a], set.ki[a]);
+            t.hit[1][a][1] += inside(fr.ci_ks[a], set.ks[a]);
+            print_message("rep %2d %s: M1 ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g] | "
+                          "M2 ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g]\n", k, ax[a],
+                          mr.fit[a].ki, mr.fit[a].ci_ki[0], mr.fit[a].ci_ki[1], mr.fit[a].ks,
+                          mr.fit[a].ci_ks[0], mr.fit[a].ci_ks[1], fr.ki[a], fr.ci_ki[a][0],
+                          fr.ci_ki[a][1], fr.ks[a], fr.ci_ks[a][0], fr.ci_ks[a][1]);
+        }
+        print_message("rep %2d: whole-response residual / noise %.3f\n", k, fr.sigma / fr.noise);
+        t.n++;
+        ident_fit_result_release(&fr);
+        ident_match_result_release(&mr);
+        ident_resp_free(r);
+        simdata_release(&sd);
+    }
+    static const char *const meth[2] = { "Method 1", "Method 2" };
+    int need = SANITIZED ? 1 : 17;
+    for (int m = 0; m < 2; m++)
+        for (int a = 0; a < 2; a++)
+            print_message("coverage %s axis %s: ki %d/%d, ks %d/%d\n", meth[m], ax[a],
+                          t.hit[m][a][0], t.n, t.hit[m][a][1], t.n);
+    for (int m = 0; m < 2; m++)
+        for (int a = 0; a < 2; a++)
+            for (int p = 0; p < 2; p++)
+                assert_true(t.hit[m][a][p] >= need);
+}
+
+/* Method 1 on the runs of one replica in all six orders: the same ki, ks and intervals
+ * to the last bit (the sums are done in one canonical order; the noise replicas are
+ * seeded by the data) */
+static void test_order(void **state)
+{
+    (void)state;
+    simset set = replica(3);
+    simdata sd;
+    ident_resp *r = NULL;
+    problem(&set, &sd, &r);
+    static const int perm[6][3] = { { 0, 1, 2 }, { 2, 0, 1 }, { 1, 2, 0 },
+                                    { 0, 2, 1 }, { 2, 1, 0 }, { 1, 0, 2 } };
+    ident_run orig[3];
+    memcpy(orig, sd.run, sizeof orig);
+    double ref[2][6];
+    for (int q = 0; q < (SANITIZED ? 2 : 6); q++) {
+        for (int j = 0; j < 3; j++)
+            sd.run[j] = orig[perm[q][j]];
+        amb_diag d;
+        ident_match_result mr;
+        assert_true(ident_match_solve(NULL, &sd.pb, r, &mr, &d) >= 0);
+        for (int a = 0; a < 2; a++) {
+            double v[6] = { mr.fit[a].ki, mr.fit[a].ks, mr.fit[a].ci_ki[0], mr.fit[a].ci_ki[1],
+                            mr.fit[a].ci_ks[0], mr.fit[a].ci_ks[1] };
+            print_message("order %d%d%d axis %c: ki %.12g ks %.12g\n", perm[q][0], perm[q][1],
+                          perm[q][2], a ? 's' : 'r', v[0], v[1]);
+            if (q == 0)
+                memcpy(ref[a], v, sizeof v);
+            else
+                for (int i = 0; i < 6; i++)
+                    assert_true(v[i] == ref[a][i]);
+        }
+        ident_match_result_release(&mr);
+    }
+    memcpy(sd.run, orig, sizeof orig);
+    ident_resp_free(r);
+    simdata_release(&sd);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_order),
+        cmocka_unit_test(test_coverage),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
