@@ -753,6 +753,45 @@ done:
     return rc;
 }
 
+/* An axis the runs cannot separate keeps the assumed (design) ki, and each run's ke
+ * holds only for it: ke_given_ki marks it, and dke_dki says how far ke moves per N/A of
+ * ki (one more solve of the run at ki + 2%, the other axis as it was; the run's model
+ * peaks and unbalance restored). */
+static int assumed_ki(mctx *c, const double ki[2])
+{
+    ident_match_result *res = c->res;
+    const double rel = 0.02;
+    for (int a = 0; a < 2; a++) {
+        if (res->fit[a].separable || res->npairs[a] == 0)
+            continue;
+        for (size_t j = 0; j < c->pb->nrun; j++) {
+            ident_match_run *mr = &res->run[j];
+            if (!mr->solved[a])
+                continue;
+            ident_match_run tmp = *mr;
+            double complex U[8];
+            memcpy(U, res->unb + j * c->nplane, c->nplane * sizeof *U);
+            double kit[2] = { ki[0], ki[1] };
+            kit[a] *= 1 + rel;
+            ident_peak *saved = amb_alloc(res->npeak, sizeof *saved);
+            if (!saved)
+                return AMB_ENOMEM;
+            memcpy(saved, res->peak, res->npeak * sizeof *saved);
+            int rc = solve_run(c, j, kit, tmp.ke, U, &tmp);
+            memcpy(res->peak, saved, res->npeak * sizeof *saved);   /* flags, model peaks */
+            amb_free(saved);
+            c->jn[j] = 0;                 /* the kept Jacobian was for another ki */
+            if (rc < 0)
+                return rc;
+            mr->ke_given_ki[a] = 1;
+            mr->ki_assumed[a] = ki[a];
+            mr->dke_dki[a] = rc == AMB_OK && tmp.solved[a]
+                           ? (tmp.ke[a] - mr->ke[a]) / (rel * ki[a]) : NAN;
+        }
+    }
+    return AMB_OK;
+}
+
 int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
                       const ident_resp *resp, ident_match_result *res, amb_diag *diag)
 {
@@ -896,6 +935,8 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
     }
     if (res->outer > max_outer)
         res->outer = max_outer;
+    if ((rc = assumed_ki(&c, ki)) != AMB_OK)
+        goto done;
     for (size_t j = 0; j < pb->nrun; j++)
         for (int a = 0; a < 2; a++)
             if (!res->run[j].solved[a])

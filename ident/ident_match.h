@@ -92,6 +92,12 @@ typedef struct ident_match_run {
     double cond;            /* condition number of the weighted Jacobian */
     double chi2;            /* sum ((model - measured)/u)^2 at the solution */
     size_t nused;           /* peaks used */
+    int ke_given_ki[2];     /* 1: the axis is not separable: ke holds only at the assumed
+                               ki_assumed (the rig's), and ke_sd (noise alone) is no
+                               interval for it */
+    double ki_assumed[2];   /* N/A, that ki */
+    double dke_dki[2];      /* N/m per N/A: how the matched ke moves with the assumed ki
+                               (where ke_given_ki; else 0) */
 } ident_match_run;
 
 typedef struct ident_match_params {

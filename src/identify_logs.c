@@ -134,11 +134,9 @@ notes_done:
         fprintf(f, "\nMethod 1: critical-speed matching (thesis section 5.1), %d pass%s%s, %d "
                 "model evaluations\n", m->outer, m->outer == 1 ? "" : "es",
                 m->converged ? "" : " (NOT converged: the last pass is shown)", m->nfev);
-        fprintf(f, "  run  ke_r [N/m]      +-   ke_s [N/m]      +-  peaks  cond   chi2\n");
+        identify_report_match_runs(f, m, R->nrun);
         for (size_t j = 0; j < R->nrun; j++) {
             const ident_match_run *mr = &m->run[j];
-            fprintf(f, "  %3zu  %10.6g %7.3g  %10.6g %7.3g  %5zu %5.3g %6.3g\n", j + 1, mr->ke[0],
-                    mr->ke_sd[0], mr->ke[1], mr->ke_sd[1], mr->nused, mr->cond, mr->chi2);
             for (int a = 0; a < 2; a++)
                 if (!mr->solved[a])
                     fprintf(f, "       run %zu has no usable %s peak: its ke_%s is not known\n",
@@ -158,9 +156,15 @@ notes_done:
                         axn[a]);
                 continue;
             }
-            identify_report_kefit(f, label, m->pairs[a], m->npairs[a],
-                                  m->npairs[a] <= 64 ? names : NULL, &m->fit[a], m->resid[a],
-                                  m->lev[a]);
+            kefit_run shown[64];      /* not separable: no +- that holds only at design ki */
+            for (size_t k = 0; k < m->npairs[a] && k < 64; k++) {
+                shown[k] = m->pairs[a][k];
+                if (!m->fit[a].separable)
+                    shown[k].ke_sd = NAN;
+            }
+            identify_report_kefit(f, label, m->npairs[a] <= 64 ? shown : m->pairs[a],
+                                  m->npairs[a], m->npairs[a] <= 64 ? names : NULL, &m->fit[a],
+                                  m->resid[a], m->lev[a]);
             if (!m->fit[a].separable)
                 fprintf(f, "  (the kp range: %s)\n", R->kp_range_from_model[a]
                         ? "where the model's closed loop is stable at the runs' top speed with "
@@ -276,12 +280,7 @@ static json_t *report_json(const report *R)
         const ident_match_result *m = &R->m1;
         json_t *o = json_object(), *rr = json_array();
         for (size_t j = 0; j < R->nrun; j++)
-            json_array_append_new(rr, json_pack(
-                "{s:[o,o],s:[o,o],s:I,s:f,s:f}", "ke_N_per_m", identify_json_num(m->run[j].ke[0]),
-                identify_json_num(m->run[j].ke[1]), "ke_sd_N_per_m",
-                identify_json_num(m->run[j].ke_sd[0]), identify_json_num(m->run[j].ke_sd[1]),
-                "peaks_used", (json_int_t)m->run[j].nused, "condition", m->run[j].cond, "chi2",
-                m->run[j].chi2));
+            json_array_append_new(rr, identify_report_match_run_json(&m->run[j]));
         json_object_set_new(o, "runs", rr);
         json_object_set_new(o, "passes", json_integer(m->outer));
         json_object_set_new(o, "converged", json_boolean(m->converged));

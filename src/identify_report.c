@@ -205,3 +205,58 @@ void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m)
     json_object_set_new(o, "quantile_block", identify_json_num(m->quantile_block));
     json_object_set_new(o, "blocks", json_integer((json_int_t)m->nblock));
 }
+
+void identify_report_match_runs(FILE *f, const ident_match_result *m, size_t nrun)
+{
+    static const char *const axn[2] = { "r", "s" };
+    fprintf(f, "  run  ke_r [N/m]      +-   ke_s [N/m]      +-  peaks  cond   chi2\n");
+    int given[2] = { 0, 0 };
+    for (size_t j = 0; j < nrun; j++) {
+        const ident_match_run *mr = &m->run[j];
+        char sd[2][16];
+        for (int a = 0; a < 2; a++) {
+            given[a] |= mr->ke_given_ki[a];
+            if (mr->ke_given_ki[a] || !isfinite(mr->ke_sd[a]))
+                snprintf(sd[a], sizeof sd[a], "%7s", mr->ke_given_ki[a] ? "(a)" : "-");
+            else
+                snprintf(sd[a], sizeof sd[a], "%7.3g", mr->ke_sd[a]);
+        }
+        fprintf(f, "  %3zu  %10.6g %s  %10.6g %s  %5zu %5.3g %6.3g\n", j + 1, mr->ke[0], sd[0],
+                mr->ke[1], sd[1], mr->nused, mr->cond, mr->chi2);
+    }
+    for (int a = 0; a < 2; a++) {
+        if (!given[a])
+            continue;
+        fprintf(f, "  (a) axis %s NOT IDENTIFIED: the runs cannot separate ki from ks, so ke_%s "
+                "was matched with the rig's assumed ki_%s and holds only for it; no interval "
+                "is given (the noise alone would give one that ignores the assumption).\n",
+                axn[a], axn[a], axn[a]);
+        for (size_t j = 0; j < nrun; j++) {
+            const ident_match_run *mr = &m->run[j];
+            if (mr->ke_given_ki[a])
+                fprintf(f, "      run %zu: ke_%s %.6g N/m at ki_%s = %.5g N/A; it moves by "
+                        "%+.4g N/m per 1%% of ki_%s\n", j + 1, axn[a], mr->ke[a], axn[a],
+                        mr->ki_assumed[a], 0.01 * mr->dke_dki[a] * mr->ki_assumed[a], axn[a]);
+        }
+    }
+}
+
+json_t *identify_report_match_run_json(const ident_match_run *mr)
+{
+    json_t *o = json_pack("{s:[o,o],s:I,s:f,s:f}", "ke_N_per_m", identify_json_num(mr->ke[0]),
+                          identify_json_num(mr->ke[1]), "peaks_used", (json_int_t)mr->nused,
+                          "condition", mr->cond, "chi2", mr->chi2);
+    json_t *sd = json_array(), *given = json_array(), *ka = json_array(), *dk = json_array();
+    for (int a = 0; a < 2; a++) {
+        json_array_append_new(sd, identify_json_num(mr->ke_given_ki[a] ? NAN : mr->ke_sd[a]));
+        json_array_append_new(given, json_boolean(mr->ke_given_ki[a]));
+        json_array_append_new(ka, identify_json_num(mr->ke_given_ki[a] ? mr->ki_assumed[a]
+                                                                      : NAN));
+        json_array_append_new(dk, identify_json_num(mr->ke_given_ki[a] ? mr->dke_dki[a] : NAN));
+    }
+    json_object_set_new(o, "ke_sd_N_per_m", sd);
+    json_object_set_new(o, "ke_at_assumed_ki", given);
+    json_object_set_new(o, "ki_assumed_N_per_A", ka);
+    json_object_set_new(o, "dke_dki_N_per_m_per_N_per_A", dk);
+    return o;
+}

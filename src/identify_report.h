@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "ident_fit.h"
+#include "ident_match.h"
 #include "kefit.h"
 
 /* Table of one axis: runs (kp, ke, +- ke_sd, residual, leverage), ki and ks with standard
@@ -25,6 +26,10 @@ void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes);
 /* One axis of Method 2 as JSON (new reference); and the interval facts into o. */
 json_t *identify_report_fit_axis_json(const ident_fit_result *m, int axis);
 void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m);
+/* Method 1's ke per run (table; JSON of one run): where an axis is not separable, ke
+ * holds only at the assumed ki, and no +- is printed; how ke moves with ki instead. */
+void identify_report_match_runs(FILE *f, const ident_match_result *m, size_t nrun);
+json_t *identify_report_match_run_json(const ident_match_run *mr);
 /* NaN-safe JSON number: null for NaN or infinity. */
 json_t *identify_json_num(double v);
 

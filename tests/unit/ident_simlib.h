@@ -35,8 +35,8 @@ typedef struct simset {
     double speed_step;          /* rad/s between the simulator's discretisation speeds */
     double wmax;                /* rad/s, free-free modes the simulator keeps (0: 5e4, its
                                    linear default, and the identification's) */
-    int step_key;               /* 1: the key thresholded to a 0/5 V step, sample by sample
-                                   (a probe over a notch as the A/D sees it) */
+    int step_key;               /* 1: the simulator's step key (SIM_KEY_STEP: a probe over
+                                   a notch as the A/D sees it); 0: its ideal key */
     double theta0;              /* rad, added to every run's start angle (key phase) */
 } simset;
 
@@ -144,7 +144,8 @@ static int simdata_make(const simset *set, simdata *s)
         o.nonlinear = set->nonlinear;
         o.speed_step = set->speed_step;
         o.wmax = set->wmax > 0 ? set->wmax : 5e4;
-        o.key_model = SIM_KEY_IDEAL;   /* until the smoothed key angle lands */
+        /* the ideal key until the smoothed key angle lands, unless asked for */
+        o.key_model = set->step_key ? SIM_KEY_STEP : SIM_KEY_IDEAL;
         simulate *sim = NULL;
         synvec_pipe *pipe = NULL;
         synvec_list l;
@@ -162,17 +163,11 @@ static int simdata_make(const simset *set, simdata *s)
             bad = 1;
         } else {
             int rc;
-            while ((rc = simulate_next(sim, 4096, &b)) == AMB_OK) {
-                if (set->step_key)           /* the key channel is the last */
-                    for (size_t i = 0; i < b.nsamp; i++) {
-                        double *v = &b.x[(b.nchan - 1) * b.stride + i];
-                        *v = *v > 2.5 ? 5.0 : 0.0;
-                    }
+            while ((rc = simulate_next(sim, 4096, &b)) == AMB_OK)
                 if (synvec_pipe_feed(pipe, &b, &l, NULL) != AMB_OK) {
                     bad = 1;
                     break;
                 }
-            }
             if (!bad && (rc != AMB_EOF || synvec_pipe_finish(pipe, &l, NULL) != AMB_OK))
                 bad = 1;
         }
