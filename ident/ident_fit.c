@@ -6,7 +6,6 @@
 
 #include "ident_ci.h"
 #include "ident_fit.h"
-#include "stat_t.h"
 
 #define NPAR 4
 
@@ -317,6 +316,43 @@ static int damped_step(const double *H, const double *g, double lambda, double *
     return 0;
 }
 
+/* H = J^T J and (g not NULL) g = J^T r */
+static void normal(const double *J, const double *r, size_t N, double *H, double *g)
+{
+    for (int a = 0; a < NPAR; a++) {
+        if (g) {
+            g[a] = 0;
+            for (size_t m = 0; m < N; m++)
+                g[a] += J[a * N + m] * r[m];
+        }
+        for (int b = 0; b <= a; b++) {
+            double s = 0;
+            for (size_t m = 0; m < N; m++)
+                s += J[a * N + m] * J[b * N + m];
+            H[a * NPAR + b] = H[b * NPAR + a] = s;
+        }
+    }
+}
+
+/* Forward-difference Jacobian of the projected residual at x (r = residual there; rt
+ * work of N): J column k at J + k N. */
+static int jacobian(ctx *c, const double *x, const double *r, double *rt, double *J,
+                    size_t N)
+{
+    for (int k = 0; k < NPAR; k++) {
+        double xt[NPAR];
+        memcpy(xt, x, sizeof xt);
+        double h = 1e-6 * fmax(fabs(x[k]), 1.0);
+        xt[k] += h;
+        int rc = residual(c, xt, rt, NULL);
+        if (rc != AMB_OK)
+            return rc;
+        for (size_t m = 0; m < N; m++)
+            J[k * N + m] = (rt[m] - r[m]) / h;
+    }
+    return AMB_OK;
+}
+
 int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
                     const ident_resp *resp, ident_fit_result *res)
 {
@@ -353,27 +389,11 @@ int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
     double lambda = 1e-3, nu = 2.0;
     int stop = IDENT_FIT_MAXITER, it;
     for (it = 0; it < max_iter; it++) {
-        /* forward-difference Jacobian of the projected residual */
-        for (int k = 0; k < NPAR; k++) {
-            memcpy(xt, x, sizeof xt);
-            double h = 1e-6 * fmax(fabs(x[k]), 1.0);
-            xt[k] += h;
-            if ((rc = residual(&c, xt, rt, NULL)) != AMB_OK)
-                goto done;
-            for (size_t m = 0; m < N; m++)
-                J[k * N + m] = (rt[m] - r[m]) / h;
-        }
+        if ((rc = jacobian(&c, x, r, rt, J, N)) != AMB_OK)
+            goto done;
         double gmax = 0, rn = sqrt(2 * cost);
+        normal(J, r, N, H, g);
         for (int a = 0; a < NPAR; a++) {
-            g[a] = 0;
-            for (size_t m = 0; m < N; m++)
-                g[a] += J[a * N + m] * r[m];
-            for (int b = 0; b <= a; b++) {
-                double s = 0;
-                for (size_t m = 0; m < N; m++)
-                    s += J[a * N + m] * J[b * N + m];
-                H[a * NPAR + b] = H[b * NPAR + a] = s;
-            }
             double jn = sqrt(H[a * NPAR + a]);
             if (jn > 0 && rn > 0)
                 gmax = fmax(gmax, fabs(g[a]) / (jn * rn));
@@ -445,25 +465,12 @@ int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
     res->iter = it;
     res->stop = stop;
     /* final Jacobian at the solution for the covariance */
-    for (int k = 0; k < NPAR; k++) {
-        memcpy(xt, x, sizeof xt);
-        double h = 1e-6 * fmax(fabs(x[k]), 1.0);
-        xt[k] += h;
-        if ((rc = residual(&c, xt, rt, NULL)) != AMB_OK)
-            goto done;
-        for (size_t m = 0; m < N; m++)
-            J[k * N + m] = (rt[m] - r[m]) / h;
-    }
+    if ((rc = jacobian(&c, x, r, rt, J, N)) != AMB_OK)
+        goto done;
     if ((rc = residual(&c, x, r, res->unb)) != AMB_OK)
         goto done;
     cost = 0.5 * sumsq(r, N);
-    for (int a = 0; a < NPAR; a++)
-        for (int b = 0; b <= a; b++) {
-            double s = 0;
-            for (size_t m = 0; m < N; m++)
-                s += J[a * N + m] * J[b * N + m];
-            H[a * NPAR + b] = H[b * NPAR + a] = s;
-        }
+    normal(J, r, N, H, NULL);
     res->nres = N;
     res->dof = (long)N - NPAR - 2 * (long)(c.nplane * c.ngroup);
     res->cost = cost;

@@ -3,14 +3,11 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "ident_match.h"
+#include "ident_match_ctx.h"
 
-#define WINDOW 0.35         /* +- fraction of Nc: a peak's stretch of the run */
 #define DENSE 3             /* model points per measured vector set */
 #define RELAX 0.6           /* under-relaxation of the ki fixed point */
 #define FD_REL 1e-3         /* relative ke step of the forward-difference Jacobian */
-#define NBOOT 20            /* noise replicas for u(Nc) and the bias */
-#define UNB_MAXPTS 400      /* vector sets per run used for its unbalance estimate */
 
 void ident_match_result_release(ident_match_result *r)
 {
@@ -25,38 +22,6 @@ void ident_match_result_release(ident_match_result *r)
     }
     memset(r, 0, sizeof *r);
 }
-
-static double complex axis_comp(const double complex *xy, double beta, int a)
-{
-    double u[2];
-    amb_model_axis_dir(beta, a, u);
-    return u[0] * xy[0] + u[1] * xy[1];
-}
-
-typedef struct mctx {
-    const ident_match_params *p;
-    const ident_problem *pb;
-    const ident_resp *resp;
-    ident_match_result *res;
-    size_t nout, nplane;
-    amb_axis *ax;
-    double **acc;            /* per run */
-    double complex *Qg;      /* model responses in a peak's window */
-    double complex *cv;      /* the axis component there */
-    double *wd;              /* 3 x gcap: the model's speeds, times, accelerations */
-    double *jac;             /* nrun x 2 jcap: each run's last Jacobian */
-    size_t jcap;             /* peaks of the run with the most */
-    size_t *jn;              /* nrun: rows of the kept Jacobian (0: none) */
-    int *jnf;                /* nrun: its columns */
-    size_t gcap;
-    critspeed_params *cp;    /* per run: the peak finder's parameters */
-    double complex *Qrun;    /* UNB_MAXPTS * nplane * nout */
-    double wsub[UNB_MAXPTS], asub[UNB_MAXPTS];   /* decimated speeds, accelerations */
-    ident_resp_grid *grid;   /* the model of the current run at the current axes */
-    size_t *ord;             /* nrun: the runs in canonical order (canonical_order) */
-    int nfev;
-} mctx;
-
 /* the peak finder's parameters of every run: smoothing 2% of the run's mean speed unless
  * given (what critspeed.h documents as its default; its code takes 2 speed steps, which on
  * per-revolution vectors leaves the 0.9 region of a broad peak cut by noise) */
@@ -221,236 +186,6 @@ static int model_peak(mctx *c, const ident_peak *pk, const double complex *U, do
         *out = NAN;
     return AMB_OK;
 }
-
-static uint64_t rng_next(uint64_t *st)
-{
-    *st ^= *st << 13;
-    *st ^= *st >> 7;
-    *st ^= *st << 17;
-    return *st;
-}
-
-static double rng_normal(uint64_t *st)     /* Box-Muller */
-{
-    double u1 = ((rng_next(st) >> 11) + 0.5) / 9007199254740992.0;
-    double u2 = ((rng_next(st) >> 11) + 0.5) / 9007199254740992.0;
-    return sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
-}
-
-/* Noise of one complex series per real component, from second differences (as
- * ident_fit.h). */
-static double series_noise(const double complex *x, size_t n)
-{
-    double s = 0;
-    size_t m = 0;
-    for (size_t i = 1; i + 1 < n; i++) {
-        double complex e = x[i - 1] - 2.0 * x[i] + x[i + 1];
-        s += creal(e) * creal(e) + cimag(e) * cimag(e);
-        m++;
-    }
-    return m ? sqrt(s / (12.0 * m)) : 0;
-}
-
-/* FNV-1a over the bytes of a series: a seed that follows the data */
-static uint64_t data_seed(const double complex *x, size_t n)
-{
-    const unsigned char *b = (const unsigned char *)x;
-    uint64_t h = 0xcbf29ce484222325ULL;
-    for (size_t i = 0; i < n * sizeof *x; i++) {
-        h ^= b[i];
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
-/* u(Nc) of a measured peak by noise replicas: the series plus fresh noise of its own
- * level, through the same peak finder; the spread of the replica's Nc about the
- * measured one estimates the standard uncertainty (for an estimator that is locally
- * linear in the noise, adding noise of variance s^2 to data that already carry s^2
- * spreads the result by the estimator's own sd). Seeded: reproducible. */
-static int boot_u(const critspeed_params *cp, const ident_run *run, const double complex *x,
-                  double complex *xb, const ident_peak *pk, uint64_t seed, double *u,
-                  double *bias)
-{
-    size_t i0 = pk->i0, i1 = pk->i1;
-    double sig = series_noise(x + i0, i1 - i0);
-    double ss = 0, sm = 0;
-    int m = 0;
-    uint64_t st = seed | 1;
-    for (int b = 0; b < NBOOT; b++) {
-        for (size_t i = i0; i < i1; i++)
-            xb[i] = x[i] + sig * CMPLX(rng_normal(&st), rng_normal(&st));
-        critspeed_peak *p2 = NULL;
-        size_t n2 = 0;
-        int rc = critspeed_find(cp, run->speed + i0, run->t + i0, xb + i0, 1, i1 - i0, &p2,
-                                &n2, NULL);
-        if (rc != AMB_OK) {
-            amb_free(p2);
-            return rc;
-        }
-        double best = NAN;
-        for (size_t q = 0; q < n2; q++)
-            if (p2[q].dir == pk->m.dir &&
-                (isnan(best) || fabs(p2[q].speed - pk->m.speed) < fabs(best - pk->m.speed)))
-                best = p2[q].speed;
-        amb_free(p2);
-        if (!isnan(best) && fabs(best - pk->m.speed) < 0.1 * pk->m.speed) {
-            ss += (best - pk->m.speed) * (best - pk->m.speed);
-            sm += best - pk->m.speed;
-            m++;
-        }
-    }
-    if (m >= NBOOT / 2) {
-        *bias = sm / m;
-        *u = sqrt(fmax(ss / m - *bias * *bias, 0) * m / (m - 1.0));
-    } else {
-        *bias = 0;
-        *u = NAN;
-    }
-    return AMB_OK;
-}
-
-/* measured peaks of every run into res */
-static int measure(mctx *c, amb_diag *diag)
-{
-    const ident_problem *pb = c->pb;
-    ident_match_result *res = c->res;
-    double beta = pb->desc->amb[0].axis_angle;
-    const double min_dphase = c->p->min_dphase > 0 ? c->p->min_dphase : 60.0 * M_PI / 180;
-    const double edge = c->p->edge > 0 ? c->p->edge : 0.03;
-    size_t cap = 0;
-    int rc = AMB_OK;
-    double complex *comp = NULL, *xb = NULL;
-    for (size_t j = 0; j < pb->nrun; j++) {
-        const ident_run *run = &pb->run[j];
-        size_t no = c->nout;
-        amb_free(comp);
-        amb_free(xb);
-        comp = amb_alloc(run->n, sizeof *comp);
-        xb = amb_alloc(run->n, sizeof *xb);
-        if (!comp || !xb) {
-            rc = AMB_ENOMEM;
-            goto done;
-        }
-        double wmin = INFINITY, wmax = -INFINITY;
-        for (size_t i = 0; i < run->n; i++) {
-            wmin = fmin(wmin, run->speed[i]);
-            wmax = fmax(wmax, run->speed[i]);
-        }
-        const critspeed_params cp = c->cp[j];
-        size_t first = res->npeak;
-        for (size_t k = 0; k < pb->nstation; k++)
-            for (int a = 0; a < 2; a++) {
-                for (size_t i = 0; i < run->n; i++)
-                    comp[i] = axis_comp(run->X + i * no + 2 * k, beta, a);
-                critspeed_peak *pk = NULL;
-                size_t npk = 0;
-                if ((rc = critspeed_find(&cp, run->speed, run->t, comp, 1, run->n,
-                                         &pk, &npk, diag)) != AMB_OK) {
-                    amb_free(pk);
-                    goto done;
-                }
-                for (size_t q = 0; q < npk; q++) {
-                    if (res->npeak == cap) {
-                        size_t nc = cap ? 2 * cap : 16;
-                        ident_peak *np = amb_realloc(res->peak, nc, sizeof *np);
-                        if (!np) {
-                            amb_free(pk);
-                            rc = AMB_ENOMEM;
-                            goto done;
-                        }
-                        res->peak = np;
-                        cap = nc;
-                    }
-                    ident_peak *ip = &res->peak[res->npeak++];
-                    memset(ip, 0, sizeof *ip);
-                    ip->run = j;
-                    ip->station = k;
-                    ip->axis = a;
-                    ip->m = pk[q];
-                    ip->model = NAN;
-                    /* the peak's window: contiguous in time around it, +-35% in speed */
-                    size_t ic = 0;
-                    for (size_t i = 1; i < run->n; i++)
-                        if (fabs(run->t[i] - pk[q].t) < fabs(run->t[ic] - pk[q].t))
-                            ic = i;
-                    size_t i0 = ic, i1 = ic + 1;
-                    while (i0 > 0 && fabs(run->speed[i0 - 1] - pk[q].speed) < WINDOW * pk[q].speed)
-                        i0--;
-                    while (i1 < run->n && fabs(run->speed[i1] - pk[q].speed) < WINDOW * pk[q].speed)
-                        i1++;
-                    ip->i0 = i0;
-                    ip->i1 = i1;
-                    /* measured again on the window, as the replicas and the model are */
-                    critspeed_peak *pw = NULL;
-                    size_t nw = 0;
-                    if ((rc = critspeed_find(&cp, run->speed + i0, run->t + i0, comp + i0, 1,
-                                             i1 - i0, &pw, &nw, NULL)) != AMB_OK) {
-                        amb_free(pw);
-                        amb_free(pk);
-                        goto done;
-                    }
-                    for (size_t r2 = 0; r2 < nw; r2++)
-                        if (pw[r2].dir == pk[q].dir &&
-                            fabs(pw[r2].speed - pk[q].speed) < fabs(ip->m.speed - pk[q].speed) + 1e-12)
-                            ip->m = pw[r2];
-                    amb_free(pw);
-                    /* the model's part: the top of the peak (raw amplitude above 0.8 of
-                     * it, up to 3 sets below in a row), then 2 smoothing widths and 1% */
-                    {
-                        size_t c0 = ic, c1 = ic;
-                        for (int miss = 0; c0 > i0 && miss <= 3; c0--)
-                            miss = cabs(comp[c0 - 1]) >= 0.8 * ip->m.amp ? 0 : miss + 1;
-                        for (int miss = 0; c1 + 1 < i1 && miss <= 3; c1++)
-                            miss = cabs(comp[c1 + 1]) >= 0.8 * ip->m.amp ? 0 : miss + 1;
-                        double lo = run->speed[c0], hi = run->speed[c1];
-                        double mlo = fmin(lo, hi) - 2 * cp.smooth - 0.01 * ip->m.speed;
-                        double mhi = fmax(lo, hi) + 2 * cp.smooth + 0.01 * ip->m.speed;
-                        ip->mi0 = ic;
-                        ip->mi1 = ic + 1;
-                        while (ip->mi0 > i0 && run->speed[ip->mi0 - 1] >= mlo &&
-                               run->speed[ip->mi0 - 1] <= mhi)
-                            ip->mi0--;
-                        while (ip->mi1 < i1 && run->speed[ip->mi1] >= mlo &&
-                               run->speed[ip->mi1] <= mhi)
-                            ip->mi1++;
-                    }
-                    /* the replicas' seed from the data they replicate, not from where
-                     * the run stands in the argument list: the same run gives the same
-                     * u(Nc) and bias in any order */
-                    uint64_t seed = data_seed(comp + i0, i1 - i0) ^ (k * 101 + (uint64_t)a * 7);
-                    if ((rc = boot_u(&cp, run, comp, xb, ip, seed, &ip->u, &ip->bias)) !=
-                        AMB_OK) {
-                        amb_free(pk);
-                        goto done;
-                    }
-                    if (!(ip->u > 0))
-                        ip->u = 0.01 * pk[q].speed;   /* unstable under noise: weak */
-                    ip->nc = ip->m.speed - ip->bias;
-                    if (pk[q].speed < wmin + edge * (wmax - wmin) ||
-                        pk[q].speed > wmax - edge * (wmax - wmin))
-                        ip->flags |= IDENT_PEAK_EDGE;
-                    if (!isnan(pk[q].dphase) && fabs(pk[q].dphase) < min_dphase)
-                        ip->flags |= IDENT_PEAK_PHASE;
-                }
-                amb_free(pk);
-            }
-        /* an r and an s peak of one station at the same speed within their uncertainty */
-        for (size_t q = first; q < res->npeak; q++)
-            for (size_t q2 = first; q2 < res->npeak; q2++) {
-                ident_peak *a = &res->peak[q], *b = &res->peak[q2];
-                if (a->axis == b->axis || a->station != b->station)
-                    continue;
-                if (fabs(a->nc - b->nc) < 2 * sqrt(a->u * a->u + b->u * b->u))
-                    a->flags |= IDENT_PEAK_RS_CLOSE;
-            }
-    }
-done:
-    amb_free(comp);
-    amb_free(xb);
-    return rc;
-}
-
 /* The runs sorted by (kp_r, kp_s, a hash of their vectors): the order in which the ke
  * fit sums them, so that the result does not depend on the order of the arguments. */
 static int canonical_order(mctx *c)
@@ -465,7 +200,7 @@ static int canonical_order(mctx *c)
     for (size_t j = 0; j < n; j++) {
         const ident_run *run = &c->pb->run[j];
         c->ord[j] = j;
-        key[j] = data_seed(run->X, run->n * c->nout);
+        key[j] = ident_match_peaks_seed(run->X, run->n * c->nout);
     }
     for (size_t i = 1; i < n; i++)          /* insertion sort: a handful of runs */
         for (size_t k = i; k > 0; k--) {
@@ -582,6 +317,54 @@ static int scale_start(mctx *c, size_t j, const double ki[2], double ke[2],
     return AMB_OK;
 }
 
+/* The Gauss-Newton step d = -H^-1 g for nf (1 or 2) unknowns, the condition of H, and
+ * *small = 1 when the step is below 0.05 of the standard uncertainty it would change
+ * (sqrt of the diagonal of H^-1): the finder's own jitter is about that size. 0, or -1
+ * if H is singular. */
+static int gn_step(const double *H, const double *g, int nf, double d[2], double *cond,
+                   int *small)
+{
+    double det = nf == 2 ? H[0] * H[3] - H[1] * H[2] : H[0];
+    if (!(fabs(det) > 0) || (nf == 1 && !(H[0] > 0)))
+        return -1;
+    if (nf == 1) {
+        d[0] = -g[0] / H[0];
+        *cond = 1;
+    } else {
+        d[0] = -(H[3] * g[0] - H[1] * g[1]) / det;
+        d[1] = -(-H[2] * g[0] + H[0] * g[1]) / det;
+        double tr = H[0] + H[3], disc = sqrt(fmax(tr * tr / 4 - det, 0));
+        *cond = (tr / 2 + disc) / fmax(tr / 2 - disc, 1e-300);
+    }
+    double sd0 = nf == 2 ? sqrt(H[3] / det) : 1 / sqrt(H[0]);
+    double sd1 = nf == 2 ? sqrt(H[0] / det) : 0;
+    *small = fabs(d[0]) < 0.05 * sd0 && (nf == 1 || fabs(d[1]) < 0.05 * sd1);
+    return 0;
+}
+
+/* u(ke) = sqrt diag (J^T J)^-1 (J weighted by 1/u(Nc)); with more peaks than unknowns
+ * that scatter more than their u(Nc) allow, scaled up by the Birge ratio
+ * sqrt(chi2 / dof) (never down) */
+static void run_sd(ident_match_run *mr, const double *H, int nf, const int *free_ax,
+                   double chi2, size_t ne)
+{
+    for (int a = 0; a < 2; a++)
+        mr->ke_sd[a] = NAN;
+    if (nf == 1)
+        mr->ke_sd[free_ax[0]] = 1 / sqrt(H[0]);
+    else {
+        double det = H[0] * H[3] - H[1] * H[2];
+        mr->ke_sd[0] = sqrt(H[3] / det);
+        mr->ke_sd[1] = sqrt(H[0] / det);
+    }
+    if (ne > (size_t)nf) {
+        double birge = sqrt(chi2 / (double)(ne - (size_t)nf));
+        if (birge > 1)
+            for (int a = 0; a < 2; a++)
+                mr->ke_sd[a] *= birge;
+    }
+}
+
 /* Gauss-Newton for ke of run j (axes with peaks); U ends as the run's unbalance */
 static int solve_run(mctx *c, size_t j, const double ki[2], double ke[2],
                      double complex *U, ident_match_run *mr)
@@ -653,34 +436,13 @@ static int solve_run(mctx *c, size_t j, const double ki[2], double ke[2],
                 g[a] += J[a * ne + m] * e[m];
         }
         double d[2] = { 0, 0 };
-        if (nf == 1) {
-            if (!(H[0] > 0)) {
-                rc = AMB_ESINGULAR;
-                goto done;
-            }
-            d[0] = -g[0] / H[0];
-        } else {
-            double det = H[0] * H[3] - H[1] * H[2];
-            if (!(fabs(det) > 0)) {
-                rc = AMB_ESINGULAR;
-                goto done;
-            }
-            d[0] = -(H[3] * g[0] - H[1] * g[1]) / det;
-            d[1] = -(-H[2] * g[0] + H[0] * g[1]) / det;
-            double tr = H[0] + H[3], disc = sqrt(fmax(tr * tr / 4 - det, 0));
-            mr->cond = (tr / 2 + disc) / fmax(tr / 2 - disc, 1e-300);
+        int small;
+        if (gn_step(H, g, nf, d, &mr->cond, &small) != 0) {
+            rc = AMB_ESINGULAR;
+            goto done;
         }
-        if (nf == 1)
-            mr->cond = 1;
-        /* done when the step is below 0.05 of the standard uncertainty it would change
-         * (sqrt of the diagonal of H^-1): the finder's own jitter is about that size */
-        {
-            double det = nf == 2 ? H[0] * H[3] - H[1] * H[2] : H[0];
-            double sd0 = nf == 2 ? sqrt(H[3] / det) : 1 / sqrt(H[0]);
-            double sd1 = nf == 2 ? sqrt(H[0] / det) : 0;
-            if (fabs(d[0]) < 0.05 * sd0 && (nf == 1 || fabs(d[1]) < 0.05 * sd1))
-                break;
-        }
+        if (small)
+            break;
         /* keep a step within 20% of ke; halve until the residual falls */
         double scale = 1;
         for (int k = 0; k < nf; k++)
@@ -726,24 +488,7 @@ static int solve_run(mctx *c, size_t j, const double ki[2], double ke[2],
     }
     mr->iter = it;
     mr->chi2 = f;
-    /* u(ke) = sqrt diag (J^T J)^-1 (J weighted by 1/u(Nc)) */
-    for (int a = 0; a < 2; a++)
-        mr->ke_sd[a] = NAN;
-    if (nf == 1)
-        mr->ke_sd[free_ax[0]] = 1 / sqrt(H[0]);
-    else {
-        double det = H[0] * H[3] - H[1] * H[2];
-        mr->ke_sd[0] = sqrt(H[3] / det);
-        mr->ke_sd[1] = sqrt(H[0] / det);
-    }
-    /* more peaks than unknowns: if they scatter more than their u(Nc) allow, scale up by
-     * the Birge ratio sqrt(chi2 / dof) (never down) */
-    if (ne > (size_t)nf) {
-        double birge = sqrt(f / (double)(ne - (size_t)nf));
-        if (birge > 1)
-            for (int a = 0; a < 2; a++)
-                mr->ke_sd[a] *= birge;
-    }
+    run_sd(mr, H, nf, free_ax, f, ne);
     /* leave the model peaks (and U) at the solution */
     rc = last_is_current ? AMB_OK : run_residual(c, j, ki, ke, U, e, &ne, 0);
 done:
@@ -781,12 +526,54 @@ static int assumed_ki(mctx *c, const double ki[2])
             memcpy(res->peak, saved, res->npeak * sizeof *saved);   /* flags, model peaks */
             amb_free(saved);
             c->jn[j] = 0;                 /* the kept Jacobian was for another ki */
-            if (rc < 0)
-                return rc;
+            if (rc == AMB_ENOMEM)
+                return rc;                /* else: a failed solve leaves dke_dki NaN */
             mr->ke_given_ki[a] = 1;
             mr->ki_assumed[a] = ki[a];
             mr->dke_dki[a] = rc == AMB_OK && tmp.solved[a]
                            ? (tmp.ke[a] - mr->ke[a]) / (rel * ki[a]) : NAN;
+        }
+    }
+    return AMB_OK;
+}
+
+/* (3) ke = kp ki - ks per axis over the runs that solved it, summed in the canonical
+ * order (to the last bit independent of the argument order); the largest change of ki
+ * over its standard error and relative, against the current ki. AMB_OK or kefit's
+ * error. */
+static int fit_axes(mctx *c, const double ki[2], double *change, double *kirel)
+{
+    const ident_problem *pb = c->pb;
+    ident_match_result *res = c->res;
+    for (int a = 0; a < 2; a++) {
+        size_t n = 0;
+        for (size_t jj = 0; jj < pb->nrun; jj++) {
+            size_t j = c->ord[jj];
+            if (res->run[j].solved[a]) {
+                res->pairs[a][n] = (kefit_run){ pb->run[j].pid[a].kp, res->run[j].ke[a],
+                                                res->run[j].ke_sd[a] };
+                res->pair_run[a][n] = j;
+                n++;
+            }
+        }
+        res->npairs[a] = n;
+        res->ki[a] = ki[a];
+        res->ks[a] = NAN;
+        if (n == 0) {
+            memset(&res->fit[a], 0, sizeof res->fit[a]);
+            res->fit[a].separable = 0;
+            continue;
+        }
+        int fr = kefit_solve(&c->p->fit, res->pairs[a], n, &res->fit[a], res->resid[a],
+                             res->lev[a]);
+        if (fr < 0)
+            return fr;
+        if (res->fit[a].separable && res->fit[a].ki > 0) {
+            double se = res->fit[a].se_ki > 0 ? res->fit[a].se_ki : 1e-4 * ki[a];
+            *change = fmax(*change, fabs(res->fit[a].ki - ki[a]) / se);
+            *kirel = fmax(*kirel, fabs(res->fit[a].ki - ki[a]) / ki[a]);
+            res->ki[a] = res->fit[a].ki;
+            res->ks[a] = res->fit[a].ks;
         }
     }
     return AMB_OK;
@@ -838,7 +625,7 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
                 goto done;
             ident_resp_accel(pb->run[j].speed, pb->run[j].t, pb->run[j].n, 10, c.acc[j]);
         }
-    if ((rc = ctx_cp(&c)) != AMB_OK || (rc = measure(&c, diag)) != AMB_OK ||
+    if ((rc = ctx_cp(&c)) != AMB_OK || (rc = ident_match_peaks_measure(&c, diag)) != AMB_OK ||
         (rc = canonical_order(&c)) != AMB_OK)
         goto done;
     c.jcap = res->npeak + 1;
@@ -884,40 +671,8 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
         /* (3) ke = kp ki - ks per axis */
         double change = 0;     /* largest |change of ki| / se(ki) */
         double kirel = 0;      /* largest relative change of ki */
-        for (int a = 0; a < 2; a++) {
-            size_t n = 0;
-            for (size_t jj = 0; jj < pb->nrun; jj++) {
-                size_t j = c.ord[jj];     /* canonical order: sums independent of the
-                                             argument order, to the last bit */
-                if (res->run[j].solved[a]) {
-                    res->pairs[a][n] = (kefit_run){ pb->run[j].pid[a].kp, res->run[j].ke[a],
-                                                    res->run[j].ke_sd[a] };
-                    res->pair_run[a][n] = j;
-                    n++;
-                }
-            }
-            res->npairs[a] = n;
-            res->ki[a] = ki[a];
-            res->ks[a] = NAN;
-            if (n == 0) {
-                memset(&res->fit[a], 0, sizeof res->fit[a]);
-                res->fit[a].separable = 0;
-                continue;
-            }
-            int fr = kefit_solve(&p->fit, res->pairs[a], n, &res->fit[a], res->resid[a],
-                                 res->lev[a]);
-            if (fr < 0) {
-                rc = fr;
-                goto done;
-            }
-            if (res->fit[a].separable && res->fit[a].ki > 0) {
-                double se = res->fit[a].se_ki > 0 ? res->fit[a].se_ki : 1e-4 * ki[a];
-                change = fmax(change, fabs(res->fit[a].ki - ki[a]) / se);
-                kirel = fmax(kirel, fabs(res->fit[a].ki - ki[a]) / ki[a]);
-                res->ki[a] = res->fit[a].ki;
-                res->ks[a] = res->fit[a].ks;
-            }
-        }
+        if ((rc = fit_axes(&c, ki, &change, &kirel)) != AMB_OK)
+            goto done;
         /* next ki: towards the fit's, under-relaxed (the map ki -> fitted ki has a slope
          * near -0.5 on the thesis rig: a larger ki damps the modes more, the matched ke
          * move, the fitted ki drops; 0.6 of the step cancels most of that). Un-separable
@@ -986,7 +741,7 @@ int ident_match_measure(const ident_match_params *p, const ident_problem *pb,
     res->nplane = c.nplane;
     int rc = ctx_cp(&c);
     if (rc == AMB_OK)
-        rc = measure(&c, diag);
+        rc = ident_match_peaks_measure(&c, diag);
     amb_free(c.cp);
     if (rc < 0)
         ident_match_result_release(res);

@@ -178,40 +178,10 @@ notes_done:
     }
 
     if (R->have_m2) {
-        const ident_fit_result *m = &R->m2;
-        static const char *const stop[] = { "", "relative step below tolerance",
-                                            "gradient below tolerance",
-                                            "relative cost decrease below tolerance",
-                                            "maximum iterations reached" };
-        fprintf(f, "\nMethod 2: whole-response fit (all 1X vectors, amplitude and phase; "
-                "Levenberg-Marquardt, unbalance by variable projection)\n");
-        fprintf(f, "  %d iterations, %d model evaluations, stopped: %s\n", m->iter, m->nfev,
-                stop[m->stop]);
-        identify_report_fit_ci(f, m, o->axes);
-        double c01 = m->cov[1] / sqrt(m->cov[0] * m->cov[5]);
-        double c23 = m->cov[11] / sqrt(m->cov[10] * m->cov[15]);
-        fprintf(f, "  correlation ki-ks: r %.4f, s %.4f; residual %.4g um vs noise %.4g um per "
-                "component (ratio %.3f), %zu residuals, %ld dof\n", c01, c23, m->sigma * 1e6,
-                m->noise * 1e6, m->sigma / m->noise, m->nres, m->dof);
-        fprintf(f, "  run  rms residual [um]  rms vector [um]  ke_r [N/m]  ke_s [N/m]\n");
-        for (size_t j = 0; j < R->nrun; j++)
-            fprintf(f, "  %3zu  %17.4g  %15.4g  %10.6g  %10.6g\n", j + 1, m->run_rms[j] * 1e6,
-                    m->run_amp[j] * 1e6, pb->run[j].pid[0].kp * m->ki[0] - m->ks[0],
-                    pb->run[j].pid[1].kp * m->ki[1] - m->ks[1]);
-        fprintf(f, "  unbalance (per build, plane: g mm at deg):");
-        for (size_t g = 0; g < m->ngroup; g++)
-            for (size_t p = 0; p < m->nplane; p++)
-                fprintf(f, "%s %s %.4g g mm @ %.0f", p ? "," : (g ? ";" : ""),
-                        R->r->plane && p < R->r->nplane ? R->r->plane[p].name : "plane",
-                        cabs(m->unb[g * m->nplane + p]) * 1e6,
-                        fmod(round(carg(m->unb[g * m->nplane + p]) * DEG) + 360, 360));
-        fputs("\n", f);
-        if (m->sigma > 1.5 * m->noise)
-            fprintf(f, "  WARNING: the fit residual is %.1f times the noise: the model does not "
-                    "explain the data to the noise level (a nonlinear bearing, a wrong rig "
-                    "description, a key-angle error, or a disturbance); the intervals above "
-                    "are widened for it (Birge ratio, block jackknife) but a model error can "
-                    "also bias the values\n", m->sigma / m->noise);
+        const char *pn[8];
+        for (size_t p = 0; p < R->m2.nplane && p < 8; p++)
+            pn[p] = R->r->plane && p < R->r->nplane ? R->r->plane[p].name : "plane";
+        identify_report_fit(f, &R->m2, pb, pn, o->axes);
     } else if ((o->method & IDENTIFY_FIT) && R->rc_m2 < 0) {
         fprintf(f, "\nMethod 2 failed: %s\n", amb_status_str(R->rc_m2));
     }

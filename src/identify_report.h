@@ -20,6 +20,11 @@ void identify_report_kefit(FILE *f, const char *label, const kefit_run *runs, si
 json_t *identify_report_kefit_json(const kefit_run *runs, size_t n,
                                    const char *const *names, const kefit_result *res,
                                    const double *resid, const double *lev);
+/* Method 2's section of the table: iterations, estimates and intervals, residual
+ * against the noise, per-run residuals, unbalance (plane_names: nplane names or NULL),
+ * the misfit warning. axes: bit 0 r, bit 1 s. */
+void identify_report_fit(FILE *f, const ident_fit_result *m, const ident_problem *pb,
+                         const char *const *plane_names, int axes);
 /* Method 2's estimates and intervals (the wider of the Birge-scaled and the block
  * jackknife one, and which) for the axes in the mask (bit 0 r, bit 1 s). */
 void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes);
