@@ -58,8 +58,16 @@ static simset replica(int k)
 
 typedef struct tally {
     int hit[2][2][2];     /* [method][axis][ki, ks] */
+    int white[2][2];      /* Method 2's white (Birge-scaled) interval alone: [axis][ki, ks] */
+    double ratio_max;     /* largest whole-response residual / noise */
     int n;
 } tally;
+
+/* does estimate +- q se hold v */
+static int inside_se(double est, double q, double se, double v)
+{
+    return fabs(v - est) <= q * se;
+}
 
 static int inside(const double ci[2], double v)
 {
@@ -106,6 +114,8 @@ static void test_coverage(void **state)
             t.hit[0][a][1] += inside(mr.fit[a].ci_ks, set.ks[a]);
             t.hit[1][a][0] += inside(fr.ci_ki[a], set.ki[a]);
             t.hit[1][a][1] += inside(fr.ci_ks[a], set.ks[a]);
+            t.white[a][0] += inside_se(fr.ki[a], fr.quantile_white, fr.se_ki_white[a], set.ki[a]);
+            t.white[a][1] += inside_se(fr.ks[a], fr.quantile_white, fr.se_ks_white[a], set.ks[a]);
             print_message("rep %2d %s: M1 ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g] | "
                           "M2 ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g]\n", k, ax[a],
                           mr.fit[a].ki, mr.fit[a].ci_ki[0], mr.fit[a].ci_ki[1], mr.fit[a].ks,
@@ -113,6 +123,7 @@ static void test_coverage(void **state)
                           fr.ci_ki[a][1], fr.ks[a], fr.ci_ks[a][0], fr.ci_ks[a][1]);
         }
         print_message("rep %2d: whole-response residual / noise %.3f\n", k, fr.sigma / fr.noise);
+        t.ratio_max = fmax(t.ratio_max, fr.sigma / fr.noise);
         t.n++;
         ident_fit_result_release(&fr);
         ident_match_result_release(&mr);
@@ -125,6 +136,10 @@ static void test_coverage(void **state)
         for (int a = 0; a < 2; a++)
             print_message("coverage %s axis %s: ki %d/%d, ks %d/%d\n", meth[m], ax[a],
                           t.hit[m][a][0], t.n, t.hit[m][a][1], t.n);
+    for (int a = 0; a < 2; a++)
+        print_message("Method 2 axis %s, the white interval alone: ki %d/%d, ks %d/%d\n", ax[a],
+                      t.white[a][0], t.n, t.white[a][1], t.n);
+    print_message("largest residual / noise %.3f\n", t.ratio_max);
     for (int m = 0; m < 2; m++)
         for (int a = 0; a < 2; a++)
             for (int p = 0; p < 2; p++)
