@@ -1,4 +1,5 @@
 /* ident_ci.c - block jackknife covariance of Method 2 (ident_ci.h). */
+#include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
@@ -46,20 +47,10 @@ int ident_ci_block_cov(const double *J, const double *r, size_t N, int p, const 
         return -1;
     /* V = nb/(nb-1) Hi S Hi */
     double T[PMAX * PMAX];
-    for (int a = 0; a < p; a++)
-        for (int c = 0; c < p; c++) {
-            double s = 0;
-            for (int k = 0; k < p; k++)
-                s += Hi[a * p + k] * S[k * p + c];
-            T[a * p + c] = s;
-        }
-    for (int a = 0; a < p; a++)
-        for (int c = 0; c < p; c++) {
-            double s = 0;
-            for (int k = 0; k < p; k++)
-                s += T[a * p + k] * Hi[k * p + c];
-            cov[a * p + c] = s * (double)nb / (double)(nb - 1);
-        }
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, p, p, 1.0, Hi, p, S, p, 0.0, T,
+                p);
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, p, p,
+                (double)nb / (double)(nb - 1), T, p, Hi, p, 0.0, cov, p);
     *nblock = nb;
     return 0;
 }
