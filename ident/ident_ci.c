@@ -1,5 +1,5 @@
-/* ident_ci.c - block jackknife covariance of Method 2 (ident_ci.h). */
-#include <cblas.h>
+/* ident_ci.c - the intervals of Method 2: Birge-scaled, and jackknives over blocks of
+ * revolutions and over runs (ident_ci.h). */
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
@@ -9,49 +9,48 @@
 
 #define PMAX 8
 #define NPAR 4
+#define GMAX (256 * IDENT_CI_BLOCKS)   /* groups at most (ident_fit takes 256 builds) */
 
-int ident_ci_block_cov(const double *J, const double *r, size_t N, int p, const double *Hi,
-                       const size_t *nrev, size_t nrun, size_t rev_len, double *cov,
-                       size_t *nblock)
+int ident_ci_jackknife(const double *J, const double *r, size_t N, int p, const double *H,
+                       const size_t *lo, const size_t *hi, size_t ng, double *cov)
 {
-    double S[PMAX * PMAX] = { 0 };
-    size_t nb = 0, off = 0;
     for (int k = 0; k < p * p; k++)
         cov[k] = NAN;
-    *nblock = 0;
-    if (p > PMAX)
+    if (p > PMAX || ng < 3)
         return -1;
-    for (size_t j = 0; j < nrun; j++) {
-        size_t n = nrev[j];
-        size_t bj = n / 4 < IDENT_CI_BLOCKS ? n / 4 : IDENT_CI_BLOCKS;
-        if (bj == 0)
-            bj = 1;
-        for (size_t b = 0; b < bj; b++) {
-            /* revolutions [b n / bj, (b + 1) n / bj) of run j */
-            size_t m0 = off + (b * n / bj) * rev_len, m1 = off + ((b + 1) * n / bj) * rev_len;
-            double g[PMAX];
+    double mean[PMAX] = { 0 }, S[PMAX * PMAX] = { 0 };
+    for (int pass = 0; pass < 2; pass++)        /* the mean of d_b, then the scatter */
+        for (size_t b = 0; b < ng; b++) {
+            double A[PMAX * PMAX], d[PMAX];
+            memcpy(A, H, (size_t)(p * p) * sizeof *A);
             for (int k = 0; k < p; k++) {
+                const double *jk = J + (size_t)k * N;
                 double s = 0;
-                for (size_t m = m0; m < m1 && m < N; m++)
-                    s += J[(size_t)k * N + m] * r[m];
-                g[k] = s;
+                for (size_t m = lo[b]; m < hi[b]; m++)
+                    s += jk[m] * r[m];
+                d[k] = s;
+                for (int c = 0; c <= k; c++) {
+                    const double *jc = J + (size_t)c * N;
+                    double h = 0;
+                    for (size_t m = lo[b]; m < hi[b]; m++)
+                        h += jk[m] * jc[m];
+                    A[c * p + k] -= h;
+                    if (c != k)
+                        A[k * p + c] -= h;
+                }
             }
-            for (int a = 0; a < p; a++)
-                for (int c = 0; c < p; c++)
-                    S[a * p + c] += g[a] * g[c];
-            nb++;
+            if (LAPACKE_dposv(LAPACK_COL_MAJOR, 'L', p, 1, A, p, d, p) != 0)
+                return -1;
+            for (int k = 0; k < p; k++) {
+                if (pass == 0)
+                    mean[k] += d[k] / (double)ng;
+                else
+                    for (int c = 0; c < p; c++)
+                        S[c * p + k] += (d[k] - mean[k]) * (d[c] - mean[c]);
+            }
         }
-        off += n * rev_len;
-    }
-    if (nb < 3)
-        return -1;
-    /* V = nb/(nb-1) Hi S Hi */
-    double T[PMAX * PMAX];
-    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, p, p, 1.0, Hi, p, S, p, 0.0, T,
-                p);
-    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, p, p, p,
-                (double)nb / (double)(nb - 1), T, p, Hi, p, 0.0, cov, p);
-    *nblock = nb;
+    for (int k = 0; k < p * p; k++)
+        cov[k] = S[k] * (double)(ng - 1) / (double)ng;
     return 0;
 }
 
@@ -68,57 +67,118 @@ static int inverse4(const double *H, double *Hi)
     return 0;
 }
 
-/* estimate +- the wider half-width of the two; which one in *from */
-static void pick(double est, double se_w, double q_w, double se_b, double q_b, double *se,
+/* every axis still has two distinct kp without run j (the runs jackknife refits) */
+static int separable_without(const ident_problem *pb, size_t j)
+{
+    for (int a = 0; a < 2; a++) {
+        double k0 = NAN;
+        int two = 0;
+        for (size_t i = 0; i < pb->nrun; i++) {
+            if (i == j)
+                continue;
+            double kp = pb->run[i].pid[a].kp;
+            if (isnan(k0))
+                k0 = kp;
+            else if (fabs(kp - k0) > 1e-9 * k0)
+                two = 1;
+        }
+        if (!two)
+            return 0;
+    }
+    return 1;
+}
+
+/* the groups: blocks of consecutive revolutions of each run, or whole runs */
+static size_t groups(const ident_problem *pb, size_t rev_len, int runs, size_t *lo,
+                     size_t *hi)
+{
+    size_t ng = 0, off = 0;
+    for (size_t j = 0; j < pb->nrun; j++) {
+        size_t n = pb->run[j].n;
+        size_t bj = runs ? 1 : n / 4 < IDENT_CI_BLOCKS ? n / 4 : IDENT_CI_BLOCKS;
+        if (bj == 0)
+            bj = 1;
+        for (size_t b = 0; b < bj && ng < GMAX; b++, ng++) {
+            lo[ng] = off + (b * n / bj) * rev_len;
+            hi[ng] = off + ((b + 1) * n / bj) * rev_len;
+        }
+        off += n * rev_len;
+    }
+    return ng;
+}
+
+/* estimate +- the widest of the three half-widths; which one in *from */
+static void pick(double est, const double se[3], const double q[3], double *se_out,
                  double ci[2], int *from)
 {
-    double hw = q_w * se_w, hb = q_b * se_b;
-    *from = isfinite(hb) && hb > hw ? IDENT_CI_BLOCK : IDENT_CI_WHITE;
-    double h = *from == IDENT_CI_BLOCK ? hb : hw;
-    *se = *from == IDENT_CI_BLOCK ? se_b : se_w;
-    ci[0] = est - h;
-    ci[1] = est + h;
+    int w = IDENT_CI_WHITE;
+    for (int k = 1; k < 3; k++)
+        if (isfinite(q[k] * se[k]) && q[k] * se[k] > q[w] * se[w])
+            w = k;
+    *from = w;
+    *se_out = se[w];
+    ci[0] = est - q[w] * se[w];
+    ci[1] = est + q[w] * se[w];
 }
 
 int ident_ci_fill(ident_fit_result *res, const double *H, const double *J, const double *r,
                   size_t N, const double *theta0, const ident_problem *pb)
 {
-    double Hi[NPAR * NPAR], Cb[NPAR * NPAR];
-    size_t nrev[256], nrun = pb->nrun < 256 ? pb->nrun : 256;
+    double Hi[NPAR * NPAR], C[3][NPAR * NPAR];
+    size_t tot = 0;                     /* reals per revolution: 2 nout in every run */
+    for (size_t j = 0; j < pb->nrun; j++)
+        tot += pb->run[j].n;
+    size_t rev_len = tot ? N / tot : 0;
     res->birge = res->sigma / res->noise;
     res->quantile_white = stat_t_quantile(0.5 + 0.5 * res->level, (double)res->dof);
     res->quantile = res->quantile_white;
     int bad = inverse4(H, Hi) != 0;
-    for (size_t j = 0; j < nrun; j++)
-        nrev[j] = pb->run[j].n;
-    size_t tot = 0;           /* reals per revolution: 2 nout, the same in every run */
-    for (size_t j = 0; j < nrun; j++)
-        tot += nrev[j];
-    size_t rev_len = tot ? N / tot : 0;
-    int blk = !bad && nrun == pb->nrun && rev_len > 0 &&
-              ident_ci_block_cov(J, r, N, NPAR, Hi, nrev, nrun, rev_len, Cb,
-                                 &res->nblock) == 0;
-    res->quantile_block = blk ? stat_t_quantile(0.5 + 0.5 * res->level,
-                                                (double)res->nblock - 1) : NAN;
-    /* scale (J^T J)^-1 to SI: white = sigma^2 Hi, never below the noise's */
-    double s2 = fmax(res->sigma, res->noise);
-    s2 = isfinite(s2) ? s2 * s2 : res->sigma * res->sigma;
+    double q[3] = { res->quantile_white, NAN, NAN };
+    size_t glo[GMAX], ghi[GMAX];
+    int ok[3] = { !bad, 0, 0 };
+    if (!bad && rev_len > 0 && pb->nrun <= 256) {
+        size_t ng = groups(pb, rev_len, 0, glo, ghi);
+        ok[1] = ident_ci_jackknife(J, r, N, NPAR, H, glo, ghi, ng, C[1]) == 0;
+        res->nblock = ok[1] ? ng : 0;
+        q[1] = ok[1] ? stat_t_quantile(0.5 + 0.5 * res->level, (double)ng - 1) : NAN;
+        int runs_ok = pb->nrun >= 3;
+        for (size_t j = 0; j < pb->nrun && runs_ok; j++)
+            runs_ok = separable_without(pb, j);
+        if (runs_ok) {
+            ng = groups(pb, rev_len, 1, glo, ghi);
+            ok[2] = ident_ci_jackknife(J, r, N, NPAR, H, glo, ghi, ng, C[2]) == 0;
+            q[2] = ok[2] ? stat_t_quantile(0.5 + 0.5 * res->level, (double)ng - 1) : NAN;
+        }
+    }
+    res->quantile_block = q[1];
+    res->quantile_runs = q[2];
+    /* white: the noise's covariance times the Birge ratio, never below the noise's */
+    double s = fmax(res->sigma, res->noise);
+    if (!isfinite(s))
+        s = res->sigma;
+    for (int k = 0; k < NPAR * NPAR; k++)
+        C[0][k] = s * s * Hi[k];
     for (int a = 0; a < NPAR; a++)
         for (int b = 0; b < NPAR; b++) {
             double sc = theta0[a] * theta0[b];
-            res->cov[b * NPAR + a] = bad ? NAN : s2 * Hi[b * NPAR + a] * sc;
-            res->cov_block[b * NPAR + a] = blk ? Cb[b * NPAR + a] * sc : NAN;
+            res->cov[b * NPAR + a] = ok[0] ? C[0][b * NPAR + a] * sc : NAN;
+            res->cov_block[b * NPAR + a] = ok[1] ? C[1][b * NPAR + a] * sc : NAN;
+            res->cov_runs[b * NPAR + a] = ok[2] ? C[2][b * NPAR + a] * sc : NAN;
         }
     for (int a = 0; a < 2; a++) {
         int i = 2 * a, k = 2 * a + 1;
-        res->se_ki_white[a] = sqrt(res->cov[i * NPAR + i]);
-        res->se_ks_white[a] = sqrt(res->cov[k * NPAR + k]);
-        res->se_ki_block[a] = sqrt(res->cov_block[i * NPAR + i]);
-        res->se_ks_block[a] = sqrt(res->cov_block[k * NPAR + k]);
-        pick(res->ki[a], res->se_ki_white[a], res->quantile_white, res->se_ki_block[a],
-             res->quantile_block, &res->se_ki[a], res->ci_ki[a], &res->from_ki[a]);
-        pick(res->ks[a], res->se_ks_white[a], res->quantile_white, res->se_ks_block[a],
-             res->quantile_block, &res->se_ks[a], res->ci_ks[a], &res->from_ks[a]);
+        double ski[3] = { sqrt(res->cov[i * NPAR + i]), sqrt(res->cov_block[i * NPAR + i]),
+                          sqrt(res->cov_runs[i * NPAR + i]) };
+        double sks[3] = { sqrt(res->cov[k * NPAR + k]), sqrt(res->cov_block[k * NPAR + k]),
+                          sqrt(res->cov_runs[k * NPAR + k]) };
+        res->se_ki_white[a] = ski[0];
+        res->se_ks_white[a] = sks[0];
+        res->se_ki_block[a] = ski[1];
+        res->se_ks_block[a] = sks[1];
+        res->se_ki_runs[a] = ski[2];
+        res->se_ks_runs[a] = sks[2];
+        pick(res->ki[a], ski, q, &res->se_ki[a], res->ci_ki[a], &res->from_ki[a]);
+        pick(res->ks[a], sks, q, &res->se_ks[a], res->ci_ks[a], &res->from_ks[a]);
     }
     return bad ? -1 : 0;
 }

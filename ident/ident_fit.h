@@ -19,8 +19,8 @@
  * step; else max_iter (reported).
  * Covariance of theta: s^2 (J^T J)^-1 at the solution (the projected Jacobian gives the
  * marginal covariance of the nonlinear parameters), s^2 = |r|^2 / (N - 4 - 2 P G),
- * N real residuals, P planes, G builds; and a block jackknife over revolutions; the
- * intervals are the wider of the two (ident_ci.h).
+ * N real residuals, P planes, G builds; and jackknives over blocks of revolutions and
+ * over runs; the intervals are the widest (ident_ci.h).
  * Noise level of the data, independent of any model: the vectors of consecutive
  * revolutions differ by noise only (the response changes little in one revolution), so
  * sigma_noise^2 = mean |X_{i-1} - 2 X_i + X_{i+1}|^2 / 12 per real component (a second
@@ -69,15 +69,17 @@ typedef struct ident_fit_result {
     double complex *unb;          /* ngroup x nplane, kg m, U[g * nplane + p] */
     int *group;                   /* nrun: build index of each run (0..ngroup-1) */
     /* intervals that hold when the model is not perfect (ident_ci.h): se_ki, se_ks and
-     * ci_ki, ci_ks above are per parameter the wider of these two */
+     * ci_ki, ci_ks above are per parameter the widest of these three */
     double birge;                 /* sigma / noise (above 1: a model error is left) */
     double se_ki_white[2], se_ks_white[2]; /* s^2 (J^T J)^-1: Birge-scaled, t on dof */
     double se_ki_block[2], se_ks_block[2]; /* block jackknife over revolutions, t on
                                               nblock - 1 dof; NaN if not formed */
-    double quantile_white, quantile_block;
+    double se_ki_runs[2], se_ks_runs[2];   /* jackknife over runs, t on nrun - 1 dof;
+                                              NaN if not formed */
+    double quantile_white, quantile_block, quantile_runs;
     size_t nblock;                /* blocks of consecutive revolutions */
-    double cov_block[16];         /* as cov, from the block jackknife */
-    int from_ki[2], from_ks[2];   /* IDENT_CI_WHITE / IDENT_CI_BLOCK behind ci_ki, ci_ks */
+    double cov_block[16], cov_runs[16]; /* as cov, from the two jackknives */
+    int from_ki[2], from_ks[2];   /* IDENT_CI_WHITE / _BLOCK / _RUNS behind ci_ki, ci_ks */
 } ident_fit_result;
 
 void ident_fit_result_release(ident_fit_result *r);

@@ -150,7 +150,7 @@ json_t *identify_report_kefit_json(const kefit_run *runs, size_t n,
 
 static const char *fit_from(int from)
 {
-    return from == IDENT_CI_BLOCK ? "block" : "white";
+    return from == IDENT_CI_BLOCK ? "block" : from == IDENT_CI_RUNS ? "runs" : "white";
 }
 
 void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes)
@@ -172,17 +172,18 @@ void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes)
                 m->ks[a] * 1e-6, m->se_ks[a] * 1e-6, ci, fit_from(m->from_ks[a]),
                 KEFIT_KS_DESIGN * 1e-6, 100 * (m->ks[a] / KEFIT_KS_DESIGN - 1));
     }
-    fprintf(f, "  intervals: the wider of 'white', s^2 (J^T J)^-1 with s the residual (%.3f "
-            "times the noise: the Birge ratio%s), t on %ld dof, and 'block', a jackknife "
-            "over %zu blocks of consecutive revolutions (a model error alike over a "
-            "revolution's channels and its neighbours), t on %zu dof (docs/identify.md)\n",
-            m->birge, m->birge > 1 ? ", applied" : "; below 1 the noise is used", m->dof,
-            m->nblock, m->nblock ? m->nblock - 1 : 0);
+    fprintf(f, "  intervals: the widest of 'white', s^2 (J^T J)^-1 with s the residual (%.3f "
+            "times the noise: the Birge ratio%s, t on %ld dof), 'block', a jackknife over %zu "
+            "blocks of consecutive revolutions (t on %zu dof), and 'runs', a jackknife over "
+            "the runs (%s) (docs/identify.md)\n", m->birge,
+            m->birge > 1 ? ", applied" : "; below 1 the noise is used", m->dof, m->nblock,
+            m->nblock ? m->nblock - 1 : 0, isfinite(m->quantile_runs) ? "t on nrun - 1 dof"
+            : "not formed: fewer than 3 runs, or an axis not separable without one");
 }
 
 json_t *identify_report_fit_axis_json(const ident_fit_result *m, int ax)
 {
-    return json_pack("{s:f,s:f,s:o,s:o,s:[o,o],s:[o,o],s:s,s:s,s:o,s:o,s:o,s:o}",
+    return json_pack("{s:f,s:f,s:o,s:o,s:[o,o],s:[o,o],s:s,s:s,s:o,s:o,s:o,s:o,s:o,s:o}",
                      "ki_N_per_A", m->ki[ax], "ks_N_per_m", m->ks[ax],
                      "se_ki_N_per_A", identify_json_num(m->se_ki[ax]),
                      "se_ks_N_per_m", identify_json_num(m->se_ks[ax]),
@@ -195,7 +196,9 @@ json_t *identify_report_fit_axis_json(const ident_fit_result *m, int ax)
                      "se_ki_white_N_per_A", identify_json_num(m->se_ki_white[ax]),
                      "se_ks_white_N_per_m", identify_json_num(m->se_ks_white[ax]),
                      "se_ki_block_N_per_A", identify_json_num(m->se_ki_block[ax]),
-                     "se_ks_block_N_per_m", identify_json_num(m->se_ks_block[ax]));
+                     "se_ks_block_N_per_m", identify_json_num(m->se_ks_block[ax]),
+                     "se_ki_runs_N_per_A", identify_json_num(m->se_ki_runs[ax]),
+                     "se_ks_runs_N_per_m", identify_json_num(m->se_ks_runs[ax]));
 }
 
 void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m)
@@ -204,6 +207,7 @@ void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m)
     json_object_set_new(o, "level", json_real(m->level));
     json_object_set_new(o, "quantile_white", identify_json_num(m->quantile_white));
     json_object_set_new(o, "quantile_block", identify_json_num(m->quantile_block));
+    json_object_set_new(o, "quantile_runs", identify_json_num(m->quantile_runs));
     json_object_set_new(o, "blocks", json_integer((json_int_t)m->nblock));
 }
 

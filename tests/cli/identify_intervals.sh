@@ -2,8 +2,9 @@
 # ambkit identify's intervals on run-ups made by ambkit simulate with the default step key
 # (the sampled 0/5 V pulse, as the rig records it), 1.5 um noise, r and s different and
 # different from the rig file:
-# - Method 2 reports, per parameter, the wider of the Birge-scaled and the block-jackknife
-#   interval and says which (table and JSON), and the 95% intervals hold the truth;
+# - Method 2 reports, per parameter, the widest of the Birge-scaled, the block-jackknife
+#   and the runs-jackknife interval and says which (table and JSON), and the 95%
+#   intervals hold the truth;
 # - Method 1 does not depend on the order of the runs (the same numbers, to the digit);
 # - Method 1 with one run says NOT IDENTIFIED and prints ke without a +- (it holds only
 #   at the assumed ki), with how far ke moves per 1% of ki.
@@ -31,18 +32,25 @@ assert f["blocks"] >= 30 and f["birge_ratio"] > 0, f
 true = {"r": (94.0, 2.95e5), "s": (100.0, 3.2e5)}
 for ax, (ki, ks) in true.items():
     a = f[ax]
-    assert a["ci_ki_from"] in ("white", "block") and a["ci_ks_from"] in ("white", "block"), a
+    assert a["ci_ki_from"] in ("white", "block", "runs") and a["ci_ks_from"] in ("white", "block", "runs"), a
     assert a["ci_ki_N_per_A"][0] <= ki <= a["ci_ki_N_per_A"][1], (ax, a)
     assert a["ci_ks_N_per_m"][0] <= ks <= a["ci_ks_N_per_m"][1], (ax, a)
-    # the reported interval is the wider of the two
-    q = f["quantile_white"]
-    assert a["ci_ki_N_per_A"][1] - a["ki_N_per_A"] >= q * a["se_ki_white_N_per_A"] * (1 - 1e-9)
+    # the reported interval is the widest of the three
+    for k, u in (("ki", "N_per_A"), ("ks", "N_per_m")):
+        half = a["ci_%s_%s" % (k, u)][1] - a["%s_%s" % (k, u)]
+        for src in ("white", "block", "runs"):
+            q, se = f["quantile_" + src], a["se_%s_%s_%s" % (k, src, u)]
+            if q is not None and se is not None:
+                assert half >= q * se * (1 - 1e-9), (k, src, half, q, se)
 PY
 ok
 # shellcheck disable=SC2086
 expect_status 0 "$A" identify "$R" $RUNS --method fit
-expect_grep 'ki_r .*(white|block)' "$TMP/out"
+expect_grep 'ki_r .*(white|block|runs)' "$TMP/out"
 expect_grep 'Birge ratio' "$TMP/out"
+# the acceptance of issue 11: no misfit warning on three step-key run-ups
+if grep -q 'WARNING: the fit residual' "$TMP/out"; then fail "misfit warning on step-key runs"
+else ok; fi
 # Method 1: the same result in another order of the runs
 expect_status 0 "$A" identify "$R" "$TMP/run18400.amb" "$TMP/run12400.amb" \
   "$TMP/run15900.amb" --method match --json

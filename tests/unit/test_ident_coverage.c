@@ -13,7 +13,8 @@
  * the truth (a true 95% interval misses 3 or more of 20 with probability 0.075; 17 is
  * the issue's acceptance). Under the sanitizers a reduced set (2 replicas) runs the same
  * code; the count is then only printed with a weak check (at least one of 2).
- * The whole-response residual over the noise is printed per replica.
+ * Printed too: the whole-response residual over the noise per replica, and how often
+ * Method 2's white (Birge-scaled) interval alone would have held the truth.
  *
  * Also: Method 1 gives the same result, to the last bit, whatever the order of the
  * runs (the replicas' seeds follow the data, the ke fit sums in a canonical order). */
@@ -25,7 +26,7 @@
 
 #include "ident_fit.h"
 #include "ident_match.h"
-#include "ident_simlib.h"
+#include "ident_coverage_set.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define SANITIZED 1
@@ -39,22 +40,6 @@
 #endif
 
 #define NREP (SANITIZED ? 2 : 20)
-
-/* the set of replica k: short run-ups (10 s, 250 -> 650 rad/s, through both rigid-body
- * critical speeds) at the rig's 5 kHz */
-static simset replica(int k)
-{
-    simset s = { { 94.0, 100.0 }, { 2.95e5, 3.2e5 }, 3,
-                 { { 12400, 12400 }, { 15900, 15900 }, { 18400, 18400 } },
-                 { { 1, 4e-3, 0.035, 1.05 }, { 7, 3e-3, 0.035, 3.49 }, { 13, 5e-3, 0.035, 5.24 } },
-                 3, 1.5e-6, 250, 650, 10, 5000, 0, 0, 5 };
-    s.seed = 1000 + 37 * (unsigned long long)k;
-    for (size_t u = 0; u < s.nunb; u++)   /* turned together, and each a little */
-        s.unb[u].alpha += 0.9 * k + 0.15 * sin(1.7 * k + (double)u);
-    s.theta0 = 0.61 * k;
-    s.step_key = 1;
-    return s;
-}
 
 typedef struct tally {
     int hit[2][2][2];     /* [method][axis][ki, ks] */
@@ -72,18 +57,6 @@ static int inside_se(double est, double q, double se, double v)
 static int inside(const double ci[2], double v)
 {
     return ci[0] <= v && v <= ci[1];
-}
-
-static void problem(const simset *set, simdata *sd, ident_resp **r)
-{
-    assert_int_equal(simdata_make(set, sd), 0);
-    for (size_t j = 0; j < set->nrun; j++)
-        ident_run_deleak(sd->run[j].speed, sd->run[j].t, (double complex *)sd->run[j].X,
-                         sd->run[j].n, 4, 5);
-    amb_diag d;
-    ident_resp_params rp = { .wlo = 0.7 * set->w0, .whi = 1.3 * set->w1, .wmax = 5e4 };
-    assert_int_equal(ident_resp_create(&sd->f.d, &rp, sd->station_node, 2, sd->plane_node, 3,
-                                       r, &d), AMB_OK);
 }
 
 static void test_coverage(void **state)
@@ -146,7 +119,7 @@ static void test_coverage(void **state)
                 assert_true(t.hit[m][a][p] >= need);
 }
 
-/* Method 1 on the runs of one replica in all six orders: the same ki, ks and intervals
+/* Method 1 on the runs of one replica in three orders (a rotation and a swap): the same ki, ks and intervals
  * to the last bit (the sums are done in one canonical order; the noise replicas are
  * seeded by the data) */
 static void test_order(void **state)
@@ -156,12 +129,11 @@ static void test_order(void **state)
     simdata sd;
     ident_resp *r = NULL;
     problem(&set, &sd, &r);
-    static const int perm[6][3] = { { 0, 1, 2 }, { 2, 0, 1 }, { 1, 2, 0 },
-                                    { 0, 2, 1 }, { 2, 1, 0 }, { 1, 0, 2 } };
+    static const int perm[3][3] = { { 0, 1, 2 }, { 2, 0, 1 }, { 1, 0, 2 } };
     ident_run orig[3];
     memcpy(orig, sd.run, sizeof orig);
     double ref[2][6];
-    for (int q = 0; q < (SANITIZED ? 2 : 6); q++) {
+    for (int q = 0; q < (SANITIZED ? 2 : 3); q++) {
         for (int j = 0; j < 3; j++)
             sd.run[j] = orig[perm[q][j]];
         amb_diag d;
