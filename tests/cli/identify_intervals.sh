@@ -41,7 +41,7 @@ for ax, (ki, ks) in true.items():
         for src in ("white", "block", "runs"):
             q, se = f["quantile_" + src], a["se_%s_%s_%s" % (k, src, u)]
             if q is not None and se is not None:
-                assert half >= q * se * (1 - 1e-9), (k, src, half, q, se)
+                assert half >= q * se * (1 - 1e-6), (k, src, half, q, se)  # JSON: 10 digits
 PY
 ok
 # shellcheck disable=SC2086

@@ -16,7 +16,7 @@ static simset replica(int k)
     simset s = { { 94.0, 100.0 }, { 2.95e5, 3.2e5 }, 3,
                  { { 12400, 12400 }, { 15900, 15900 }, { 18400, 18400 } },
                  { { 1, 4e-3, 0.035, 1.05 }, { 7, 3e-3, 0.035, 3.49 }, { 13, 5e-3, 0.035, 5.24 } },
-                 3, 1.5e-6, 250, 650, 10, 5000, 0, 0, 5 };
+                 3, 1.5e-6, 250, 650, 10, 5000, 0, 0, 5, 0, 1, 0 };
     s.seed = 1000 + 37 * (unsigned long long)k;
     for (size_t u = 0; u < s.nunb; u++)   /* turned together, and each a little */
         s.unb[u].alpha += 0.9 * k + 0.15 * sin(1.7 * k + (double)u);

@@ -168,7 +168,7 @@ static void test_set_d_nonlinear(void **state)
     simset s = { { 96.0, 98.5 }, { 3.0e5, 3.1e5 }, 3,
                  { { 12400, 13500 }, { 15900, 16500 }, { 18400, 19000 } },
                  { { 1, 18e-3, 0.0017, 0.3 }, { 7, 12e-3, 0.0017, 1.9 }, { 13, 15e-3, 0.0017, 4.0 } },
-                 3, 3e-7, RUNUP, 1, 5, 5, 1e4 };
+                 3, 3e-7, RUNUP, 1, 5, 5, 1e4, 0, 0 };
     /* noise 3 times set A's with 3 times its unbalance: the same signal to noise. (At
      * set A's noise the intervals of Method 2 would shrink to 0.003% on ki, below what
      * the steady-state-plus-sweep model reproduces of a time simulation, ~0.005%.) */
