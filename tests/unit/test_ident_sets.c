@@ -141,7 +141,7 @@ static void test_set_b(void **state)
     run_set("set B", &s, &m1, &m2);
     /* Method 1's ks here is noise-limited: the same data with three draws of the peak
      * finder's noise replicas (seeded by run position, by the data, by the data with 40
-     * replicas) gave ks +2.x% (within 3%), +3.3% and +5.5%, the 95% interval (about
+     * replicas) gave ks within 3%, +3.3% and +5.5%, the 95% interval (about
      * +-45%) holding the truth every time. Held to ki 1%, ks 10% and the interval; the
      * acceptance (ks 3%) is checked on Method 2. */
     check_tol("B match", &s, &m1, 0.01, 0.10, 1);
