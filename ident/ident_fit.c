@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "ident_ci.h"
 #include "ident_fit.h"
 #include "ident_sweep.h"
 #include "stat_t.h"
@@ -337,6 +338,43 @@ static int damped_step(const double *H, const double *g, double lambda, double *
     return 0;
 }
 
+/* H = J^T J and (g not NULL) g = J^T r */
+static void normal(const double *J, const double *r, size_t N, double *H, double *g)
+{
+    for (int a = 0; a < NPAR; a++) {
+        if (g) {
+            g[a] = 0;
+            for (size_t m = 0; m < N; m++)
+                g[a] += J[a * N + m] * r[m];
+        }
+        for (int b = 0; b <= a; b++) {
+            double s = 0;
+            for (size_t m = 0; m < N; m++)
+                s += J[a * N + m] * J[b * N + m];
+            H[a * NPAR + b] = H[b * NPAR + a] = s;
+        }
+    }
+}
+
+/* Forward-difference Jacobian of the projected residual at x (r = residual there; rt
+ * work of N): J column k at J + k N. */
+static int jacobian(ctx *c, const double *x, const double *r, double *rt, double *J,
+                    size_t N)
+{
+    for (int k = 0; k < NPAR; k++) {
+        double xt[NPAR];
+        memcpy(xt, x, sizeof xt);
+        double h = 1e-6 * fmax(fabs(x[k]), 1.0);
+        xt[k] += h;
+        int rc = residual(c, xt, rt, NULL);
+        if (rc != AMB_OK)
+            return rc;
+        for (size_t m = 0; m < N; m++)
+            J[k * N + m] = (rt[m] - r[m]) / h;
+    }
+    return AMB_OK;
+}
+
 int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
                     const ident_resp *resp, ident_fit_result *res)
 {
@@ -373,27 +411,11 @@ int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
     double lambda = 1e-3, nu = 2.0;
     int stop = IDENT_FIT_MAXITER, it;
     for (it = 0; it < max_iter; it++) {
-        /* forward-difference Jacobian of the projected residual */
-        for (int k = 0; k < NPAR; k++) {
-            memcpy(xt, x, sizeof xt);
-            double h = 1e-6 * fmax(fabs(x[k]), 1.0);
-            xt[k] += h;
-            if ((rc = residual(&c, xt, rt, NULL)) != AMB_OK)
-                goto done;
-            for (size_t m = 0; m < N; m++)
-                J[k * N + m] = (rt[m] - r[m]) / h;
-        }
+        if ((rc = jacobian(&c, x, r, rt, J, N)) != AMB_OK)
+            goto done;
         double gmax = 0, rn = sqrt(2 * cost);
+        normal(J, r, N, H, g);
         for (int a = 0; a < NPAR; a++) {
-            g[a] = 0;
-            for (size_t m = 0; m < N; m++)
-                g[a] += J[a * N + m] * r[m];
-            for (int b = 0; b <= a; b++) {
-                double s = 0;
-                for (size_t m = 0; m < N; m++)
-                    s += J[a * N + m] * J[b * N + m];
-                H[a * NPAR + b] = H[b * NPAR + a] = s;
-            }
             double jn = sqrt(H[a * NPAR + a]);
             if (jn > 0 && rn > 0)
                 gmax = fmax(gmax, fabs(g[a]) / (jn * rn));
@@ -465,62 +487,27 @@ int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
     res->iter = it;
     res->stop = stop;
     /* final Jacobian at the solution for the covariance */
-    for (int k = 0; k < NPAR; k++) {
-        memcpy(xt, x, sizeof xt);
-        double h = 1e-6 * fmax(fabs(x[k]), 1.0);
-        xt[k] += h;
-        if ((rc = residual(&c, xt, rt, NULL)) != AMB_OK)
-            goto done;
-        for (size_t m = 0; m < N; m++)
-            J[k * N + m] = (rt[m] - r[m]) / h;
-    }
+    if ((rc = jacobian(&c, x, r, rt, J, N)) != AMB_OK)
+        goto done;
     if ((rc = residual(&c, x, r, res->unb)) != AMB_OK)
         goto done;
     cost = 0.5 * sumsq(r, N);
-    for (int a = 0; a < NPAR; a++)
-        for (int b = 0; b <= a; b++) {
-            double s = 0;
-            for (size_t m = 0; m < N; m++)
-                s += J[a * N + m] * J[b * N + m];
-            H[a * NPAR + b] = H[b * NPAR + a] = s;
-        }
+    normal(J, r, N, H, NULL);
     res->nres = N;
     res->dof = (long)N - NPAR - 2 * (long)(c.nplane * c.ngroup);
     res->cost = cost;
     res->sigma = sqrt(2 * cost / (double)res->dof);
     res->nfev = c.nfev;
-    res->quantile = stat_t_quantile(0.5 + 0.5 * res->level, (double)res->dof);
     int wcond = stop == IDENT_FIT_MAXITER;
-    {
-        /* (J^T J)^-1 by Cholesky; scaled back to SI */
-        double Hi[NPAR * NPAR];
-        memcpy(Hi, H, sizeof Hi);
-        if (LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', NPAR, Hi, NPAR) != 0 ||
-            LAPACKE_dpotri(LAPACK_COL_MAJOR, 'L', NPAR, Hi, NPAR) != 0) {
-            for (int k = 0; k < NPAR * NPAR; k++)
-                res->cov[k] = NAN;
-            wcond = 1;
-        } else {
-            for (int a = 0; a < NPAR; a++)
-                for (int b = 0; b < NPAR; b++) {
-                    double v = a >= b ? Hi[b * NPAR + a] : Hi[a * NPAR + b];
-                    res->cov[b * NPAR + a] = res->sigma * res->sigma * v * c.theta0[a] *
-                                             c.theta0[b];
-                }
-        }
-    }
+    if ((rc = fill_stats(&c, r, res)) != AMB_OK)
+        goto done;
     for (int a = 0; a < 2; a++) {
         res->ki[a] = x[2 * a] * c.theta0[2 * a];
         res->ks[a] = x[2 * a + 1] * c.theta0[2 * a + 1];
-        res->se_ki[a] = sqrt(res->cov[(2 * a) * NPAR + 2 * a]);
-        res->se_ks[a] = sqrt(res->cov[(2 * a + 1) * NPAR + 2 * a + 1]);
-        res->ci_ki[a][0] = res->ki[a] - res->quantile * res->se_ki[a];
-        res->ci_ki[a][1] = res->ki[a] + res->quantile * res->se_ki[a];
-        res->ci_ks[a][0] = res->ks[a] - res->quantile * res->se_ks[a];
-        res->ci_ks[a][1] = res->ks[a] + res->quantile * res->se_ks[a];
     }
-    if ((rc = fill_stats(&c, r, res)) != AMB_OK)
-        goto done;
+    /* covariance and intervals: the Birge-scaled one and the block jackknife */
+    if (ident_ci_fill(res, H, J, r, N, c.theta0, pb) != 0)
+        wcond = 1;
     rc = wcond ? AMB_WCOND : AMB_OK;
 done:
     amb_free(r);

@@ -137,11 +137,9 @@ notes_done:
         fprintf(f, "\nMethod 1: critical-speed matching (thesis section 5.1), %d pass%s%s, %d "
                 "model evaluations\n", m->outer, m->outer == 1 ? "" : "es",
                 m->converged ? "" : " (NOT converged: the last pass is shown)", m->nfev);
-        fprintf(f, "  run  ke_r [N/m]      +-   ke_s [N/m]      +-  peaks  cond   chi2\n");
+        identify_report_match_runs(f, m, R->nrun);
         for (size_t j = 0; j < R->nrun; j++) {
             const ident_match_run *mr = &m->run[j];
-            fprintf(f, "  %3zu  %10.6g %7.3g  %10.6g %7.3g  %5zu %5.3g %6.3g\n", j + 1, mr->ke[0],
-                    mr->ke_sd[0], mr->ke[1], mr->ke_sd[1], mr->nused, mr->cond, mr->chi2);
             for (int a = 0; a < 2; a++)
                 if (!mr->solved[a])
                     fprintf(f, "       run %zu has no usable %s peak: its ke_%s is not known\n",
@@ -161,9 +159,15 @@ notes_done:
                         axn[a]);
                 continue;
             }
-            identify_report_kefit(f, label, m->pairs[a], m->npairs[a],
-                                  m->npairs[a] <= 64 ? names : NULL, &m->fit[a], m->resid[a],
-                                  m->lev[a]);
+            kefit_run shown[64];      /* not separable: no +- that holds only at design ki */
+            for (size_t k = 0; k < m->npairs[a] && k < 64; k++) {
+                shown[k] = m->pairs[a][k];
+                if (!m->fit[a].separable)
+                    shown[k].ke_sd = NAN;
+            }
+            identify_report_kefit(f, label, m->npairs[a] <= 64 ? shown : m->pairs[a],
+                                  m->npairs[a], m->npairs[a] <= 64 ? names : NULL, &m->fit[a],
+                                  m->resid[a], m->lev[a]);
             if (!m->fit[a].separable)
                 fprintf(f, "  (the kp range: %s)\n", R->kp_range_from_model[a]
                         ? "where the model's closed loop is stable at the runs' top speed with "
@@ -177,55 +181,10 @@ notes_done:
     }
 
     if (R->have_m2) {
-        const ident_fit_result *m = &R->m2;
-        static const char *const stop[] = { "", "relative step below tolerance",
-                                            "gradient below tolerance",
-                                            "relative cost decrease below tolerance",
-                                            "maximum iterations reached" };
-        fprintf(f, "\nMethod 2: whole-response fit (all 1X vectors, amplitude and phase; "
-                "Levenberg-Marquardt, unbalance by variable projection)\n");
-        fprintf(f, "  %d iterations, %d model evaluations, stopped: %s\n", m->iter, m->nfev,
-                stop[m->stop]);
-        fprintf(f, "  %-4s %12s %12s   %-30s %s\n", "", "estimate", "std. error", "95% interval",
-                "design (eq. 2.10)");
-        for (int a = 0; a < 2; a++) {
-            if (!(o->axes & (1 << a)))
-                continue;
-            fprintf(f, "  ki_%s %9.5g N/A %8.3g N/A   [%.5g, %.5g] N/A%*s %.2f N/A (%+.2f%%)\n",
-                    axn[a], m->ki[a], m->se_ki[a], m->ci_ki[a][0], m->ci_ki[a][1], 6, "",
-                    KEFIT_KI_DESIGN, 100 * (m->ki[a] / KEFIT_KI_DESIGN - 1));
-            fprintf(f, "  ks_%s %8.5g MN/m %7.3g MN/m  [%.5g, %.5g] MN/m%*s %.3f MN/m (%+.2f%%)\n",
-                    axn[a], m->ks[a] * 1e-6, m->se_ks[a] * 1e-6, m->ci_ks[a][0] * 1e-6,
-                    m->ci_ks[a][1] * 1e-6, 4, "", KEFIT_KS_DESIGN * 1e-6,
-                    100 * (m->ks[a] / KEFIT_KS_DESIGN - 1));
-        }
-        double c01 = m->cov[1] / sqrt(m->cov[0] * m->cov[5]);
-        double c23 = m->cov[11] / sqrt(m->cov[10] * m->cov[15]);
-        fprintf(f, "  correlation ki-ks: r %.4f, s %.4f; residual %.4g um vs noise %.4g um per "
-                "component (ratio %.3f), %zu residuals, %ld dof\n", c01, c23, m->sigma * 1e6,
-                m->noise * 1e6, m->sigma / m->noise, m->nres, m->dof);
-        fprintf(f, "  run  rms residual [um]  rms vector [um]  ke_r [N/m]  ke_s [N/m]  sweep model\n");
-        for (size_t j = 0; j < R->nrun; j++)
-            fprintf(f, "  %3zu  %17.4g  %15.4g  %10.6g  %10.6g  %s\n", j + 1, m->run_rms[j] * 1e6,
-                    m->run_amp[j] * 1e6, pb->run[j].pid[0].kp * m->ki[0] - m->ks[0],
-                    pb->run[j].pid[1].kp * m->ki[1] - m->ks[1],
-                    ident_sweep_name(m->run_treat[j]));
-        fprintf(f, "  (sweep model: 'series' the steady response with the second-order run-up "
-                "correction,\n   'run-up' the swept modes integrated in time, for sharp peaks "
-                "swept fast; docs/identify.md)\n");
-        fprintf(f, "  unbalance (per build, plane: g mm at deg):");
-        for (size_t g = 0; g < m->ngroup; g++)
-            for (size_t p = 0; p < m->nplane; p++)
-                fprintf(f, "%s %s %.4g g mm @ %.0f", p ? "," : (g ? ";" : ""),
-                        R->r->plane && p < R->r->nplane ? R->r->plane[p].name : "plane",
-                        cabs(m->unb[g * m->nplane + p]) * 1e6,
-                        fmod(round(carg(m->unb[g * m->nplane + p]) * DEG) + 360, 360));
-        fputs("\n", f);
-        if (m->sigma > 1.5 * m->noise)
-            fprintf(f, "  WARNING: the fit residual is %.1f times the noise: the model does not "
-                    "explain the data to the noise level (a nonlinear bearing, a wrong rig "
-                    "description, or a disturbance); the errors above assume it does\n",
-                    m->sigma / m->noise);
+        const char *pn[8];
+        for (size_t p = 0; p < R->m2.nplane && p < 8; p++)
+            pn[p] = R->r->plane && p < R->r->nplane ? R->r->plane[p].name : "plane";
+        identify_report_fit(f, &R->m2, pb, pn, o->axes);
     } else if ((o->method & IDENTIFY_FIT) && R->rc_m2 < 0) {
         fprintf(f, "\nMethod 2 failed: %s\n", amb_status_str(R->rc_m2));
     }
@@ -295,12 +254,7 @@ static json_t *report_json(const report *R)
         const ident_match_result *m = &R->m1;
         json_t *o = json_object(), *rr = json_array();
         for (size_t j = 0; j < R->nrun; j++)
-            json_array_append_new(rr, json_pack(
-                "{s:[o,o],s:[o,o],s:I,s:f,s:f}", "ke_N_per_m", identify_json_num(m->run[j].ke[0]),
-                identify_json_num(m->run[j].ke[1]), "ke_sd_N_per_m",
-                identify_json_num(m->run[j].ke_sd[0]), identify_json_num(m->run[j].ke_sd[1]),
-                "peaks_used", (json_int_t)m->run[j].nused, "condition", m->run[j].cond, "chi2",
-                m->run[j].chi2));
+            json_array_append_new(rr, identify_report_match_run_json(&m->run[j]));
         json_object_set_new(o, "runs", rr);
         json_object_set_new(o, "passes", json_integer(m->outer));
         json_object_set_new(o, "converged", json_boolean(m->converged));
@@ -321,11 +275,8 @@ static json_t *report_json(const report *R)
         const ident_fit_result *m = &R->m2;
         json_t *o = json_object(), *cov = json_array(), *rr = json_array(), *u = json_array();
         for (int ax = 0; ax < 2; ax++)
-            json_object_set_new(o, axn[ax], json_pack(
-                "{s:f,s:f,s:f,s:f,s:[f,f],s:[f,f]}", "ki_N_per_A", m->ki[ax], "ks_N_per_m",
-                m->ks[ax], "se_ki_N_per_A", m->se_ki[ax], "se_ks_N_per_m", m->se_ks[ax],
-                "ci_ki_N_per_A", m->ci_ki[ax][0], m->ci_ki[ax][1], "ci_ks_N_per_m",
-                m->ci_ks[ax][0], m->ci_ks[ax][1]));
+            json_object_set_new(o, axn[ax], identify_report_fit_axis_json(m, ax));
+        identify_report_fit_ci_json(o, m);
         for (int k = 0; k < 16; k++)
             json_array_append_new(cov, identify_json_num(m->cov[k]));
         json_object_set_new(o, "covariance_ki_r_ks_r_ki_s_ks_s", cov);

@@ -1,7 +1,10 @@
 /* identify_report.c - tables and JSON for the ke fit (identify_report.h). */
+#include <complex.h>
 #include <math.h>
 #include <string.h>
 
+#include "ident_ci.h"
+#include "ident_sweep.h"
 #include "identify_report.h"
 
 json_t *identify_json_num(double v)
@@ -144,4 +147,163 @@ json_t *identify_report_kefit_json(const kefit_run *runs, size_t n,
                                                "ks_N_per_m", res->ks_design, "source",
                                                "thesis eq. 2.10-2.11"));
     return o;
+}
+
+static const char *fit_from(int from)
+{
+    return from == IDENT_CI_BLOCK ? "block" : from == IDENT_CI_RUNS ? "runs" : "white";
+}
+
+void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes)
+{
+    static const char *const axn[2] = { "r", "s" };
+    int lvl = (int)lround(100 * m->level);
+    fprintf(f, "  %-4s %12s %12s   %d%% interval %-17s %-6s %s\n", "", "estimate", "std. error",
+            lvl, "", "from", "design (eq. 2.10)");
+    for (int a = 0; a < 2; a++) {
+        if (!(axes & (1 << a)))
+            continue;
+        char ci[64];
+        snprintf(ci, sizeof ci, "[%.5g, %.5g] N/A", m->ci_ki[a][0], m->ci_ki[a][1]);
+        fprintf(f, "  ki_%s %9.5g N/A %8.3g N/A   %-30s %-6s %.2f N/A (%+.2f%%)\n", axn[a],
+                m->ki[a], m->se_ki[a], ci, fit_from(m->from_ki[a]), KEFIT_KI_DESIGN,
+                100 * (m->ki[a] / KEFIT_KI_DESIGN - 1));
+        snprintf(ci, sizeof ci, "[%.5g, %.5g] MN/m", m->ci_ks[a][0] * 1e-6, m->ci_ks[a][1] * 1e-6);
+        fprintf(f, "  ks_%s %8.5g MN/m %7.3g MN/m  %-30s %-6s %.3f MN/m (%+.2f%%)\n", axn[a],
+                m->ks[a] * 1e-6, m->se_ks[a] * 1e-6, ci, fit_from(m->from_ks[a]),
+                KEFIT_KS_DESIGN * 1e-6, 100 * (m->ks[a] / KEFIT_KS_DESIGN - 1));
+    }
+    fprintf(f, "  intervals: the widest of 'white', s^2 (J^T J)^-1 with s the residual (%.3f "
+            "times the noise: the Birge ratio%s, t on %ld dof), 'block', a jackknife over %zu "
+            "blocks of consecutive revolutions (t on %zu dof), and 'runs', a jackknife over "
+            "the runs (%s) (docs/identify.md)\n", m->birge,
+            m->birge > 1 ? ", applied" : "; below 1 the noise is used", m->dof, m->nblock,
+            m->nblock ? m->nblock - 1 : 0, isfinite(m->quantile_runs) ? "t on nrun - 1 dof"
+            : "not formed: fewer than 3 runs, or an axis not separable without one");
+}
+
+json_t *identify_report_fit_axis_json(const ident_fit_result *m, int ax)
+{
+    return json_pack("{s:f,s:f,s:o,s:o,s:[o,o],s:[o,o],s:s,s:s,s:o,s:o,s:o,s:o,s:o,s:o}",
+                     "ki_N_per_A", m->ki[ax], "ks_N_per_m", m->ks[ax],
+                     "se_ki_N_per_A", identify_json_num(m->se_ki[ax]),
+                     "se_ks_N_per_m", identify_json_num(m->se_ks[ax]),
+                     "ci_ki_N_per_A", identify_json_num(m->ci_ki[ax][0]),
+                     identify_json_num(m->ci_ki[ax][1]),
+                     "ci_ks_N_per_m", identify_json_num(m->ci_ks[ax][0]),
+                     identify_json_num(m->ci_ks[ax][1]),
+                     "ci_ki_from", fit_from(m->from_ki[ax]),
+                     "ci_ks_from", fit_from(m->from_ks[ax]),
+                     "se_ki_white_N_per_A", identify_json_num(m->se_ki_white[ax]),
+                     "se_ks_white_N_per_m", identify_json_num(m->se_ks_white[ax]),
+                     "se_ki_block_N_per_A", identify_json_num(m->se_ki_block[ax]),
+                     "se_ks_block_N_per_m", identify_json_num(m->se_ks_block[ax]),
+                     "se_ki_runs_N_per_A", identify_json_num(m->se_ki_runs[ax]),
+                     "se_ks_runs_N_per_m", identify_json_num(m->se_ks_runs[ax]));
+}
+
+void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m)
+{
+    json_object_set_new(o, "birge_ratio", identify_json_num(m->birge));
+    json_object_set_new(o, "level", json_real(m->level));
+    json_object_set_new(o, "quantile_white", identify_json_num(m->quantile_white));
+    json_object_set_new(o, "quantile_block", identify_json_num(m->quantile_block));
+    json_object_set_new(o, "quantile_runs", identify_json_num(m->quantile_runs));
+    json_object_set_new(o, "blocks", json_integer((json_int_t)m->nblock));
+}
+
+void identify_report_match_runs(FILE *f, const ident_match_result *m, size_t nrun)
+{
+    static const char *const axn[2] = { "r", "s" };
+    fprintf(f, "  run  ke_r [N/m]      +-   ke_s [N/m]      +-  peaks  cond   chi2\n");
+    int given[2] = { 0, 0 };
+    for (size_t j = 0; j < nrun; j++) {
+        const ident_match_run *mr = &m->run[j];
+        char sd[2][16];
+        for (int a = 0; a < 2; a++) {
+            given[a] |= mr->ke_given_ki[a];
+            if (mr->ke_given_ki[a] || !isfinite(mr->ke_sd[a]))
+                snprintf(sd[a], sizeof sd[a], "%7s", mr->ke_given_ki[a] ? "(a)" : "-");
+            else
+                snprintf(sd[a], sizeof sd[a], "%7.3g", mr->ke_sd[a]);
+        }
+        fprintf(f, "  %3zu  %10.6g %s  %10.6g %s  %5zu %5.3g %6.3g\n", j + 1, mr->ke[0], sd[0],
+                mr->ke[1], sd[1], mr->nused, mr->cond, mr->chi2);
+    }
+    for (int a = 0; a < 2; a++) {
+        if (!given[a])
+            continue;
+        fprintf(f, "  (a) axis %s NOT IDENTIFIED: the runs cannot separate ki from ks, so ke_%s "
+                "was matched with the rig's assumed ki_%s and holds only for it; no interval "
+                "is given (the noise alone would give one that ignores the assumption).\n",
+                axn[a], axn[a], axn[a]);
+        for (size_t j = 0; j < nrun; j++) {
+            const ident_match_run *mr = &m->run[j];
+            if (mr->ke_given_ki[a])
+                fprintf(f, "      run %zu: ke_%s %.6g N/m at ki_%s = %.5g N/A; it moves by "
+                        "%+.4g N/m per 1%% of ki_%s\n", j + 1, axn[a], mr->ke[a], axn[a],
+                        mr->ki_assumed[a], 0.01 * mr->dke_dki[a] * mr->ki_assumed[a], axn[a]);
+        }
+    }
+}
+
+json_t *identify_report_match_run_json(const ident_match_run *mr)
+{
+    json_t *o = json_pack("{s:[o,o],s:I,s:f,s:f}", "ke_N_per_m", identify_json_num(mr->ke[0]),
+                          identify_json_num(mr->ke[1]), "peaks_used", (json_int_t)mr->nused,
+                          "condition", mr->cond, "chi2", mr->chi2);
+    json_t *sd = json_array(), *given = json_array(), *ka = json_array(), *dk = json_array();
+    for (int a = 0; a < 2; a++) {
+        json_array_append_new(sd, identify_json_num(mr->ke_given_ki[a] ? NAN : mr->ke_sd[a]));
+        json_array_append_new(given, json_boolean(mr->ke_given_ki[a]));
+        json_array_append_new(ka, identify_json_num(mr->ke_given_ki[a] ? mr->ki_assumed[a]
+                                                                      : NAN));
+        json_array_append_new(dk, identify_json_num(mr->ke_given_ki[a] ? mr->dke_dki[a] : NAN));
+    }
+    json_object_set_new(o, "ke_sd_N_per_m", sd);
+    json_object_set_new(o, "ke_at_assumed_ki", given);
+    json_object_set_new(o, "ki_assumed_N_per_A", ka);
+    json_object_set_new(o, "dke_dki_N_per_m_per_N_per_A", dk);
+    return o;
+}
+
+void identify_report_fit(FILE *f, const ident_fit_result *m, const ident_problem *pb,
+                         const char *const *plane_names, int axes)
+{
+    static const char *const stop[] = { "", "relative step below tolerance",
+                                        "gradient below tolerance",
+                                        "relative cost decrease below tolerance",
+                                        "maximum iterations reached" };
+    fprintf(f, "\nMethod 2: whole-response fit (all 1X vectors, amplitude and phase; "
+            "Levenberg-Marquardt, unbalance by variable projection)\n");
+    fprintf(f, "  %d iterations, %d model evaluations, stopped: %s\n", m->iter, m->nfev,
+            stop[m->stop]);
+    identify_report_fit_ci(f, m, axes);
+    double c01 = m->cov[1] / sqrt(m->cov[0] * m->cov[5]);
+    double c23 = m->cov[11] / sqrt(m->cov[10] * m->cov[15]);
+    fprintf(f, "  correlation ki-ks: r %.4f, s %.4f; residual %.4g um vs noise %.4g um per "
+            "component (ratio %.3f), %zu residuals, %ld dof\n", c01, c23, m->sigma * 1e6,
+            m->noise * 1e6, m->sigma / m->noise, m->nres, m->dof);
+    fprintf(f, "  run  rms residual [um]  rms vector [um]  ke_r [N/m]  ke_s [N/m]  sweep model\n");
+    for (size_t j = 0; j < pb->nrun; j++)
+        fprintf(f, "  %3zu  %17.4g  %15.4g  %10.6g  %10.6g  %s\n", j + 1, m->run_rms[j] * 1e6,
+                m->run_amp[j] * 1e6, pb->run[j].pid[0].kp * m->ki[0] - m->ks[0],
+                pb->run[j].pid[1].kp * m->ki[1] - m->ks[1], ident_sweep_name(m->run_treat[j]));
+    fprintf(f, "  (sweep model: 'series' the steady response with the second-order run-up "
+            "correction,\n   'run-up' the swept modes integrated in time, for sharp peaks "
+            "swept fast; docs/identify.md)\n");
+    fprintf(f, "  unbalance (per build, plane: g mm at deg):");
+    for (size_t g = 0; g < m->ngroup; g++)
+        for (size_t p = 0; p < m->nplane; p++)
+            fprintf(f, "%s %s %.4g g mm @ %.0f", p ? "," : (g ? ";" : ""),
+                    p < 8 && plane_names ? plane_names[p] : "plane",
+                    cabs(m->unb[g * m->nplane + p]) * 1e6,
+                    fmod(round(carg(m->unb[g * m->nplane + p]) * 180 / M_PI) + 360, 360));
+    fputs("\n", f);
+    if (m->sigma > 1.5 * m->noise)
+        fprintf(f, "  WARNING: the fit residual is %.1f times the noise: the model does not "
+                "explain the data to the noise level (a nonlinear bearing, a wrong rig "
+                "description, a key-angle error, or a disturbance); the intervals above "
+                "are widened for it (Birge ratio, block jackknife) but a model error can "
+                "also bias the values\n", m->sigma / m->noise);
 }

@@ -35,6 +35,9 @@ typedef struct simset {
     double speed_step;          /* rad/s between the simulator's discretisation speeds */
     double wmax;                /* rad/s, free-free modes the simulator keeps (0: 5e4, its
                                    linear default, and the identification's) */
+    int step_key;               /* 1: the simulator's step key (SIM_KEY_STEP: a probe over
+                                   a notch as the A/D sees it); 0: its ideal key */
+    double theta0;              /* rad, added to every run's start angle (key phase) */
 } simset;
 
 typedef struct simdata {
@@ -132,7 +135,7 @@ static int simdata_make(const simset *set, simdata *s)
         o.duration = set->duration;
         o.w0 = set->w0;
         o.w1 = set->w1;
-        o.theta0 = 0.3 * (double)j;
+        o.theta0 = 0.3 * (double)j + set->theta0;
         o.unb = set->unb;
         o.nunb = set->nunb;
         o.ax = ax;
@@ -141,12 +144,12 @@ static int simdata_make(const simset *set, simdata *s)
         o.nonlinear = set->nonlinear;
         o.speed_step = set->speed_step;
         o.wmax = set->wmax > 0 ? set->wmax : 5e4;
-        /* the ideal key on purpose: these sets test the identification to the noise
-         * limit (residual within 1.1 x noise, ks to its interval); with the sampled step
-         * key and the smoothed angle the residual is 1.08-1.26 x noise and ks is biased
-         * ~1.4 % at 2.5 kHz (the angle's slowly varying error, 0.05 sample rms), which is
-         * issue 11's open part for the identification */
-        o.key_model = SIM_KEY_IDEAL;
+        /* the ideal key unless a set asks for the step key: these sets test the
+         * identification to the noise limit (residual within 1.1 x noise, ks to its
+         * interval); with the sampled step key and the smoothed angle the residual is
+         * 1.08-1.26 x noise and ks is biased ~1.4 % at 2.5 kHz (the angle's slowly
+         * varying error, 0.05 sample rms), which is issue 11's open part */
+        o.key_model = set->step_key ? SIM_KEY_STEP : SIM_KEY_IDEAL;
         simulate *sim = NULL;
         synvec_pipe *pipe = NULL;
         synvec_list l;

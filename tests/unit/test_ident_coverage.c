@@ -1,0 +1,167 @@
+/* test_ident_coverage.c - an interval is a claim: the 95% intervals of ki and ks of both
+ * identification methods must hold the truth about 95% of the time.
+ *
+ * 20 replicas of a three-run set on the thesis rig (ident_simlib.h: the project's
+ * simulator, then the signal chain), as a rig records it: a step keyphasor (the 0/5 V
+ * pulse sampled at 5 kHz, its edge known to one sample), 1.5 um of sensor noise, r and s
+ * bearings different from each other and from the rig file's design values. The
+ * replicas differ in the noise (seed), in the unbalance (every mass turned by its own
+ * angle) and in the key's phase against the samples (start angle), so each is a new
+ * draw of everything the method does not know. Truth: the simulator's input.
+ *
+ * Required: for each method, axis and parameter, at least 17 of the 20 intervals hold
+ * the truth (a true 95% interval misses 3 or more of 20 with probability 0.075; 17 is
+ * the issue's acceptance). Under the sanitizers a reduced set (2 replicas) runs the same
+ * code; the count is then only printed with a weak check (at least one of 2).
+ * Printed too: the whole-response residual over the noise per replica, and how often
+ * Method 2's white (Birge-scaled) interval alone would have held the truth.
+ *
+ * Also: Method 1 gives the same result, to the last bit, whatever the order of the
+ * runs (the replicas' seeds follow the data, the ke fit sums in a canonical order). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "ident_fit.h"
+#include "ident_match.h"
+#include "ident_coverage_set.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SANITIZED 1
+#endif
+#endif
+#ifndef SANITIZED
+#define SANITIZED 0
+#endif
+
+#define NREP (SANITIZED ? 2 : 20)
+
+typedef struct tally {
+    int hit[2][2][2];     /* [method][axis][ki, ks] */
+    int white[2][2];      /* Method 2's white (Birge-scaled) interval alone: [axis][ki, ks] */
+    double ratio_max;     /* largest whole-response residual / noise */
+    int n;
+} tally;
+
+/* does estimate +- q se hold v */
+static int inside_se(double est, double q, double se, double v)
+{
+    return fabs(v - est) <= q * se;
+}
+
+static int inside(const double ci[2], double v)
+{
+    return ci[0] <= v && v <= ci[1];
+}
+
+static void test_coverage(void **state)
+{
+    (void)state;
+    tally t;
+    memset(&t, 0, sizeof t);
+    static const char *const ax[2] = { "r", "s" };
+    for (int k = 0; k < NREP; k++) {
+        simset set = replica(k);
+        simdata sd;
+        ident_resp *r = NULL;
+        problem(&set, &sd, &r);
+        amb_diag d;
+        ident_match_result mr;
+        assert_true(ident_match_solve(NULL, &sd.pb, r, &mr, &d) >= 0);
+        ident_fit_params fp;
+        memset(&fp, 0, sizeof fp);
+        for (int a = 0; a < 2; a++) {      /* start where Method 1 ended, as identify does */
+            fp.ki0[a] = mr.fit[a].separable && mr.fit[a].ki > 0 ? mr.fit[a].ki : 0;
+            fp.ks0[a] = mr.fit[a].separable && mr.fit[a].ks > 0 ? mr.fit[a].ks : 0;
+        }
+        ident_fit_result fr;
+        assert_true(ident_fit_solve(&fp, &sd.pb, r, &fr) >= 0);
+        for (int a = 0; a < 2; a++) {
+            /* an axis Method 1 cannot separate has no interval: a miss */
+            t.hit[0][a][0] += inside(mr.fit[a].ci_ki, set.ki[a]);
+            t.hit[0][a][1] += inside(mr.fit[a].ci_ks, set.ks[a]);
+            t.hit[1][a][0] += inside(fr.ci_ki[a], set.ki[a]);
+            t.hit[1][a][1] += inside(fr.ci_ks[a], set.ks[a]);
+            t.white[a][0] += inside_se(fr.ki[a], fr.quantile_white, fr.se_ki_white[a], set.ki[a]);
+            t.white[a][1] += inside_se(fr.ks[a], fr.quantile_white, fr.se_ks_white[a], set.ks[a]);
+            print_message("rep %2d %s: M1 ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g] | "
+                          "M2 ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g]\n", k, ax[a],
+                          mr.fit[a].ki, mr.fit[a].ci_ki[0], mr.fit[a].ci_ki[1], mr.fit[a].ks,
+                          mr.fit[a].ci_ks[0], mr.fit[a].ci_ks[1], fr.ki[a], fr.ci_ki[a][0],
+                          fr.ci_ki[a][1], fr.ks[a], fr.ci_ks[a][0], fr.ci_ks[a][1]);
+        }
+        print_message("rep %2d: whole-response residual / noise %.3f\n", k, fr.sigma / fr.noise);
+        t.ratio_max = fmax(t.ratio_max, fr.sigma / fr.noise);
+        t.n++;
+        ident_fit_result_release(&fr);
+        ident_match_result_release(&mr);
+        ident_resp_free(r);
+        simdata_release(&sd);
+    }
+    static const char *const meth[2] = { "Method 1", "Method 2" };
+    int need = SANITIZED ? 1 : 17;
+    for (int m = 0; m < 2; m++)
+        for (int a = 0; a < 2; a++)
+            print_message("coverage %s axis %s: ki %d/%d, ks %d/%d\n", meth[m], ax[a],
+                          t.hit[m][a][0], t.n, t.hit[m][a][1], t.n);
+    for (int a = 0; a < 2; a++)
+        print_message("Method 2 axis %s, the white interval alone: ki %d/%d, ks %d/%d\n", ax[a],
+                      t.white[a][0], t.n, t.white[a][1], t.n);
+    print_message("largest residual / noise %.3f\n", t.ratio_max);
+    for (int m = 0; m < 2; m++)
+        for (int a = 0; a < 2; a++)
+            for (int p = 0; p < 2; p++)
+                assert_true(t.hit[m][a][p] >= need);
+}
+
+/* Method 1 on the runs of one replica in three orders (a rotation and a swap): the same ki, ks and intervals
+ * to the last bit (the sums are done in one canonical order; the noise replicas are
+ * seeded by the data) */
+static void test_order(void **state)
+{
+    (void)state;
+    simset set = replica(3);
+    simdata sd;
+    ident_resp *r = NULL;
+    problem(&set, &sd, &r);
+    static const int perm[3][3] = { { 0, 1, 2 }, { 2, 0, 1 }, { 1, 0, 2 } };
+    ident_run orig[3];
+    memcpy(orig, sd.run, sizeof orig);
+    double ref[2][6];
+    for (int q = 0; q < (SANITIZED ? 2 : 3); q++) {
+        for (int j = 0; j < 3; j++)
+            sd.run[j] = orig[perm[q][j]];
+        amb_diag d;
+        ident_match_result mr;
+        assert_true(ident_match_solve(NULL, &sd.pb, r, &mr, &d) >= 0);
+        for (int a = 0; a < 2; a++) {
+            double v[6] = { mr.fit[a].ki, mr.fit[a].ks, mr.fit[a].ci_ki[0], mr.fit[a].ci_ki[1],
+                            mr.fit[a].ci_ks[0], mr.fit[a].ci_ks[1] };
+            print_message("order %d%d%d axis %c: ki %.12g ks %.12g\n", perm[q][0], perm[q][1],
+                          perm[q][2], a ? 's' : 'r', v[0], v[1]);
+            if (q == 0)
+                memcpy(ref[a], v, sizeof v);
+            else
+                for (int i = 0; i < 6; i++)
+                    assert_true(v[i] == ref[a][i]);
+        }
+        ident_match_result_release(&mr);
+    }
+    memcpy(sd.run, orig, sizeof orig);
+    ident_resp_free(r);
+    simdata_release(&sd);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_order),
+        cmocka_unit_test(test_coverage),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
