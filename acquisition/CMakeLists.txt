@@ -1,4 +1,6 @@
 # amb_acq: readers, calibration, keyphasor and angle, synchronous vectors, spectra.
+# base/ is the bottom layer every stage links (its own target, amb_base).
+add_subdirectory(base)
 file(GLOB ACQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 if(NOT COMEDI_FOUND)
   list(FILTER ACQ_SOURCES EXCLUDE REGEX "acq_comedi\\.c$")
@@ -6,7 +8,7 @@ endif()
 add_library(amb_acq STATIC ${ACQ_SOURCES})
 target_include_directories(amb_acq PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)   # crc32 of .amb blocks
-target_link_libraries(amb_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB ${MATH_LIB})
+target_link_libraries(amb_acq PUBLIC amb_base PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB ${MATH_LIB})
 if(COMEDI_FOUND)
   target_link_libraries(amb_acq PUBLIC PkgConfig::COMEDI)
   target_compile_definitions(amb_acq PUBLIC AMBKIT_HAVE_COMEDI=1)

@@ -2,4 +2,4 @@
 file(GLOB IDENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_library(amb_ident STATIC ${IDENT_SOURCES})
 target_include_directories(amb_ident PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(amb_ident PUBLIC amb_acq amb_linalg)
+target_link_libraries(amb_ident PUBLIC amb_acq amb_base amb_linalg)

@@ -3,4 +3,4 @@ file(GLOB PLOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c ${CMAKE
 add_library(amb_plots STATIC ${PLOT_SOURCES})
 target_include_directories(amb_plots PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(amb_plots PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(amb_plots PUBLIC amb_acq ${OpenCV_LIBS} PkgConfig::PNG ${MATH_LIB})
+target_link_libraries(amb_plots PUBLIC amb_base ${OpenCV_LIBS} PkgConfig::PNG ${MATH_LIB})

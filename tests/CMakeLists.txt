@@ -1,9 +1,19 @@
-# Unit tests: one cmocka program per tests/unit/test_<module>.c, linked with everything.
+# Unit tests: one cmocka program per tests/unit/test_<module>.c. A test of the base, of
+# balance/ or of plots/ links only that stage (so its link line shows what the stage
+# pulls in: no FFTW, matio or Comedi for balance and plots); the others link the core.
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.c)
 foreach(src ${UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE ambkit_core PkgConfig::CMOCKA)
+  set(stage ambkit_core)
+  if(name MATCHES "^test_ic_" AND NOT name STREQUAL "test_ic_json")
+    set(stage amb_balance)
+  elseif(name MATCHES "^test_plot_")
+    set(stage amb_plots)
+  elseif(name STREQUAL "test_amb_base")
+    set(stage amb_base)
+  endif()
+  target_link_libraries(${name} PRIVATE ${stage} PkgConfig::CMOCKA)
   add_test(NAME unit.${name} COMMAND ${name})
   set_tests_properties(unit.${name} PROPERTIES
     ENVIRONMENT "AMBKIT_SAMPLES=${PROJECT_SOURCE_DIR}/samples;AMBKIT_TESTDATA=${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -11,11 +11,13 @@ set(FUZZ_FLAGS -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,
   -fno-sanitize-recover=undefined)
 pkg_check_modules(FUZZ_ZLIB REQUIRED IMPORTED_TARGET zlib)
 
-file(GLOB FUZZ_ACQ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/acquisition/*.c)
+file(GLOB FUZZ_ACQ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/acquisition/*.c
+  ${PROJECT_SOURCE_DIR}/acquisition/base/*.c)
 list(FILTER FUZZ_ACQ_SOURCES EXCLUDE REGEX "acq_comedi\\.c$")
 add_library(fuzz_acq STATIC ${FUZZ_ACQ_SOURCES})
 target_compile_options(fuzz_acq PRIVATE ${FUZZ_FLAGS})
-target_include_directories(fuzz_acq PUBLIC ${PROJECT_SOURCE_DIR}/acquisition)
+target_include_directories(fuzz_acq PUBLIC ${PROJECT_SOURCE_DIR}/acquisition
+  ${PROJECT_SOURCE_DIR}/acquisition/base)
 target_link_libraries(fuzz_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::FUZZ_ZLIB
   ${MATH_LIB})
 
