@@ -113,3 +113,61 @@ void synvec_orbit_subtract(synvec_list *l, const double complex *ref)
         for (size_t k = 0; k < per; k++)
             l->rev[i].X[k] -= ref[k];
 }
+
+void synvec_orbit_sample(double complex X, double complex Y, double cx, double cy,
+                         size_t npts, double *x, double *y)
+{
+    for (size_t j = 0; j < npts; j++) {
+        const double complex e = cexp(I * 2 * M_PI * (double)j / (double)npts);
+        x[j] = cx + creal(X * e);
+        y[j] = cy + creal(Y * e);
+    }
+}
+
+int synvec_orbit_raw(acq_source *src, const acq_map *map, double t0, double t1,
+                     double **xy, size_t *cap, size_t *n, amb_diag *diag)
+{
+    const size_t ns = map->nstation;
+    const double fs = acq_source_info(src)->fs_hz;
+    int *xi = amb_alloc(ns, sizeof *xi), *yi = amb_alloc(ns, sizeof *yi), rc = AMB_ENOMEM;
+    acq_block b;
+    acq_block_init(&b);
+    *n = 0;
+    *cap = (size_t)fmin(SYNVEC_ORBIT_RAW_MAX, ceil((t1 - t0) * fs) + 4);
+    *xy = amb_alloc(*cap * 2 * (ns ? ns : 1), sizeof **xy);
+    if (!xi || !yi || !*xy)
+        goto done;
+    if ((rc = acq_calib_resolve(map, acq_source_info(src), xi, yi, diag)) != AMB_OK)
+        goto done;
+    double *raw = *xy;
+    const size_t c = *cap;
+    while ((rc = acq_source_next(src, &b, diag)) == AMB_OK && *n < c) {
+        if (b.t0 + (double)b.nsamp / fs < t0)
+            continue;
+        if (b.t0 > t1)
+            break;
+        for (size_t i = 0; i < b.nsamp && *n < c; i++) {
+            const double ts = b.t0 + (double)i / fs;
+            if (ts < t0 || ts > t1)
+                continue;
+            for (size_t s = 0; s < ns; s++) {
+                raw[2 * s * c + *n] = acq_calib_eval(&map->station[s].xcal,
+                                                     b.x[(size_t)xi[s] * b.stride + i]);
+                raw[(2 * s + 1) * c + *n] = acq_calib_eval(&map->station[s].ycal,
+                                                           b.x[(size_t)yi[s] * b.stride + i]);
+            }
+            (*n)++;
+        }
+    }
+    if (rc >= 0)
+        rc = AMB_OK;
+done:
+    if (rc != AMB_OK) {
+        *xy = amb_free(*xy);
+        *n = 0;
+    }
+    acq_block_release(&b);
+    amb_free(xi);
+    amb_free(yi);
+    return rc;
+}

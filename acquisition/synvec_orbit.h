@@ -15,6 +15,7 @@
 #include <complex.h>
 #include <stddef.h>
 
+#include "acq_map.h"
 #include "amb_base.h"
 #include "synvec.h"
 
@@ -49,6 +50,21 @@ int synvec_orbit_slowroll(const synvec_list *l, double speed, double rel_tol,
                           double complex *ref, amb_diag *diag);
 /* X -= ref in every vector set of l. */
 void synvec_orbit_subtract(synvec_list *l, const double complex *ref);
+
+/* The order-1 orbit sampled at npts angles theta_j = 2 pi j / npts about (cx, cy):
+ * x[j] = cx + Re{X e^{i theta_j}}, y[j] = cy + Re{Y e^{i theta_j}} (channel units). */
+void synvec_orbit_sample(double complex X, double complex Y, double cx, double cy,
+                         size_t npts, double *x, double *y);
+
+/* The raw orbit: the calibrated x and y samples (m) of every station of map whose time
+ * is in [t0, t1] s, read from src from where it stands. Station s's x is at
+ * (*xy)[2 s * *cap + i], its y at (*xy)[(2 s + 1) * *cap + i], i < *n <= *cap, where
+ * *cap is the window's length in samples, at most SYNVEC_ORBIT_RAW_MAX. *xy is from
+ * amb_alloc (amb_free it) and NULL on failure. AMB_OK; AMB_ENOMEM; AMB_EINPUT (a station
+ * channel missing from the log: diag names it); a reader's error. */
+#define SYNVEC_ORBIT_RAW_MAX 400000
+int synvec_orbit_raw(acq_source *src, const acq_map *map, double t0, double t1,
+                     double **xy, size_t *cap, size_t *n, amb_diag *diag);
 
 #ifdef __cplusplus
 }

@@ -307,12 +307,9 @@ static int draw_fn(plot_fig *f, const void *d, const plot_opts *o)
     return plot_balance_draw(f, d, o);
 }
 
-int plot_balance_csv(const plot_balance_data *d, const char *path)
+static int csv_rows(FILE *f, const void *data)
 {
-    FILE *f = NULL;
-    int rc = check(d);
-    if (rc != AMB_OK || (rc = plot_csv_open(path, &f)) != AMB_OK)
-        return rc;
+    const plot_balance_data *d = data;
     fprintf(f, "sensor,speed[rpm],before[um],after[um]\n");
     for (size_t i = 0; i < d->npoint; i++)
         fprintf(f, "%s,%.9g,%.9g,%.9g\n", d->p[i].sensor ? d->p[i].sensor : "",
@@ -329,17 +326,17 @@ int plot_balance_csv(const plot_balance_data *d, const char *path)
             fprintf(f, "%s,hole,%zu,%.9g,%.9g\n", nm, h,
                     (q->hole0_angle + 2 * M_PI * h / q->nholes) * PLOT_DEG_PER_RAD, q->hole_mass[h] * 1e3);
     }
-    return plot_csv_close(f);
+    return AMB_OK;
+}
+
+int plot_balance_csv(const plot_balance_data *d, const char *path)
+{
+    int rc = check(d);
+    return rc != AMB_OK ? rc : plot_csv_write(path, csv_rows, d);
 }
 
 int plot_balance_write(const plot_balance_data *d, const plot_opts *o, const char *png,
                        const char *csv)
 {
-    int rc = plot_fig_render(o, draw_fn, d, png);
-    if (rc >= 0 && csv) {
-        int r2 = plot_balance_csv(d, csv);
-        if (r2 < 0)
-            return r2;
-    }
-    return rc;
+    return plot_fig_write(o, draw_fn, csv_rows, d, png, csv);
 }

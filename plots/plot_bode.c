@@ -240,20 +240,15 @@ static int draw_fn(plot_fig *f, const void *d, const plot_opts *o)
     return plot_bode_draw(f, d, o);
 }
 
-int plot_bode_csv(const plot_bode_data *d, const char *path)
+static int csv_rows(FILE *f, const void *data)
 {
-    FILE *f = NULL;
-    int rc = check(d);
-    if (rc != AMB_OK || (rc = plot_csv_open(path, &f)) != AMB_OK)
-        return rc;
+    const plot_bode_data *d = data;
     fprintf(f, "series,kind,speed[rpm],amplitude[um],phase_%s[deg]\n", d->lag ? "lag" : "lead");
     for (size_t i = 0; i < d->nseries; i++) {
         const plot_bode_series *s = &d->s[i];
         double *ph = s->phase ? amb_alloc(s->n ? s->n : 1, sizeof *ph) : NULL;
-        if (s->phase && !ph) {
-            fclose(f);
+        if (s->phase && !ph)
             return AMB_ENOMEM;
-        }
         if (ph)
             plot_bode_phase_deg(s->phase, s->n, d->lag, d->wrap, ph);
         for (size_t k = 0; k < s->n; k++)
@@ -264,17 +259,17 @@ int plot_bode_csv(const plot_bode_data *d, const char *path)
     for (size_t c = 0; c < d->ncrit; c++)
         fprintf(f, "# critical,%s,%.9g rpm,%.9g um,AF %.6g\n", d->crit[c].label ? d->crit[c].label : "",
                 d->crit[c].speed * PLOT_RPM_PER_RAD_S, d->crit[c].amp * 1e6, d->crit[c].af);
-    return plot_csv_close(f);
+    return AMB_OK;
+}
+
+int plot_bode_csv(const plot_bode_data *d, const char *path)
+{
+    int rc = check(d);
+    return rc != AMB_OK ? rc : plot_csv_write(path, csv_rows, d);
 }
 
 int plot_bode_write(const plot_bode_data *d, const plot_opts *o, const char *png,
                     const char *csv)
 {
-    int rc = plot_fig_render(o, draw_fn, d, png);
-    if (rc >= 0 && csv) {
-        int r2 = plot_bode_csv(d, csv);
-        if (r2 < 0)
-            return r2;
-    }
-    return rc;
+    return plot_fig_write(o, draw_fn, csv_rows, d, png, csv);
 }

@@ -193,12 +193,9 @@ static int draw_fn(plot_fig *f, const void *d, const plot_opts *o)
     return plot_campbell_draw(f, d, o);
 }
 
-int plot_campbell_csv(const plot_campbell_data *d, const char *path)
+static int csv_rows(FILE *f, const void *data)
 {
-    FILE *f = NULL;
-    int rc = check(d);
-    if (rc != AMB_OK || (rc = plot_csv_open(path, &f)) != AMB_OK)
-        return rc;
+    const plot_campbell_data *d = data;
     fprintf(f, "mode,whirl,speed[rpm],frequency[Hz]\n");
     for (size_t i = 0; i < d->nmode; i++) {
         const plot_campbell_mode *m = &d->mode[i];
@@ -210,17 +207,17 @@ int plot_campbell_csv(const plot_campbell_data *d, const char *path)
     for (size_t c = 0; c < d->ncrit; c++)
         fprintf(f, "# critical,%s,%.9g rpm,%.9g Hz\n", d->crit[c].label ? d->crit[c].label : "",
                 d->crit[c].speed * PLOT_RPM_PER_RAD_S, d->crit[c].freq * PLOT_HZ_PER_RAD_S);
-    return plot_csv_close(f);
+    return AMB_OK;
+}
+
+int plot_campbell_csv(const plot_campbell_data *d, const char *path)
+{
+    int rc = check(d);
+    return rc != AMB_OK ? rc : plot_csv_write(path, csv_rows, d);
 }
 
 int plot_campbell_write(const plot_campbell_data *d, const plot_opts *o, const char *png,
                         const char *csv)
 {
-    int rc = plot_fig_render(o, draw_fn, d, png);
-    if (rc >= 0 && csv) {
-        int r2 = plot_campbell_csv(d, csv);
-        if (r2 < 0)
-            return r2;
-    }
-    return rc;
+    return plot_fig_write(o, draw_fn, csv_rows, d, png, csv);
 }

@@ -355,3 +355,15 @@ int plot_fig_render(const plot_opts *o, plot_draw_fn draw, const void *data, con
     plot_fig_free(f);
     return rc < 0 ? rc : wcond;
 }
+
+int plot_fig_write(const plot_opts *o, plot_draw_fn draw, plot_csv_fn rows, const void *data,
+                   const char *png, const char *csv)
+{
+    int rc = plot_fig_render(o, draw, data, png);
+    if (rc >= 0 && csv) {
+        int r2 = plot_csv_write(csv, rows, data);
+        if (r2 < 0)
+            return r2;
+    }
+    return rc;
+}

@@ -18,6 +18,7 @@
 #include <stddef.h>
 
 #include "canvas.h"
+#include "plot_csv.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -146,6 +147,10 @@ typedef int (*plot_draw_fn)(plot_fig *f, const void *data, const plot_opts *o);
 /* Create a figure of o's size, draw(f, data, o), write png, free. Returns the draw's or
  * write's error, else AMB_WCOND if the default font was missing, else AMB_OK. */
 int plot_fig_render(const plot_opts *o, plot_draw_fn draw, const void *data, const char *png);
+/* plot_fig_render, then (unless that failed) the CSV csv with rows (csv NULL: none).
+ * The render's status (AMB_OK or AMB_WCOND), or the first error. */
+int plot_fig_write(const plot_opts *o, plot_draw_fn draw, plot_csv_fn rows, const void *data,
+                   const char *png, const char *csv);
 
 /* Write the figure as PNG (AMB_EIO if the file cannot be written). */
 int plot_fig_write_png(const plot_fig *f, const char *path);

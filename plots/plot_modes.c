@@ -269,19 +269,12 @@ static int draw_fn(plot_fig *f, const void *d, const plot_opts *o)
     return plot_modes_draw(f, d, o);
 }
 
-int plot_modes_csv(const plot_modes_data *d, const char *path)
+static int csv_rows(FILE *f, const void *data)
 {
-    FILE *f = NULL;
-    int rc = check(d);
-    double *w = NULL;
-    if (rc != AMB_OK)
-        return rc;
-    if (!(w = amb_alloc(d->nnode * (d->nmode ? d->nmode : 1), sizeof *w)))
+    const plot_modes_data *d = data;
+    double *w = amb_alloc(d->nnode * (d->nmode ? d->nmode : 1), sizeof *w);
+    if (!w)
         return AMB_ENOMEM;
-    if ((rc = plot_csv_open(path, &f)) != AMB_OK) {
-        amb_free(w);
-        return rc;
-    }
     static const char *kind[] = { "disk", "amb", "tdb", "sensor" };
     for (size_t i = 0; i < d->npart; i++)
         fprintf(f, "# %s %s at %.6g mm%s\n", kind[d->part[i].kind], d->part[i].name ? d->part[i].name : "",
@@ -299,17 +292,17 @@ int plot_modes_csv(const plot_modes_data *d, const char *path)
         fputc('\n', f);
     }
     amb_free(w);
-    return plot_csv_close(f);
+    return AMB_OK;
+}
+
+int plot_modes_csv(const plot_modes_data *d, const char *path)
+{
+    int rc = check(d);
+    return rc != AMB_OK ? rc : plot_csv_write(path, csv_rows, d);
 }
 
 int plot_modes_write(const plot_modes_data *d, const plot_opts *o, const char *png,
                      const char *csv)
 {
-    int rc = plot_fig_render(o, draw_fn, d, png);
-    if (rc >= 0 && csv) {
-        int r2 = plot_modes_csv(d, csv);
-        if (r2 < 0)
-            return r2;
-    }
-    return rc;
+    return plot_fig_write(o, draw_fn, csv_rows, d, png, csv);
 }

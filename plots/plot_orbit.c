@@ -286,12 +286,9 @@ static int draw_fn(plot_fig *f, const void *d, const plot_opts *o)
     return plot_orbit_draw(f, d, o);
 }
 
-int plot_orbit_csv(const plot_orbit_data *d, const char *path)
+static int csv_rows(FILE *f, const void *data)
 {
-    FILE *f = NULL;
-    int rc = check(d);
-    if (rc != AMB_OK || (rc = plot_csv_open(path, &f)) != AMB_OK)
-        return rc;
+    const plot_orbit_data *d = data;
     fprintf(f, "# orbits at %.6g rad/s (%.6g rpm)\n", d->speed, d->speed * PLOT_RPM_PER_RAD_S);
     for (size_t k = 0; k < d->nstation; k++) {
         const plot_orbit_station *s = &d->st[k];
@@ -309,19 +306,17 @@ int plot_orbit_csv(const plot_orbit_data *d, const char *path)
         if (s->has_key)
             fprintf(f, "%s,key,0,%.9g,%.9g\n", nm, s->key_x * 1e6, s->key_y * 1e6);
     }
-    return plot_csv_close(f);
+    return AMB_OK;
+}
+
+int plot_orbit_csv(const plot_orbit_data *d, const char *path)
+{
+    int rc = check(d);
+    return rc != AMB_OK ? rc : plot_csv_write(path, csv_rows, d);
 }
 
 int plot_orbit_write(const plot_orbit_data *d, const plot_opts *o, const char *png,
                      const char *csv)
 {
-    int rc = plot_fig_render(o, draw_fn, d, png);
-    if (rc < 0)
-        return rc;
-    if (csv) {
-        int r2 = plot_orbit_csv(d, csv);
-        if (r2 < 0)
-            return r2;
-    }
-    return rc;
+    return plot_fig_write(o, draw_fn, csv_rows, d, png, csv);
 }

@@ -238,12 +238,9 @@ static int draw_fn(plot_fig *f, const void *d, const plot_opts *o)
     return plot_polar_draw(f, d, o);
 }
 
-int plot_polar_csv(const plot_polar_data *d, const char *path)
+static int csv_rows(FILE *f, const void *data)
 {
-    FILE *f = NULL;
-    int rc = check(d);
-    if (rc != AMB_OK || (rc = plot_csv_open(path, &f)) != AMB_OK)
-        return rc;
+    const plot_polar_data *d = data;
     fprintf(f, "series,kind,speed[rpm],amplitude[um],phase_%s[deg],x[um],y[um]\n",
             d->lag ? "lag" : "lead");
     for (size_t i = 0; i < d->nseries; i++) {
@@ -256,17 +253,17 @@ int plot_polar_csv(const plot_polar_data *d, const char *path)
                     s->amp[k] * sin(a) * 1e6);
         }
     }
-    return plot_csv_close(f);
+    return AMB_OK;
+}
+
+int plot_polar_csv(const plot_polar_data *d, const char *path)
+{
+    int rc = check(d);
+    return rc != AMB_OK ? rc : plot_csv_write(path, csv_rows, d);
 }
 
 int plot_polar_write(const plot_polar_data *d, const plot_opts *o, const char *png,
                      const char *csv)
 {
-    int rc = plot_fig_render(o, draw_fn, d, png);
-    if (rc >= 0 && csv) {
-        int r2 = plot_polar_csv(d, csv);
-        if (r2 < 0)
-            return r2;
-    }
-    return rc;
+    return plot_fig_write(o, draw_fn, csv_rows, d, png, csv);
 }

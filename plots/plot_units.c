@@ -58,22 +58,3 @@ const char *plot_units_format_length(double m, char *buf, size_t len)
         snprintf(buf, len, "%.3g m", m);
     return buf;
 }
-
-int plot_csv_open(const char *path, FILE **out)
-{
-    *out = fopen(path, "w");
-    return *out ? AMB_OK : AMB_EIO;
-}
-
-int plot_csv_close(FILE *f)
-{
-    if (!f)
-        return AMB_OK;
-    int bad = ferror(f);
-    int e = errno;
-    if (fclose(f) != 0)
-        bad = 1;
-    else
-        errno = e;
-    return bad ? AMB_EIO : AMB_OK;
-}

@@ -27,11 +27,6 @@ const char *plot_units_mass(double max_kg, double *scale);
  * "1.5 m", "2 nm", "12.3 µm". Returns buf. */
 const char *plot_units_format_length(double m, char *buf, size_t len);
 
-/* Open path for writing a CSV (AMB_OK, AMB_EIO with errno kept). */
-int plot_csv_open(const char *path, FILE **out);
-/* Close it, reporting a failed write (AMB_OK, AMB_EIO). */
-int plot_csv_close(FILE *f);
-
 #ifdef __cplusplus
 }
 #endif

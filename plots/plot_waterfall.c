@@ -473,12 +473,9 @@ int plot_waterfall_draw(plot_waterfall *w)
     return w->sp.style == PLOT_WF_MAP ? draw_map(w) : draw_cascade(w);
 }
 
-int plot_waterfall_csv(const plot_waterfall *w, const char *path)
+static int csv_rows(FILE *f, const void *data)
 {
-    FILE *f = NULL;
-    int rc = plot_csv_open(path, &f);
-    if (rc != AMB_OK)
-        return rc;
+    const plot_waterfall *w = data;
     int speed_x = w->sp.xaxis == PLOT_WF_SPEED;
     const char *ua = w->sp.amp_scale == 1e6 ? "um" : w->sp.amp_scale == 1e3 ? "mm" : "";
     fprintf(f, "# %s of %s: amplitude 0-pk [%s], peak over each cell, as drawn\n",
@@ -513,7 +510,12 @@ int plot_waterfall_csv(const plot_waterfall *w, const char *path)
             fputc('\n', f);
         }
     }
-    return plot_csv_close(f);
+    return AMB_OK;
+}
+
+int plot_waterfall_csv(const plot_waterfall *w, const char *path)
+{
+    return plot_csv_write(path, csv_rows, w);
 }
 
 int plot_waterfall_finish(plot_waterfall *w, const char *png, const char *csv)

@@ -247,3 +247,175 @@ const char *model_cli_whirl(double w)
 {
     return w > 0.5 ? "fwd" : w < -0.5 ? "bwd" : "-";
 }
+
+/* ---------------------------------------------------------------- the option preamble */
+
+enum { O_FREE = 800, O_STIFFNESS, O_CONTROLLER, O_UNDAMPED, O_COUNT, O_REFINE, O_JSON };
+
+static const struct option shared_opts[] = {
+    { "free", no_argument, NULL, O_FREE },
+    { "stiffness", required_argument, NULL, O_STIFFNESS },
+    { "controller", no_argument, NULL, O_CONTROLLER },
+    { "undamped", no_argument, NULL, O_UNDAMPED },
+    { "count", required_argument, NULL, O_COUNT },
+    { "refine", required_argument, NULL, O_REFINE },   /* from here: the full set */
+    { "json", no_argument, NULL, O_JSON },
+};
+#define NSUPPORT 5
+#define NSHARED (sizeof shared_opts / sizeof shared_opts[0])
+
+void model_cli_args_init(model_cli_args *a, size_t count)
+{
+    memset(a, 0, sizeof *a);
+    a->kind = CLOSED_LOOP_CONTROLLER;
+    a->refine = 1;
+    a->count = count;
+}
+
+size_t model_cli_options(struct option *t, const struct option *own, size_t nown, int set)
+{
+    size_t n = nown, ns = set == MODEL_CLI_FULL ? NSHARED : NSUPPORT;
+    memcpy(t, own, nown * sizeof *t);
+    memcpy(t + n, shared_opts, ns * sizeof *t);
+    n += ns;
+    if (set == MODEL_CLI_FULL) {
+        memcpy(t + n, model_cli_axis_options, sizeof model_cli_axis_options);
+        n += MODEL_CLI_NAXISOPT;
+    }
+    memset(t + n, 0, sizeof *t);
+    return n;
+}
+
+/* A whole number lo..hi; 0 or -1. */
+static int whole(const char *s, double lo, double hi, size_t *out)
+{
+    char *end;
+    double v = strtod(s, &end);
+    if (end == s || *end || !(v >= lo) || v > hi || v != floor(v))
+        return -1;
+    *out = (size_t)v;
+    return 0;
+}
+
+int model_cli_opt(model_cli_args *a, int c, const char *arg, const char *cmd,
+                  const amb_env *env, int *status)
+{
+    char err[256];
+    switch (c) {
+    case O_FREE: a->kind = CLOSED_LOOP_FREE; a->nsupport++; return 1;
+    case O_CONTROLLER: a->kind = CLOSED_LOOP_CONTROLLER; a->nsupport++; return 1;
+    case O_STIFFNESS:
+        a->nsupport++;
+        a->kind = CLOSED_LOOP_STIFFNESS;
+        if (model_cli_value(arg, "N/m", &a->stiffness, err, sizeof err) != 0 ||
+            !(a->stiffness > 0)) {
+            *status = amb_env_usage(env, cmd, "--stiffness '%s': expected a stiffness > 0 "
+                                    "in N/m", arg);
+            return -1;
+        }
+        return 1;
+    case O_UNDAMPED: a->undamped = 1; return 1;
+    case O_COUNT:
+        if (whole(arg, 1, MODEL_CLI_COUNT_MAX, &a->count) != 0) {
+            *status = amb_env_usage(env, cmd, "--count '%s': expected a whole number 1..%d",
+                                    arg, MODEL_CLI_COUNT_MAX);
+            return -1;
+        }
+        return 1;
+    case O_REFINE:
+        if (whole(arg, 1, 100000, &a->refine) != 0) {
+            *status = amb_env_usage(env, cmd, "--refine '%s': expected a whole number "
+                                    "1..100000", arg);
+            return -1;
+        }
+        return 1;
+    case O_JSON: a->json = 1; return 1;
+    default:
+        if (c >= MODEL_CLI_AXIS_OPT0 && c < MODEL_CLI_AXIS_OPT0 + MODEL_CLI_NAXISOPT) {
+            if (model_cli_axis_set(&a->ov, c, arg, err, sizeof err) != 0) {
+                *status = amb_env_usage(env, cmd, "%s", err);
+                return -1;
+            }
+            return 1;
+        }
+        return 0;
+    }
+}
+
+int model_cli_args_check(model_cli_args *a, int argc, char **argv, const char *cmd,
+                         const amb_env *env)
+{
+    if (a->nsupport > 1)
+        return amb_env_usage(env, cmd, "give one of --free, --stiffness, --controller");
+    if (argc - optind != 1)
+        return amb_env_usage(env, cmd, argc - optind < 1 ? "missing RIG (a rig "
+                             "description, YAML)" : "expected one RIG, found %d arguments",
+                             argc - optind);
+    if (model_cli_axes_any(&a->ov) && a->kind != CLOSED_LOOP_CONTROLLER)
+        return amb_env_usage(env, cmd, "bearing parameters need --controller");
+    a->rig = argv[optind];
+    return -1;
+}
+
+int model_cli_args_load(const model_cli_args *a, const amb_env *env, model_cli *mc,
+                        amb_axis **ax)
+{
+    *ax = NULL;
+    model_cli_blas_single();
+    int status = model_cli_load(env, a->rig, a->refine, a->undamped, mc);
+    if (status != EXIT_DONE)
+        return status;
+    amb_diag d;
+    amb_diag_init(&d, a->rig);
+    if (a->kind != CLOSED_LOOP_FREE && mc->desc->namb == 0) {
+        model_cli_release(mc);
+        amb_diag_set(&d, 0, 0, "the rig has no magnetic bearing; expected one for "
+                     "--stiffness or --controller (or use --free)");
+        return amb_env_fail(env, AMB_EINPUT, &d);
+    }
+    if (!(*ax = calloc(2 * mc->desc->namb + 1, sizeof **ax))) {
+        model_cli_release(mc);
+        return amb_env_fail(env, AMB_ENOMEM, NULL);
+    }
+    model_cli_axes_apply(&a->ov, mc->desc, *ax);
+    return EXIT_DONE;
+}
+
+int model_cli_speeds(const char *arg, double rng[3], const char *cmd, const amb_env *env)
+{
+    char err[256];
+    int nr;
+    if (cli_speed_range(arg, "rad/s", rng, &nr, err, sizeof err) != 0)
+        return amb_env_usage(env, cmd, "--speeds: %s", err);
+    if (nr == 2)
+        rng[2] = (rng[1] - rng[0]) / 100;
+    if (!(rng[0] >= 0) || !(rng[1] > rng[0]) || !(rng[2] > 0) ||
+        (rng[1] - rng[0]) / rng[2] > MODEL_CLI_SPEEDS_MAX)
+        return amb_env_usage(env, cmd, "--speeds '%s': expected 0 <= A < B and 0 < STEP, at "
+                             "most %d steps", arg, MODEL_CLI_SPEEDS_MAX);
+    return -1;
+}
+
+double *model_cli_speed_grid(const double rng[3], size_t *n)
+{
+    size_t ns = (size_t)floor((rng[1] - rng[0]) / rng[2] + 1e-9) + 1;
+    double *sp = malloc((ns + 1) * sizeof *sp);
+    if (!sp)
+        return NULL;
+    for (size_t k = 0; k < ns; k++)
+        sp[k] = rng[0] + (double)k * rng[2];
+    if (sp[ns - 1] < rng[1] - 1e-9 * rng[1])
+        sp[ns++] = rng[1];
+    *n = ns;
+    return sp;
+}
+
+int model_cli_speed(const char *arg, double *w, const char *cmd, const amb_env *env)
+{
+    char err[256];
+    if (cli_speed(arg, "rad/s", w, err, sizeof err) != 0)
+        return amb_env_usage(env, cmd, "--speed '%s': %s", arg, err);
+    if (!(*w >= 0))
+        return amb_env_usage(env, cmd, "--speed '%s': expected a speed >= 0", arg);
+    return -1;
+}

@@ -9,6 +9,7 @@
 
 #include "amb_env.h"
 #include "amb_model.h"
+#include "closed_loop.h"
 #include "fe_assemble.h"
 #include "fe_damping.h"
 #include "rig.h"
@@ -77,5 +78,58 @@ void model_cli_blas_single(void);
 
 /* Mode shape / whirl label: "fwd", "bwd", "-" (planar or mixed). */
 const char *model_cli_whirl(double whirl);
+
+/* ---------------------------------------------------------------- the option preamble */
+
+/* What every model command (modes, campbell, plot modes, plot campbell) reads from its
+ * command line besides its own options: the support, --undamped, --count and, for the
+ * full set, --refine, --json and the bearing parameters. One definition of each option,
+ * its limits and its message. */
+typedef struct model_cli_args {
+    closed_loop_kind kind;   /* --free, --stiffness K, --controller (the default) */
+    double stiffness;        /* N/m, --stiffness */
+    int undamped;            /* --undamped: no structural damping */
+    int json;                /* --json (full set only) */
+    size_t refine;           /* --refine K: pieces per shaft element, default 1 */
+    size_t count;            /* --count N: mode numbers, the command's default until given */
+    int nsupport;            /* support options given (more than one is a usage error) */
+    model_cli_axes ov;       /* bearing parameters (full set only) */
+    const char *rig;         /* the RIG operand, set by model_cli_args_check */
+} model_cli_args;
+
+#define MODEL_CLI_COUNT_MAX 1000   /* --count limit, every model command */
+enum { MODEL_CLI_SUPPORT = 0,      /* --free --stiffness --controller --undamped --count */
+       MODEL_CLI_FULL = 1 };       /* and --refine --json and the bearing parameters */
+#define MODEL_CLI_NOPT (7 + MODEL_CLI_NAXISOPT)   /* shared options at most */
+
+void model_cli_args_init(model_cli_args *a, size_t count);
+/* t = own options (nown), then the shared ones of `set` (MODEL_CLI_SUPPORT or
+ * MODEL_CLI_FULL), then a zero entry; t holds nown + MODEL_CLI_NOPT + 1 entries.
+ * Returns the number of options before the zero entry. */
+size_t model_cli_options(struct option *t, const struct option *own, size_t nown, int set);
+/* getopt value c with argument arg: 1 handled, 0 not a shared option, -1 a usage error
+ * (printed; *status is the exit status). */
+int model_cli_opt(model_cli_args *a, int c, const char *arg, const char *cmd,
+                  const amb_env *env, int *status);
+/* After the options: one support option at most, exactly one RIG operand (a->rig),
+ * bearing parameters only with the controller. -1 if fine, else the exit status. */
+int model_cli_args_check(model_cli_args *a, int argc, char **argv, const char *cmd,
+                         const amb_env *env);
+/* Load a->rig as model_cli_load does, and the bearing axes (2 namb, calloc'd, caller
+ * frees) with the overrides applied; a support other than --free needs a bearing.
+ * Exit status (EXIT_DONE, or printed failure with mc released and *ax NULL). */
+int model_cli_args_load(const model_cli_args *a, const amb_env *env, model_cli *mc,
+                        amb_axis **ax);
+
+/* --speeds A:B[:STEP] (rad/s, or with units: '0:6000rpm:100rpm'): 0 <= A < B, STEP > 0
+ * (default (B - A)/100), at most MODEL_CLI_SPEEDS_MAX steps, into rng. -1 if fine, else
+ * the exit status (printed). */
+/* --speed W (rad/s, or with a unit): W >= 0. -1 if fine, else the exit status (printed). */
+int model_cli_speed(const char *arg, double *w, const char *cmd, const amb_env *env);
+#define MODEL_CLI_SPEEDS_MAX 100000
+int model_cli_speeds(const char *arg, double rng[3], const char *cmd, const amb_env *env);
+/* The speeds A, A + STEP, ... up to B, and B itself if the steps miss it (rad/s; malloc'd,
+ * *n entries; NULL when out of memory). */
+double *model_cli_speed_grid(const double rng[3], size_t *n);
 
 #endif

@@ -1,0 +1,365 @@
+/* plot_cmd_waterfall.c - 'ambkit plot waterfall': spectra of one channel against speed or time,
+ * the log streamed twice in bounded memory (plot_cmd.h). */
+#include <complex.h>
+#include <errno.h>
+#include <getopt.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "acq_calib.h"
+#include "acq_key.h"
+#include "plot_cli.h"
+#include "plot_cmd.h"
+#include "plot_units.h"
+#include "plot_waterfall.h"
+#include "rig.h"
+#include "spectrum.h"
+
+#define RPM PLOT_RPM_PER_RAD_S
+
+/* Rotor speed at each sample from the key: 2 pi over the last complete revolution (the
+ * same estimate 'ambkit spectrum' uses). */
+typedef struct keyspeed {
+    acq_key *key;
+    double prev, last;
+    double ev[4096];
+} keyspeed;
+
+static int keyspeed_fill(keyspeed *k, const double *x, size_t n, long long first, double t0,
+                         double fs, double *w, amb_diag *d)
+{
+    size_t done = 0;
+    int rc = AMB_OK;
+    while (done < n && rc == AMB_OK) {
+        size_t ne = 0, j = 0, chunk = n - done < 4096 ? n - done : 4096;
+        rc = acq_key_feed(k->key, x + done, chunk, first + (long long)done,
+                          t0 + (double)done / fs, k->ev, 4096, &ne, d);
+        for (size_t i = 0; i < chunk && rc == AMB_OK; i++) {
+            double t = t0 + (double)(done + i) / fs;
+            while (j < ne && k->ev[j] <= t) {
+                k->prev = k->last;
+                k->last = k->ev[j++];
+            }
+            w[done + i] = isnan(k->prev) ? NAN : 2.0 * M_PI / (k->last - k->prev);
+        }
+        for (; j < ne; j++) {
+            k->prev = k->last;
+            k->last = k->ev[j];
+        }
+        done += chunk;
+    }
+    return rc;
+}
+
+/* One pass over the log: the channel's samples (calibrated) and speeds, block by block.
+ * With sp == NULL only the speed and time ranges are gathered. */
+typedef struct wf_pass {
+    int ci, si, ki;
+    acq_poly cal;
+    double fs;
+    double smin, smax, t0, t1;
+} wf_pass;
+
+static int wf_run(const char *logp, const rig *rg, wf_pass *p, spectrum *sp, plot_waterfall *w,
+                  double *amp, amb_diag *d)
+{
+    acq_source *s = NULL;
+    acq_block b;
+    keyspeed *ks = NULL;
+    double *x = NULL, *sw = NULL;
+    size_t cap = 0;
+    int rc;
+    acq_block_init(&b);
+    if ((rc = acq_source_open(logp, &s, d)) != AMB_OK)
+        goto done;
+    if (p->ki >= 0) {
+        acq_key_params kp = { rg->map.key_threshold, rg->map.key_hysteresis, 8.0 / p->fs };
+        rc = AMB_ENOMEM;
+        if (!(ks = calloc(1, sizeof *ks)))
+            goto done;
+        ks->prev = ks->last = NAN;
+        if ((rc = acq_key_create(&kp, p->fs, &ks->key)) != AMB_OK)
+            goto done;
+    }
+    p->smin = INFINITY;
+    p->smax = -INFINITY;
+    p->t0 = INFINITY;
+    p->t1 = -INFINITY;
+    while ((rc = acq_source_next(s, &b, d)) == AMB_OK) {
+        const size_t n = b.nsamp;
+        if (n > cap) {
+            double *nx = realloc(x, n * sizeof *x), *nw = nx ? realloc(sw, n * sizeof *sw) : NULL;
+            if (nx)
+                x = nx;
+            if (!nx || !nw) {
+                rc = AMB_ENOMEM;
+                goto done;
+            }
+            sw = nw;
+            cap = n;
+        }
+        const double *wp = NULL;
+        if (p->si >= 0) {
+            wp = b.x + (size_t)p->si * b.stride;
+        } else if (ks) {
+            if ((rc = keyspeed_fill(ks, b.x + (size_t)p->ki * b.stride, n, b.first, b.t0, p->fs,
+                                    sw, d)) != AMB_OK)
+                goto done;
+            wp = sw;
+        }
+        for (size_t i = 0; wp && i < n; i++)
+            if (isfinite(wp[i])) {
+                p->smin = fmin(p->smin, wp[i]);
+                p->smax = fmax(p->smax, wp[i]);
+            }
+        p->t0 = fmin(p->t0, b.t0);
+        p->t1 = fmax(p->t1, b.t0 + (double)n / p->fs);
+        if (!sp)
+            continue;
+        memcpy(x, b.x + (size_t)p->ci * b.stride, n * sizeof *x);
+        acq_calib_apply(&p->cal, x, n);
+        if ((rc = spectrum_feed(sp, x, wp, n, b.first, b.t0)) != AMB_OK)
+            goto done;
+        double t, fsw;
+        while (spectrum_next(sp, amp, &t, &fsw) == AMB_OK)
+            if ((rc = plot_waterfall_add(w, t, fsw, amp, spectrum_nbin(sp), spectrum_df(sp))) != AMB_OK)
+                goto done;
+    }
+    if (rc == AMB_EOF)
+        rc = AMB_OK;
+done:
+    if (ks)
+        acq_key_free(ks->key);
+    free(ks);
+    free(x);
+    free(sw);
+    acq_block_release(&b);
+    acq_source_close(s);
+    return rc;
+}
+
+int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
+{
+    static const struct option kopts[] = {
+        { "channel", required_argument, NULL, 'c' }, { "nfft", required_argument, NULL, 'n' },
+        { "overlap", required_argument, NULL, 'v' }, { "window", required_argument, NULL, 'W' },
+        { "fmax", required_argument, NULL, 'f' },    { "linear", no_argument, NULL, 'L' },
+        { "db-range", required_argument, NULL, 'd' }, { "cascade", no_argument, NULL, 'C' },
+        { "against", required_argument, NULL, 'a' }, { "orders", required_argument, NULL, 'O' },
+        { "lines", required_argument, NULL, 'N' },
+    };
+    const char *cmd = "plot waterfall";
+    struct option t[11 + PLOT_CLI_NCOMMON + 1];
+    plot_cli_opt_table(t, kopts, 11);
+    plot_cli c;
+    plot_cli_init(&c, "waterfall");
+    spectrum_params spp = { 0, 0.75, SPECTRUM_HANN };   /* nfft 0: chosen from the log */
+    plot_waterfall_spec ws;
+    plot_waterfall_spec_init(&ws);
+    const char *chname = NULL, *ops[2] = { NULL, NULL };
+    int against = -1, o, h, status = -1;
+    double fmax = 0;
+    char *e, err[256];
+    optind = 1;
+    opterr = 0;
+    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
+        if ((h = plot_cli_opt(&c, o, optarg, env, &status)) != 0) {
+            if (h < 0)
+                return status;
+            continue;
+        }
+        switch (o) {
+        case 'c': chname = optarg; break;
+        case 'n': {
+            long v = strtol(optarg, &e, 10);
+            if (*e || v < 16 || v > (1L << 22) || (v & (v - 1)))
+                return amb_env_usage(env, cmd, "--nfft '%s': expected a power of two, 16 to "
+                                     "4194304", optarg);
+            spp.nfft = (size_t)v;
+            break;
+        }
+        case 'v':
+            spp.overlap = strtod(optarg, &e);
+            if (*e || !(spp.overlap >= 0 && spp.overlap <= 0.95))
+                return amb_env_usage(env, cmd, "--overlap '%s': expected 0 to 0.95", optarg);
+            break;
+        case 'W':
+            if (spectrum_window_parse(optarg, &spp.window) != AMB_OK)
+                return amb_env_usage(env, cmd, "--window '%s': expected rect, hann, hamming, "
+                                     "blackman-harris or flattop", optarg);
+            break;
+        case 'f':
+            fmax = strtod(optarg, &e);
+            if (*e || !(fmax > 0) || !isfinite(fmax))
+                return amb_env_usage(env, cmd, "--fmax '%s': expected a frequency > 0 in Hz", optarg);
+            break;
+        case 'L': ws.db = 0; break;
+        case 'd':
+            ws.db_range = strtod(optarg, &e);
+            if (*e || !(ws.db_range >= 5 && ws.db_range <= 300))
+                return amb_env_usage(env, cmd, "--db-range '%s': expected 5 to 300 dB", optarg);
+            break;
+        case 'C': ws.style = PLOT_WF_CASCADE; break;
+        case 'a':
+            if (!strcmp(optarg, "speed")) against = PLOT_WF_SPEED;
+            else if (!strcmp(optarg, "time")) against = PLOT_WF_TIME;
+            else
+                return amb_env_usage(env, cmd, "--against '%s': expected speed or time", optarg);
+            break;
+        case 'O': {
+            size_t ord[PLOT_WF_MAX_ORDERS], no = 0;
+            if (sig_parse_orders(optarg, ord, &no, PLOT_WF_MAX_ORDERS, 64, err, sizeof err) != 0)
+                return amb_env_usage(env, cmd, "--orders: %s", err);
+            ws.norder = no;
+            for (size_t k = 0; k < no; k++)
+                ws.order[k] = (double)ord[k];
+            break;
+        }
+        case 'N': {
+            long v = strtol(optarg, &e, 10);
+            if (*e || v < 2 || v > 1000)
+                return amb_env_usage(env, cmd, "--lines '%s': expected 2 to 1000", optarg);
+            ws.cascade_lines = (size_t)v;
+            break;
+        }
+        default:
+            return amb_env_usage(env, cmd, "unknown option '%s'", argv[optind - 1]);
+        }
+    }
+    if ((status = plot_cli_operands(argc, argv, 2, ops, cmd, "RIG LOG", env)) >= 0)
+        return status;
+    if (!chname)
+        return amb_env_usage(env, cmd, "--channel NAME is required");
+    if ((status = plot_cli_outputs_check(&c, env)) >= 0)
+        return status;
+    rig *rg = NULL;
+    acq_source *s = NULL;
+    spectrum *sp = NULL;
+    plot_waterfall *w = NULL;
+    double *amp = NULL;
+    amb_diag d;
+    int rc;
+    amb_diag_init(&d, NULL);
+    if ((rc = rig_load(ops[0], &rg, &d)) != AMB_OK || (rc = acq_source_open(ops[1], &s, &d)) != AMB_OK) {
+        status = amb_env_fail(env, rc, &d);
+        goto done;
+    }
+    const acq_info *in = acq_source_info(s);
+    wf_pass p = { -1, -1, -1, { 0, { 0 } }, in->fs_hz, 0, 0, 0, 0 };
+    amb_diag_init(&d, ops[1]);
+    if ((p.ci = acq_info_channel(in, chname)) < 0) {
+        amb_diag_set(&d, 0, 0, "no channel '%s'; expected one of the log's columns", chname);
+        status = amb_env_fail(env, AMB_EINPUT, &d);
+        goto done;
+    }
+    acq_quantity q = in->chan[p.ci].quantity;
+    for (size_t k = 0; k < rg->map.nstation; k++) {
+        const acq_station *st = &rg->map.station[k];
+        const acq_poly *pp = !strcmp(st->xchan, chname) ? &st->xcal : !strcmp(st->ychan, chname) ? &st->ycal : NULL;
+        if (pp) {
+            p.cal = *pp;
+            if (pp->ncoef)
+                q = ACQ_Q_LENGTH;
+        }
+    }
+    double fac;
+    const char *unit = sig_unit(q, &fac);
+    p.si = rg->map.speedchan[0] ? acq_info_channel(in, rg->map.speedchan) : -1;
+    if (p.si < 0 && rg->map.keychan[0])
+        p.ki = acq_info_channel(in, rg->map.keychan);
+    const double fs = in->fs_hz;
+    char format[16];
+    snprintf(format, sizeof format, "%s", in->format ? in->format : "?");
+    s = acq_source_close(s);   /* each pass opens the log again */
+    in = NULL;
+    /* pass 1: the speed and time ranges */
+    if ((rc = wf_run(ops[1], rg, &p, NULL, NULL, NULL, &d)) != AMB_OK) {
+        status = amb_env_fail(env, rc, &d);
+        goto done;
+    }
+    int have_speed = p.smax >= p.smin && p.smax > 0;
+    if (against < 0)
+        against = have_speed && (p.smax - p.smin) > 0.02 * p.smax ? PLOT_WF_SPEED : PLOT_WF_TIME;
+    if (against == PLOT_WF_SPEED && !have_speed) {
+        amb_diag_set(&d, 0, 0, "no speed in the log (neither the rig's speed channel nor its "
+                     "keyphasor); use --against time");
+        status = amb_env_fail(env, AMB_EINPUT, &d);
+        goto done;
+    }
+    if (spp.nfft == 0) {
+        /* enough frames for a smooth picture: about 40 frame lengths in the log, a power
+         * of two from 256 to 4096 samples */
+        double nsamp = (p.t1 - p.t0) * fs;
+        spp.nfft = 4096;
+        while (spp.nfft > 256 && (double)spp.nfft * 40 > nsamp)
+            spp.nfft /= 2;
+    }
+    if ((rc = spectrum_create(&spp, fs, &sp)) != AMB_OK) {
+        amb_diag_set(&d, 0, 0, "spectrum parameters do not suit the log (fs %g Hz)", fs);
+        status = amb_env_fail(env, rc, &d);
+        goto done;
+    }
+    if (fmax <= 0)
+        fmax = have_speed ? 5 * p.smax / (2 * M_PI) : fs / 2;
+    fmax = fmin(fmax, fs / 2);
+    ws.channel = chname;
+    ws.xaxis = (plot_wf_x)against;
+    ws.xmin = against == PLOT_WF_SPEED ? p.smin : p.t0;
+    ws.xmax = against == PLOT_WF_SPEED ? p.smax : p.t1;
+    ws.fmax = fmax;
+    ws.amp_scale = fac;
+    ws.amp_unit = q == ACQ_Q_LENGTH ? "\u00b5m" : unit;
+    ws.db_ref = 1.0 / fac;   /* 0 dB at one display unit (1 um for displacements) */
+    int wc = plot_waterfall_create(&ws, &c.po, &w);
+    if (wc < 0) {
+        status = plot_cli_outputs_finish(&c, wc, env);
+        goto done;
+    }
+    if (!(amp = malloc(spectrum_nbin(sp) * sizeof *amp))) {
+        status = amb_env_fail(env, AMB_ENOMEM, NULL);
+        goto done;
+    }
+    /* pass 2: spectra folded into the picture one by one */
+    if ((rc = wf_run(ops[1], rg, &p, sp, w, amp, &d)) != AMB_OK) {
+        status = amb_env_fail(env, rc, &d);
+        goto done;
+    }
+    rc = plot_waterfall_finish(w, c.tmp_png, c.csv ? c.tmp_csv : NULL);
+    if ((status = plot_cli_outputs_finish(&c, rc < 0 ? rc : wc, env)) >= 0)
+        goto done;
+    size_t added, dropped;
+    plot_waterfall_counts(w, &added, &dropped);
+    plot_cli_text tx = { 0 };
+    plot_cli_printf(&tx, "log       %s (%s, %.9g Hz), channel %s in %s\n", ops[1], format, fs,
+            chname, unit);
+    plot_cli_printf(&tx, "spectra   %zu drawn, %zu dropped (no speed); %zu samples per frame (%s "
+            "window, overlap %.2f), %.6g Hz per bin\n", added, dropped, spp.nfft,
+            spectrum_window_name(spp.window), spp.overlap, spectrum_df(sp));
+    plot_cli_printf(&tx, "axes      %s %.6g to %.6g %s, frequency 0 to %.6g Hz, amplitude %s\n",
+            against == PLOT_WF_SPEED ? "speed" : "time",
+            against == PLOT_WF_SPEED ? ws.xmin * RPM : ws.xmin,
+            against == PLOT_WF_SPEED ? ws.xmax * RPM : ws.xmax,
+            against == PLOT_WF_SPEED ? "rpm" : "s", fmax, ws.db ? "dB re 1 display unit" : "linear");
+    plot_cli_printf(&tx, "memory    %zu bytes for the picture's accumulators, whatever the log's length\n",
+            plot_waterfall_bytes(w));
+    status = plot_cli_report(&c, wc, json_pack("{s:s, s:i, s:i, s:s, s:f, s:f, s:f, s:f, s:s, s:i}",
+                                      "channel", chname, "spectra", (int)added, "dropped", (int)dropped,
+                                      "against", against == PLOT_WF_SPEED ? "speed" : "time",
+                                      "x_min", against == PLOT_WF_SPEED ? ws.xmin * RPM : ws.xmin,
+                                      "x_max", against == PLOT_WF_SPEED ? ws.xmax * RPM : ws.xmax,
+                                      "fmax_hz", fmax, "df_hz", spectrum_df(sp),
+                                      "style", ws.style == PLOT_WF_CASCADE ? "cascade" : "map",
+                                      "accumulator_bytes", (int)plot_waterfall_bytes(w)),
+                    tx.s, env);
+    free(tx.s);
+done:
+    free(amp);
+    plot_waterfall_free(w);
+    spectrum_free(sp);
+    acq_source_close(s);
+    rig_free(rg);
+    return status;
+}
