@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli_units.h"
 #include "commands.h"
 #include "fe_modes.h"
 #include "model_cli.h"
@@ -223,99 +222,51 @@ static json_t *modes_json(const char *path, const model_cli *mc, const fe_modes_
     return root;
 }
 
-int cmd_modes(int argc, char **argv, const amb_env *env)
+/* The options into a and o (speed, shapes). -1 if fine, else the exit status. */
+static int parse(int argc, char **argv, const amb_env *env, model_cli_args *a, fe_modes_opts *o)
 {
-    struct option opts[48] = {
-        { "free", no_argument, NULL, 'F' }, { "stiffness", required_argument, NULL, 'K' },
-        { "controller", no_argument, NULL, 'C' }, { "speed", required_argument, NULL, 'w' },
-        { "count", required_argument, NULL, 'n' }, { "shapes", no_argument, NULL, 'S' },
-        { "undamped", no_argument, NULL, 'U' }, { "refine", required_argument, NULL, 'R' },
-        { "json", no_argument, NULL, 'j' },
+    static const struct option own[] = {
+        { "speed", required_argument, NULL, 'w' }, { "shapes", no_argument, NULL, 'S' },
     };
-    memcpy(opts + 9, model_cli_axis_options, sizeof model_cli_axis_options);
-    fe_modes_opts o = { 0 };
-    o.kind = CLOSED_LOOP_CONTROLLER;
-    o.count = 10;
-    model_cli_axes ov;
-    memset(&ov, 0, sizeof ov);
-    int json = 0, undamped = 0, nkind = 0, c;
-    long refine = 1;
-    char err[256];
+    struct option opts[2 + MODEL_CLI_NOPT + 1];
+    model_cli_options(opts, own, 2, MODEL_CLI_FULL);
+    model_cli_args_init(a, 10);
+    memset(o, 0, sizeof *o);
+    int c, h, status = -1;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        double v;
-        char *end;
-        switch (c) {
-        case 'F': o.kind = CLOSED_LOOP_FREE; nkind++; break;
-        case 'C': o.kind = CLOSED_LOOP_CONTROLLER; nkind++; break;
-        case 'K':
-            nkind++;
-            o.kind = CLOSED_LOOP_STIFFNESS;
-            if (model_cli_value(optarg, "N/m", &o.stiffness, err, sizeof err) != 0 ||
-                !(o.stiffness > 0))
-                return amb_env_usage(env, "modes", "--stiffness '%s': expected a stiffness "
-                                     "> 0 in N/m", optarg);
-            break;
-        case 'w':
-            if (cli_speed(optarg, "rad/s", &o.speed, err, sizeof err) != 0 || !(o.speed >= 0))
-                return amb_env_usage(env, "modes", "--speed: %s", err);
-            break;
-        case 'n':
-            v = strtod(optarg, &end);
-            if (end == optarg || *end || !(v >= 1) || v > 1e6 || v != floor(v))
-                return amb_env_usage(env, "modes", "--count '%s': expected a whole number "
-                                     ">= 1", optarg);
-            o.count = (size_t)v;
-            break;
-        case 'S': o.shapes = 1; break;
-        case 'U': undamped = 1; break;
-        case 'R':
-            refine = strtol(optarg, &end, 10);
-            if (end == optarg || *end || refine < 1 || refine > 100000)
-                return amb_env_usage(env, "modes", "--refine '%s': expected a whole number "
-                                     "1..100000", optarg);
-            break;
-        case 'j': json = 1; break;
-        default:
-            if (c >= MODEL_CLI_AXIS_OPT0) {
-                if (model_cli_axis_set(&ov, c, optarg, err, sizeof err) != 0)
-                    return amb_env_usage(env, "modes", "%s", err);
-                break;
-            }
-            return amb_env_usage(env, "modes", "unknown option '%s'", argv[optind - 1]);
+        if ((h = model_cli_opt(a, c, optarg, "modes", env, &status)) != 0) {
+            if (h < 0)
+                return status;
+            continue;
         }
+        if (c == 'S')
+            o->shapes = 1;
+        else if (c != 'w')
+            return amb_env_usage(env, "modes", "unknown option '%s'", argv[optind - 1]);
+        else if ((status = model_cli_speed(optarg, &o->speed, "modes", env)) >= 0)
+            return status;
     }
-    if (nkind > 1)
-        return amb_env_usage(env, "modes", "give one of --free, --stiffness, --controller");
-    if (argc - optind != 1)
-        return amb_env_usage(env, "modes", argc - optind < 1 ? "missing RIG (a rig "
-                             "description, YAML)" : "expected one RIG, found %d arguments",
-                             argc - optind);
-    if (model_cli_axes_any(&ov) && o.kind != CLOSED_LOOP_CONTROLLER)
-        return amb_env_usage(env, "modes", "bearing parameters need --controller");
-    const char *path = argv[optind];
-    model_cli_blas_single();
-    model_cli mc;
-    int status = model_cli_load(env, path, (size_t)refine, undamped, &mc);
-    if (status != EXIT_DONE)
+    return model_cli_args_check(a, argc, argv, "modes", env);
+}
+
+int cmd_modes(int argc, char **argv, const amb_env *env)
+{
+    model_cli_args a;
+    fe_modes_opts o;
+    int status = parse(argc, argv, env, &a, &o);
+    if (status >= 0)
         return status;
-    amb_axis *ax = calloc(2 * mc.desc->namb + 1, sizeof *ax);
-    if (!ax) {
-        model_cli_release(&mc);
-        return amb_env_fail(env, AMB_ENOMEM, NULL);
-    }
-    model_cli_axes_apply(&ov, mc.desc, ax);
+    model_cli mc;
+    amb_axis *ax = NULL;
+    if ((status = model_cli_args_load(&a, env, &mc, &ax)) != EXIT_DONE)
+        return status;
+    o.kind = a.kind;
+    o.stiffness = a.stiffness;
+    o.count = a.count;
     o.ax = ax;
-    if (o.kind != CLOSED_LOOP_FREE && mc.desc->namb == 0) {
-        free(ax);
-        model_cli_release(&mc);
-        amb_diag d;
-        amb_diag_init(&d, path);
-        amb_diag_set(&d, 0, 0, "the rig has no magnetic bearing; expected one for "
-                     "--stiffness or --controller (or use --free)");
-        return amb_env_fail(env, AMB_EINPUT, &d);
-    }
+    const char *path = a.rig;
     fe_modes *r = NULL;
     amb_diag d;
     amb_diag_init(&d, path);
@@ -325,7 +276,7 @@ int cmd_modes(int argc, char **argv, const amb_env *env)
         model_cli_release(&mc);
         return amb_env_fail(env, rc, &d);
     }
-    if (json) {
+    if (a.json) {
         json_t *root = modes_json(path, &mc, &o, r);
         if (!root || json_dumpf(root, env->out, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0) {
             fprintf(env->err, "%s modes: cannot write the JSON document\n", env->argv0);
