@@ -42,20 +42,32 @@ static const char *extension(const char *path)
     return dot && dot != base ? dot + 1 : "";
 }
 
+/* The readers by extension (case ignored); "-" (standard input) is CSV. A new format is
+ * a row here and its reader file. */
+static const struct reader {
+    const char *ext;
+    int (*open)(const char *path, acq_source **out, amb_diag *diag);
+} readers[] = {
+    { "csv", acq_csv_open },        { "txt", acq_csv_open }, { "tsv", acq_csv_open },
+    { "mat", acq_mat_open },        { "amb", acq_amb_reader_open },
+};
+#define NREADER (sizeof readers / sizeof readers[0])
+
 int acq_source_open(const char *path, acq_source **out, amb_diag *diag)
 {
     *out = NULL;
     amb_diag_init(diag, path);
-    const char *ext = extension(path);
-    if (strcmp(path, "-") == 0 || strcasecmp(ext, "csv") == 0 || strcasecmp(ext, "txt") == 0
-        || strcasecmp(ext, "tsv") == 0)
+    if (strcmp(path, "-") == 0)
         return acq_csv_open(path, out, diag);
-    if (strcasecmp(ext, "amb") == 0)
-        return acq_amb_reader_open(path, out, diag);
-    if (strcasecmp(ext, "mat") == 0)
-        return acq_mat_open(path, out, diag);
-    return acq_diag_put(diag, path, 0, 0, -1,
-                        "unknown log type '.%s'; expected .csv, .txt, .tsv, .mat or .amb", ext);
+    const char *ext = extension(path);
+    for (size_t k = 0; k < NREADER; k++)
+        if (strcasecmp(ext, readers[k].ext) == 0)
+            return readers[k].open(path, out, diag);
+    char list[64] = "";
+    for (size_t k = 0; k < NREADER; k++)
+        snprintf(list + strlen(list), sizeof list - strlen(list), "%s.%s",
+                 k == 0 ? "" : k + 1 == NREADER ? " or " : ", ", readers[k].ext);
+    return acq_diag_put(diag, path, 0, 0, -1, "unknown log type '.%s'; expected %s", ext, list);
 }
 
 int acq_source_wrap(const acq_backend *be, void *impl, const acq_info *info,

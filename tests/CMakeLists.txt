@@ -6,7 +6,7 @@ foreach(src ${UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   set(stage ambkit_core)
-  if(name MATCHES "^test_ic_" AND NOT name STREQUAL "test_ic_json")
+  if(name MATCHES "^test_ic_" AND NOT name STREQUAL "test_ic_json")   # ic_json is in src/
     set(stage amb_balance)
   elseif(name MATCHES "^test_plot_")
     set(stage amb_plots)
