@@ -200,7 +200,7 @@ static int save_coefficients(const amb_env *env, const bal_problem *p, const cha
         planes[j] = p->plane[j].name;
     for (size_t i = 0; i < p->nrow; i++)
         rows[i] = p->point[i];
-    int rc = ic_json_save(path, p->beta, planes, rows, &d);
+    int rc = ic_json_save_rows(path, p->beta, planes, rows, p->row, &d);
     free(rows);
     free(planes);
     return rc == AMB_OK ? EXIT_DONE : amb_env_fail(env, rc, &d);

@@ -195,6 +195,12 @@ int bal_cli_report_json(FILE *f, const bal_problem *p, const bal_cli_args *a, co
         json_object_set_new(json_object_get(row, "after_holes"), "pct", jnum(res->pcth[i]));
         if (p->weight)
             json_object_set_new(row, "weight", jnum(p->weight[i]));
+        if (p->row) {                  /* what the row measured (null: not known) */
+            json_object_set_new(row, "speed_rad_s", jnum(p->row[i].speed));
+            json_object_set_new(row, "speed_rpm", jnum(p->row[i].speed * RPM));
+            json_object_set_new(row, "channel", p->row[i].channel[0] ?
+                                json_string(p->row[i].channel) : json_null());
+        }
         json_array_append_new(rows, row);
     }
     json_object_set_new(root, "mode", json_string(a->problem ? "problem" : "rig"));

@@ -142,11 +142,14 @@ int bal_cli_rig_problem(const amb_env *env, const bal_cli_args *a, bal_problem *
 
     p->nrow = nrow;
     p->point = bal_cli_xcalloc(nrow, sizeof *p->point);
+    p->row = bal_cli_xcalloc(nrow, sizeof *p->row);
     for (size_t sp = 0; sp < nspeed; sp++)
         for (size_t c = 0; c < nchan; c++) {
             const acq_station *st = &r->map.station[c / 2];
-            snprintf(p->point[sp * nchan + c], sizeof p->point[0], "%.6grpm %.30s",
-                     speed[sp] * 60 / (2 * M_PI), c % 2 ? st->ychan : st->xchan);
+            bal_row *id = &p->row[sp * nchan + c];
+            id->speed = speed[sp];
+            snprintf(id->channel, sizeof id->channel, "%s", c % 2 ? st->ychan : st->xchan);
+            bal_row_name(id, p->point[sp * nchan + c], sizeof p->point[0]);
         }
     p->v = bal_cli_xcalloc(nrow, sizeof *p->v);
     p->vib_unit = UM;
@@ -179,7 +182,8 @@ int bal_cli_rig_problem(const amb_env *env, const bal_cli_args *a, bal_problem *
             rc = amb_env_fail(env, AMB_EINPUT, &d);
         }
         for (size_t i = 0; rc == EXIT_DONE && i < nrow; i++)
-            if (strcmp(doc->row[i], p->point[i]) != 0) {
+            if (doc->id ? !bal_row_same(&doc->id[i], &p->row[i])
+                        : strcmp(doc->row[i], p->point[i]) != 0) {   /* a file without ids */
                 amb_diag_init(&d, a->coef);
                 amb_diag_set(&d, 0, 0, "row %zu is '%s'; expected '%s' (same speeds and "
                              "channels as the saved run)", i + 1, doc->row[i], p->point[i]);

@@ -18,6 +18,7 @@ bal_problem *bal_problem_free(bal_problem *p)
     if (p) {
         amb_free(p->plane);
         amb_free(p->point);
+        amb_free(p->row);
         ic_matrix_free(p->beta);
         amb_free(p->v);
         amb_free(p->weight);
@@ -216,6 +217,10 @@ static int load_rows(bal_problem *p, const yaml_doc_node *root, double infl_unit
             if ((rc = yaml_doc_string(&item, p->point[i], sizeof p->point[i], d)) != AMB_OK)
                 return rc;
     }
+    if (!(p->row = amb_alloc(p->nrow, sizeof *p->row)))
+        return AMB_ENOMEM;
+    for (size_t i = 0; i < p->nrow; i++)
+        p->row[i] = bal_row_from_name(p->point[i]);
     if (yaml_doc_map_find(root, "weights", &seq)) {
         size_t n = p->nrow;
         if ((rc = need_seq(root, "weights", "one weight >= 0 per point", &n, &seq, d)))

@@ -7,7 +7,8 @@
  *   planes:                     # names, or mappings as in the rig description
  *     - disk1
  *     - {name: disk3, holes: 8, radius: 35 mm, hole0_angle: 30 deg, correction_max: 10 g}
- *   points: [2000rpm xA, 2000rpm yA]   # optional row names
+ *   points: [2000rpm xA, 2000rpm yA]   # optional row names: SPEED CHANNEL gives the
+ *                               # row its identity (bal_row.h)
  *   influence:                  # one row per point, one entry per plane
  *     - ["7.98@-20.5", "3.6@133.9"]
  *     - ...
@@ -23,12 +24,15 @@
 
 #include "amb_base.h"
 #include "bal_plane.h"
+#include "bal_row.h"
 #include "ic_matrix.h"
 
 typedef struct bal_problem {
     size_t nplane, nrow;
     bal_plane *plane;        /* nplane: name, holes, radius, hole0 angle, corr_max (kg) */
-    char (*point)[48];       /* nrow row names ("row1", ... when not given) */
+    char (*point)[48];       /* nrow row names, for printing ("row1", ... when not given) */
+    bal_row *row;            /* nrow: speed and channel of each row (from a point name
+                                "SPEED NAME" in a file; {NaN, ""} when not known) */
     ic_matrix *beta;         /* m/kg, nrow x nplane; NULL when the file has no influence */
     double complex *v;       /* nrow, m: vibration to correct */
     double *weight;          /* nrow, or NULL (all 1) */

@@ -24,6 +24,7 @@ ic_json_doc *ic_json_free(ic_json_doc *d)
             free_names(d->row, d->beta->nrow);
         }
         ic_matrix_free(d->beta);
+        amb_free(d->id);
         amb_free(d);
     }
     return NULL;
@@ -50,10 +51,63 @@ static json_t *names_json(const char *const *names, size_t n, const char *stem)
 int ic_json_save(const char *path, const ic_matrix *b, const char *const *plane,
                  const char *const *row, amb_diag *diag)
 {
+    return ic_json_save_rows(path, b, plane, row, NULL, diag);
+}
+
+static json_t *ids_json(const bal_row *id, size_t n)
+{
+    json_t *a = json_array();
+    for (size_t i = 0; a && i < n; i++) {
+        json_t *o = json_pack("{s:o, s:o}", "speed_rad_s", isfinite(id[i].speed) ?
+                              json_real(id[i].speed) : json_null(), "channel",
+                              id[i].channel[0] ? json_string(id[i].channel) : json_null());
+        if (!o || json_array_append_new(a, o) != 0) {
+            json_decref(a);
+            return NULL;
+        }
+    }
+    return a;
+}
+
+/* row_ids (optional): n identities into *out (NULL when absent). */
+static int read_ids(json_t *a, size_t n, bal_row **out, amb_diag *diag)
+{
+    *out = NULL;
+    if (!a)
+        return AMB_OK;
+    if (!json_is_array(a) || json_array_size(a) != n)
+        return amb_diag_set(diag, 0, 0, "row_ids has %zu entries; expected one per row (%zu)",
+                            json_is_array(a) ? json_array_size(a) : 0, n);
+    bal_row *id = amb_alloc(n, sizeof *id);
+    if (!id)
+        return AMB_ENOMEM;
+    for (size_t i = 0; i < n; i++) {
+        json_t *o = json_array_get(a, i), *w = json_object_get(o, "speed_rad_s");
+        json_t *c = json_object_get(o, "channel");
+        if (!json_is_object(o) || !(json_is_number(w) || json_is_null(w)) ||
+            !(json_is_string(c) || json_is_null(c)) ||
+            (json_is_string(c) && strlen(json_string_value(c)) >= sizeof id[i].channel)) {
+            amb_free(id);
+            return amb_diag_set(diag, 0, 0, "row_ids[%zu]; expected {\"speed_rad_s\": number "
+                                "or null, \"channel\": a name (< %zu characters) or null}", i,
+                                sizeof id[i].channel);
+        }
+        id[i].speed = json_is_number(w) ? json_number_value(w) : NAN;
+        snprintf(id[i].channel, sizeof id[i].channel, "%s",
+                 json_is_string(c) ? json_string_value(c) : "");
+    }
+    *out = id;
+    return AMB_OK;
+}
+
+int ic_json_save_rows(const char *path, const ic_matrix *b, const char *const *plane,
+                      const char *const *row, const bal_row *id, amb_diag *diag)
+{
     int rc = AMB_ENOMEM;
     json_t *root = json_object(), *infl = json_array();
     json_t *jp = names_json(plane, b->nplane, "plane"), *jr = names_json(row, b->nrow, "row");
-    if (!root || !infl || !jp || !jr)
+    json_t *ji = id ? ids_json(id, b->nrow) : NULL;
+    if (!root || !infl || !jp || !jr || (id && !ji))
         goto done;
     for (size_t i = 0; i < b->nrow; i++) {
         json_t *r = json_array();
@@ -70,7 +124,8 @@ int ic_json_save(const char *path, const ic_matrix *b, const char *const *plane,
         json_object_set_new(root, "version", json_integer(1)) ||
         json_object_set_new(root, "unit", json_string("um/g")) ||
         json_object_set(root, "planes", jp) || json_object_set(root, "rows", jr) ||
-        json_object_set(root, "influence", infl))
+        json_object_set(root, "influence", infl) ||
+        (ji && json_object_set(root, "row_ids", ji)))
         goto done;
     if (json_dump_file(root, path, JSON_INDENT(1) | JSON_REAL_PRECISION(17)) != 0) {
         amb_diag_set(diag, 0, 0, "cannot write influence coefficients: %s", strerror(errno));
@@ -79,6 +134,7 @@ int ic_json_save(const char *path, const ic_matrix *b, const char *const *plane,
     }
     rc = AMB_OK;
 done:
+    json_decref(ji);
     json_decref(jr);
     json_decref(jp);
     json_decref(infl);
@@ -156,7 +212,8 @@ int ic_json_load(const char *path, ic_json_doc **out, amb_diag *diag)
     if ((rc = ic_matrix_create(nr, np, &d->beta)) != AMB_OK)
         goto done;
     if ((rc = read_names(jp, np, &d->plane, "planes", diag)) != AMB_OK ||
-        (rc = read_names(jr, nr, &d->row, "rows", diag)) != AMB_OK)
+        (rc = read_names(jr, nr, &d->row, "rows", diag)) != AMB_OK ||
+        (rc = read_ids(json_object_get(root, "row_ids"), nr, &d->id, diag)) != AMB_OK)
         goto done;
     for (size_t i = 0; i < nr; i++) {
         json_t *r = json_array_get(infl, i);

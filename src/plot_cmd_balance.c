@@ -81,7 +81,7 @@ int plot_cmd_balance(int argc, char **argv, const amb_env *env)
             goto done;
         }
     }
-    /* points: "2000rpm xA" -> speed and sensor */
+    /* points: the speed and sensor of each row (its name is for printing only) */
     size_t npt = json_array_size(res) < 256 ? json_array_size(res) : 256;
     if (!(pts = calloc(npt ? npt : 1, sizeof *pts))) {
         status = amb_env_fail(env, AMB_ENOMEM, NULL);
@@ -91,26 +91,20 @@ int plot_cmd_balance(int argc, char **argv, const amb_env *env)
     for (size_t i = 0; i < npt; i++) {
         json_t *r = json_array_get(res, i);
         const char *name = json_string_value(json_object_get(r, "point"));
+        const char *chan = json_string_value(json_object_get(r, "channel"));
         json_t *after = json_object_get(r, "after_holes");
         if (!after || json_is_null(after))
             after = json_object_get(r, "after");
         double before = jnum(json_object_get(r, "before"), "amp_um"), aft = jnum(after, "amp_um");
-        char sp[64] = "", err[128];
-        const char *space = name ? strchr(name, ' ') : NULL;
-        double w = NAN;
-        if (space && (size_t)(space - name) < sizeof sp) {
-            memcpy(sp, name, (size_t)(space - name));
-            sp[space - name] = 0;
-            if (cli_speed(sp, "rpm", &w, err, sizeof err) != 0)
-                w = NAN;
-        }
-        if (!isfinite(w) || !isfinite(before)) {
-            amb_diag_set(&d, 0, 0, "residual point %zu ('%s'): expected a name 'SPEED SENSOR' "
-                         "(e.g. '2000rpm xA') and a 'before' amplitude", i, name ? name : "?");
+        double w = jnum(r, "speed_rad_s");
+        if (!isfinite(w) || !chan || !isfinite(before)) {
+            amb_diag_set(&d, 0, 0, "residual point %zu ('%s'): expected its 'speed_rad_s', "
+                         "'channel' and 'before' amplitude (points named 'SPEED SENSOR', "
+                         "e.g. '2000rpm xA', in a problem file)", i, name ? name : "?");
             status = amb_env_fail(env, AMB_EINPUT, &d);
             goto done;
         }
-        snprintf(sensor[np], sizeof sensor[np], "%s", space + 1);
+        snprintf(sensor[np], sizeof sensor[np], "%s", chan);
         pts[np] = (plot_balance_point){ sensor[np], w, before * 1e-6,
                                         isfinite(aft) ? aft * 1e-6 : -1 };
         np++;
