@@ -31,3 +31,10 @@ endforeach()
 if(AMBKIT_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# restructure: the house checks over the tree (docs/develop.md): sizes of files and
+# functions, and the layering read from the #include lines.
+add_test(NAME check.sizes COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check/sizes.py
+  ${PROJECT_SOURCE_DIR} --known ${CMAKE_CURRENT_SOURCE_DIR}/check/sizes-known.txt)
+add_test(NAME check.layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check/layers.py
+  ${PROJECT_SOURCE_DIR})
