@@ -90,6 +90,43 @@ static int get_name(ctx *c, const yaml_doc_node *map, char *buf, const void *bas
     return AMB_OK;
 }
 
+/* One item of a list, loaded into elem (its struct begins with its char name[32]). */
+typedef int (*item_fn)(ctx *c, const yaml_doc_node *item, void *elem);
+
+/* The list under key (what: for the message): *arr (amb_calloc, one item of size bytes
+ * per entry; NULL for an empty list) and its sequence. The caller stores *arr in the rig
+ * (which frees it) before list_items, so that an item can see the ones before it. */
+static int list_alloc(ctx *c, const yaml_doc_node *root, const char *key, const char *what,
+                      size_t size, yaml_doc_node *seq, void **arr)
+{
+    size_t n;
+    *arr = NULL;
+    int rc = get_list(c, root, key, what, seq, &n);
+    if (rc != AMB_OK || n == 0)
+        return rc;
+    return (*arr = amb_calloc(n, size)) ? AMB_OK : AMB_ENOMEM;
+}
+
+/* Each item of seq into arr: its keys checked, its name unique among the items before
+ * it (list: the list's name for the message), the rest loaded by one; *count counts the
+ * items loaded. */
+static int list_items(ctx *c, const yaml_doc_node *seq, const char *const *keys,
+                      const char *list, void *arr, size_t size, size_t *count, item_fn one)
+{
+    yaml_doc_node item;
+    yaml_doc_iter it = { 0 };
+    int rc;
+    while (arr && yaml_doc_seq_next(seq, &it, &item)) {
+        char *e = (char *)arr + *count * size;
+        if ((rc = check_keys(&item, keys, c->d)) ||
+            (rc = get_name(c, &item, e, arr, *count, size, list)) ||
+            (rc = one(c, &item, e)))
+            return rc;
+        (*count)++;
+    }
+    return AMB_OK;
+}
+
 static const material *find_material(ctx *c, const yaml_doc_node *n, amb_diag *d,
                                      const char *name)
 {
@@ -363,29 +400,23 @@ static int load_disk(ctx *c, const yaml_doc_node *item, rotor_disk *dk)
     return AMB_OK;
 }
 
+static int disk_item(ctx *c, const yaml_doc_node *item, void *elem)
+{
+    return load_disk(c, item, elem);
+}
+
 static int load_disks(ctx *c, const yaml_doc_node *root)
 {
     static const char *const keys[] = { "name", "node", "mass", "Id", "Ip", "od", "id",
                                         "length", "density", "material", NULL };
-    yaml_doc_node seq, item;
-    size_t n;
-    int rc = get_list(c, root, "disks", "a list of disks", &seq, &n);
-    if (rc != AMB_OK || n == 0)
-        return rc;
     rotor_desc *rd = &c->r->rotor;
-    rd->disk = amb_calloc(n, sizeof *rd->disk);
-    if (!rd->disk)
-        return AMB_ENOMEM;
-    yaml_doc_iter it = { 0 };
-    while (yaml_doc_seq_next(&seq, &it, &item)) {
-        rotor_disk *dk = &rd->disk[rd->ndisk];
-        if ((rc = check_keys(&item, keys, c->d)) ||
-            (rc = get_name(c, &item, dk->name, rd->disk, rd->ndisk, sizeof *dk, "disks")) ||
-            (rc = load_disk(c, &item, dk)))
-            return rc;
-        rd->ndisk++;
-    }
-    return AMB_OK;
+    yaml_doc_node seq;
+    void *a;
+    int rc = list_alloc(c, root, "disks", "a list of disks", sizeof *rd->disk, &seq, &a);
+    rd->disk = a;
+    if (rc == AMB_OK)
+        rc = list_items(c, &seq, keys, "disks", a, sizeof *rd->disk, &rd->ndisk, disk_item);
+    return rc;
 }
 
 /* Calibration of one channel: absent or 'none' (identity), or c0, c1, ... with c_k in
@@ -451,44 +482,44 @@ static int get_channel(ctx *c, const yaml_doc_node *map, const char *key, char *
     return AMB_OK;
 }
 
+static int sensor_item(ctx *c, const yaml_doc_node *item, void *elem)
+{
+    acq_station *st = elem;
+    int rc;
+    if ((rc = get_node(c, item, "node", &st->node)) ||
+        (rc = get_channel(c, item, "x", st->xchan, NULL)) ||
+        (rc = get_channel(c, item, "y", st->ychan, st->xchan)) ||
+        (rc = load_cal(c, item, "x_cal", &st->xcal)) ||
+        (rc = load_cal(c, item, "y_cal", &st->ycal)) ||
+        (rc = yaml_doc_opt_quantity(item, "clearance", "m", YAML_DOC_NONNEG, 0,
+                                    &st->clearance, c->d)))
+        return rc;
+    rotor_sensor *rs = &c->r->rotor.sensor[c->r->rotor.nsensor++];
+    snprintf(rs->name, sizeof rs->name, "%s", st->name);
+    rs->node = st->node;
+    return AMB_OK;
+}
+
+/* The stations of the map, and with each the rotor's sensor (its name and node). */
 static int load_sensors(ctx *c, const yaml_doc_node *root)
 {
     static const char *const keys[] = { "name", "node", "x", "y", "x_cal", "y_cal",
                                         "clearance", NULL };
-    yaml_doc_node seq, item;
-    size_t n;
-    int rc = get_list(c, root, "sensors", "a list of sensor stations", &seq, &n);
-    if (rc != AMB_OK || n == 0)
-        return rc;
     rotor_desc *rd = &c->r->rotor;
     acq_map *am = &c->r->map;
-    rd->sensor = amb_calloc(n, sizeof *rd->sensor);
-    am->station = amb_calloc(n, sizeof *am->station);
-    if (!rd->sensor || !am->station)
+    yaml_doc_node seq;
+    void *a;
+    int rc = list_alloc(c, root, "sensors", "a list of sensor stations", sizeof *am->station,
+                        &seq, &a);
+    am->station = a;
+    if (rc != AMB_OK || !a)
+        return rc;
+    if (!(rd->sensor = amb_calloc(yaml_doc_count(&seq), sizeof *rd->sensor)))
         return AMB_ENOMEM;
-    yaml_doc_iter it = { 0 };
-    while (yaml_doc_seq_next(&seq, &it, &item)) {
-        acq_station *st = &am->station[am->nstation];
-        if ((rc = check_keys(&item, keys, c->d)) ||
-            (rc = get_name(c, &item, st->name, am->station, am->nstation, sizeof *st,
-                           "sensors")) ||
-            (rc = get_node(c, &item, "node", &st->node)) ||
-            (rc = get_channel(c, &item, "x", st->xchan, NULL)) ||
-            (rc = get_channel(c, &item, "y", st->ychan, st->xchan)) ||
-            (rc = load_cal(c, &item, "x_cal", &st->xcal)) ||
-            (rc = load_cal(c, &item, "y_cal", &st->ycal)) ||
-            (rc = yaml_doc_opt_quantity(&item, "clearance", "m", YAML_DOC_NONNEG, 0,
-                                        &st->clearance, c->d)))
-            return rc;
-        rotor_sensor *rs = &rd->sensor[rd->nsensor++];
-        snprintf(rs->name, sizeof rs->name, "%s", st->name);
-        rs->node = st->node;
-        am->nstation++;
-    }
-    return AMB_OK;
+    return list_items(c, &seq, keys, "sensors", a, sizeof *am->station, &am->nstation,
+                      sensor_item);
 }
 
-/* PID and gain fields per axis: a table, not two copies (STYLE habit 9). */
 static const struct axis_field {
     const char *key, *unit;
     unsigned flags;
@@ -612,31 +643,26 @@ static int load_amb(ctx *c, const yaml_doc_node *item, rotor_amb *a)
     return load_amb_axes(c, item, a, ki, ks);
 }
 
+static int amb_item(ctx *c, const yaml_doc_node *item, void *elem)
+{
+    return load_amb(c, item, elem);
+}
+
 static int load_ambs(ctx *c, const yaml_doc_node *root)
 {
     static const char *const keys[] = { "name", "node", "sensor", "ki", "ks", "i0", "s0",
                                         "pole_angle", "turns", "pole_area", "k", "i_max",
                                         "amp_bandwidth", "delay", "axis_angle", "pid", "r",
                                         "s", NULL };
-    yaml_doc_node seq, item;
-    size_t n;
-    int rc = get_list(c, root, "ambs", "a list of magnetic bearings", &seq, &n);
-    if (rc != AMB_OK || n == 0)
-        return rc;
     rotor_desc *rd = &c->r->rotor;
-    rd->amb = amb_calloc(n, sizeof *rd->amb);
-    if (!rd->amb)
-        return AMB_ENOMEM;
-    yaml_doc_iter it = { 0 };
-    while (yaml_doc_seq_next(&seq, &it, &item)) {
-        rotor_amb *a = &rd->amb[rd->namb];
-        if ((rc = check_keys(&item, keys, c->d)) ||
-            (rc = get_name(c, &item, a->name, rd->amb, rd->namb, sizeof *a, "ambs")) ||
-            (rc = load_amb(c, &item, a)))
-            return rc;
-        rd->namb++;
-    }
-    return AMB_OK;
+    yaml_doc_node seq;
+    void *a;
+    int rc = list_alloc(c, root, "ambs", "a list of magnetic bearings", sizeof *rd->amb, &seq,
+                        &a);
+    rd->amb = a;
+    if (rc == AMB_OK)
+        rc = list_items(c, &seq, keys, "ambs", a, sizeof *rd->amb, &rd->namb, amb_item);
+    return rc;
 }
 
 static int load_channels(ctx *c, const yaml_doc_node *root)
@@ -662,40 +688,38 @@ static int load_channels(ctx *c, const yaml_doc_node *root)
     return AMB_OK;
 }
 
+static int plane_item(ctx *c, const yaml_doc_node *item, void *elem)
+{
+    bal_plane *p = elem;
+    long holes = 0;
+    int rc;
+    if ((rc = get_node(c, item, "node", &p->node)) ||
+        (rc = yaml_doc_opt_integer(item, "holes", 0, 360, 0, &holes, c->d)) ||
+        (rc = yaml_doc_get_quantity(item, "radius", "m", YAML_DOC_POSITIVE, &p->hole_radius,
+                                    c->d)) ||
+        (rc = yaml_doc_opt_quantity(item, "hole0_angle", "rad", 0, 0, &p->hole0_angle, c->d)) ||
+        (rc = yaml_doc_opt_quantity(item, "trial_max", "kg", YAML_DOC_NONNEG, 0,
+                                    &p->trial_max, c->d)) ||
+        (rc = yaml_doc_opt_quantity(item, "correction_max", "kg", YAML_DOC_NONNEG, 0,
+                                    &p->corr_max, c->d)))
+        return rc;
+    p->nholes = (size_t)holes;
+    return AMB_OK;
+}
+
 static int load_planes(ctx *c, const yaml_doc_node *root)
 {
     static const char *const keys[] = { "name", "node", "holes", "radius", "hole0_angle",
                                         "trial_max", "correction_max", NULL };
-    yaml_doc_node seq, item;
-    size_t n;
-    int rc = get_list(c, root, "planes", "a list of balancing planes", &seq, &n);
-    if (rc != AMB_OK || n == 0)
-        return rc;
     rig *r = c->r;
-    r->plane = amb_calloc(n, sizeof *r->plane);
-    if (!r->plane)
-        return AMB_ENOMEM;
-    yaml_doc_iter it = { 0 };
-    while (yaml_doc_seq_next(&seq, &it, &item)) {
-        bal_plane *p = &r->plane[r->nplane];
-        long holes = 0;
-        if ((rc = check_keys(&item, keys, c->d)) ||
-            (rc = get_name(c, &item, p->name, r->plane, r->nplane, sizeof *p, "planes")) ||
-            (rc = get_node(c, &item, "node", &p->node)) ||
-            (rc = yaml_doc_opt_integer(&item, "holes", 0, 360, 0, &holes, c->d)) ||
-            (rc = yaml_doc_get_quantity(&item, "radius", "m", YAML_DOC_POSITIVE,
-                                        &p->hole_radius, c->d)) ||
-            (rc = yaml_doc_opt_quantity(&item, "hole0_angle", "rad", 0, 0, &p->hole0_angle,
-                                        c->d)) ||
-            (rc = yaml_doc_opt_quantity(&item, "trial_max", "kg", YAML_DOC_NONNEG, 0,
-                                        &p->trial_max, c->d)) ||
-            (rc = yaml_doc_opt_quantity(&item, "correction_max", "kg", YAML_DOC_NONNEG, 0,
-                                        &p->corr_max, c->d)))
-            return rc;
-        p->nholes = (size_t)holes;
-        r->nplane++;
-    }
-    return AMB_OK;
+    yaml_doc_node seq;
+    void *a;
+    int rc = list_alloc(c, root, "planes", "a list of balancing planes", sizeof *r->plane,
+                        &seq, &a);
+    r->plane = a;
+    if (rc == AMB_OK)
+        rc = list_items(c, &seq, keys, "planes", a, sizeof *r->plane, &r->nplane, plane_item);
+    return rc;
 }
 
 static int load_damping(ctx *c, const yaml_doc_node *root)
