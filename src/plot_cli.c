@@ -64,6 +64,33 @@ int plot_cli_opt(plot_cli *c, int opt, const char *arg, const amb_env *env, int 
     }
 }
 
+int plot_cli_next(plot_cli *c, int argc, char **argv, const struct option *t,
+                  const amb_env *env, int *status)
+{
+    if (!c->started) {
+        c->started = 1;
+        optind = 1;
+        opterr = 0;
+    }
+    int o, h;
+    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
+        if ((h = plot_cli_opt(c, o, optarg, env, status)) == 0)
+            return o;
+        if (h < 0)
+            return PLOT_CLI_FAIL;
+    }
+    return -1;
+}
+
+int plot_cli_revs(const char *arg, long *revs, const char *cmd, const amb_env *env)
+{
+    char *e;
+    *revs = strtol(arg, &e, 10);
+    if (e == arg || *e || *revs < 1 || *revs > 1000)
+        return amb_env_usage(env, cmd, "--revs '%s': expected 1 to 1000", arg);
+    return -1;
+}
+
 void plot_cli_init(plot_cli *c, const char *kind)
 {
     memset(c, 0, sizeof *c);

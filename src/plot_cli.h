@@ -20,6 +20,7 @@ typedef struct plot_cli {
     int force, json;
     char defpng[64];            /* KIND.png */
     char tmp_png[1100], tmp_csv[1100];   /* written first, renamed when complete */
+    int started;                /* plot_cli_next has begun the scan */
 } plot_cli;
 
 #define PLOT_CLI_NCOMMON 9   /* the common options */
@@ -28,6 +29,12 @@ typedef struct plot_cli {
  * t holds nk + PLOT_CLI_NCOMMON + 1 entries. */
 void plot_cli_opt_table(struct option *t, const struct option *kind, size_t nk);
 void plot_cli_init(plot_cli *c, const char *kind);
+/* The next option of the kind from getopt_long over t (plot_cli_opt_table), the common
+ * ones handled on the way (the first call starts the scan): its value (optarg set), -1
+ * at the end, or PLOT_CLI_FAIL after a usage error (printed, *status the exit status). */
+#define PLOT_CLI_FAIL (-2)
+int plot_cli_next(plot_cli *c, int argc, char **argv, const struct option *t,
+                  const amb_env *env, int *status);
 /* 1 if opt was a common option (handled), 0 if not, -1 on a usage error (printed,
  * *status the exit status). */
 int plot_cli_opt(plot_cli *c, int opt, const char *arg, const amb_env *env, int *status);
@@ -35,6 +42,9 @@ int plot_cli_opt(plot_cli *c, int opt, const char *arg, const amb_env *env, int 
  * -1 if fine, else the exit status (printed). */
 int plot_cli_operands(int argc, char **argv, int want, const char **out, const char *cmd,
                       const char *what, const amb_env *env);
+/* --revs N: revolutions averaged per vector set, 1 to 1000. -1 if fine, else the exit
+ * status (printed). */
+int plot_cli_revs(const char *arg, long *revs, const char *cmd, const amb_env *env);
 /* Refuse existing outputs without --force; name the temporary files. Exit status or -1. */
 int plot_cli_outputs_check(plot_cli *c, const amb_env *env);
 /* After the writer ran with status rc: move the files into place, or remove them. Exit

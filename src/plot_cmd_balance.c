@@ -32,15 +32,10 @@ int plot_cmd_balance(int argc, char **argv, const amb_env *env)
     plot_cli c;
     plot_cli_init(&c, "balance");
     const char *rigp = NULL, *ops[1] = { NULL };
-    int o, h, status = -1;
-    optind = 1;
-    opterr = 0;
-    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
-        if ((h = plot_cli_opt(&c, o, optarg, env, &status)) != 0) {
-            if (h < 0)
-                return status;
-            continue;
-        }
+    int o, status = -1;
+    while ((o = plot_cli_next(&c, argc, argv, t, env, &status)) != -1) {
+        if (o == PLOT_CLI_FAIL)
+            return status;
         if (o == 'R')
             rigp = optarg;
         else

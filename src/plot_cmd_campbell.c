@@ -34,15 +34,11 @@ int plot_cmd_campbell(int argc, char **argv, const amb_env *env)
     double rng[3] = { 0, 1000, 10 };
     int o, h, status = -1;
     char *e;
-    optind = 1;
-    opterr = 0;
-    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
-        if ((h = plot_cli_opt(&c, o, optarg, env, &status)) != 0 ||
-            (h = model_cli_opt(&ma, o, optarg, cmd, env, &status)) != 0) {
-            if (h < 0)
-                return status;
+    while ((o = plot_cli_next(&c, argc, argv, t, env, &status)) != -1) {
+        if (o == PLOT_CLI_FAIL || (h = model_cli_opt(&ma, o, optarg, cmd, env, &status)) < 0)
+            return status;
+        if (h > 0)
             continue;
-        }
         switch (o) {
         case 'v':
             if ((status = model_cli_speeds(optarg, rng, cmd, env)) >= 0)

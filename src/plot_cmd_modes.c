@@ -28,15 +28,11 @@ int plot_cmd_modes(int argc, char **argv, const amb_env *env)
     model_cli_args_init(&ma, 4);
     double speed = 0;
     int o, h, status = -1;
-    optind = 1;
-    opterr = 0;
-    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
-        if ((h = plot_cli_opt(&c, o, optarg, env, &status)) != 0 ||
-            (h = model_cli_opt(&ma, o, optarg, cmd, env, &status)) != 0) {
-            if (h < 0)
-                return status;
+    while ((o = plot_cli_next(&c, argc, argv, t, env, &status)) != -1) {
+        if (o == PLOT_CLI_FAIL || (h = model_cli_opt(&ma, o, optarg, cmd, env, &status)) < 0)
+            return status;
+        if (h > 0)
             continue;
-        }
         if (o != 's')
             return amb_env_usage(env, cmd, "unknown option '%s'", argv[optind - 1]);
         if ((status = model_cli_speed(optarg, &speed, cmd, env)) >= 0)

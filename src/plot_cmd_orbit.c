@@ -18,6 +18,39 @@
 #define RPM PLOT_RPM_PER_RAD_S
 #define MAXCH 32
 
+/* use[s] = 1 for the stations of --stations (NULL: all), at most PLOT_ORBIT_MAX.
+ * -1 if fine, else the exit status (printed). */
+static int select_stations(const acq_map *m, const char *stations, int *use,
+                           const amb_env *env)
+{
+    char *stbuf = NULL, err[256];
+    const char **stn = NULL;
+    size_t nstn = 0, nuse = 0;
+    int status = -1;
+    if (stations && sig_split_list(stations, &stbuf, &stn, &nstn, err, sizeof err) != 0)
+        return amb_env_usage(env, "plot orbit", "--stations: %s", err);
+    for (size_t k = 0; k < nstn && status < 0; k++) {
+        size_t s = 0;
+        while (s < m->nstation && strcmp(m->station[s].name, stn[k]) != 0)
+            s++;
+        if (s == m->nstation || s >= MAXCH)
+            status = amb_env_usage(env, "plot orbit", "--stations: no station '%s' in the "
+                                   "rig", stn[k]);
+        else
+            use[s] = 1;
+    }
+    free(stbuf);
+    free(stn);
+    for (size_t s = 0; !stations && s < m->nstation && s < MAXCH; s++)
+        use[s] = 1;
+    for (size_t s = 0; s < m->nstation && s < MAXCH; s++)
+        nuse += use[s];
+    if (status < 0 && (nuse == 0 || nuse > PLOT_ORBIT_MAX))
+        status = amb_env_usage(env, "plot orbit", "%zu stations; expected 1 to %d", nuse,
+                               PLOT_ORBIT_MAX);
+    return status;
+}
+
 int plot_cmd_orbit(int argc, char **argv, const amb_env *env)
 {
     static const struct option kopts[] = {
@@ -31,16 +64,11 @@ int plot_cmd_orbit(int argc, char **argv, const amb_env *env)
     double speed = NAN;
     long revs = 10;
     const char *stations = NULL, *ops[2] = { NULL, NULL };
-    char err[256], *e;
-    int o, status = -1, h;
-    optind = 1;
-    opterr = 0;
-    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
-        if ((h = plot_cli_opt(&c, o, optarg, env, &status)) != 0) {
-            if (h < 0)
-                return status;
-            continue;
-        }
+    char err[256];
+    int o, status = -1;
+    while ((o = plot_cli_next(&c, argc, argv, t, env, &status)) != -1) {
+        if (o == PLOT_CLI_FAIL)
+            return status;
         switch (o) {
         case 's':
             if (cli_speed(optarg, "rad/s", &speed, err, sizeof err) != 0 || !(speed > 0))
@@ -48,9 +76,8 @@ int plot_cmd_orbit(int argc, char **argv, const amb_env *env)
                                      speed > 0 ? err : "expected a speed > 0");
             break;
         case 'r':
-            revs = strtol(optarg, &e, 10);
-            if (*e || revs < 1 || revs > 1000)
-                return amb_env_usage(env, "plot orbit", "--revs '%s': expected 1 to 1000", optarg);
+            if ((status = plot_cli_revs(optarg, &revs, "plot orbit", env)) >= 0)
+                return status;
             break;
         case 'S': stations = optarg; break;
         default:
@@ -65,9 +92,6 @@ int plot_cmd_orbit(int argc, char **argv, const amb_env *env)
     memset(&r, 0, sizeof r);
     acq_source *src = NULL;
     double *raw = NULL;
-    char *stbuf = NULL;
-    const char **stn = NULL;
-    size_t nstn = 0;
     json_t *jst = NULL;
     plot_cli_text tx = { 0 };
     amb_diag d;
@@ -75,36 +99,9 @@ int plot_cmd_orbit(int argc, char **argv, const amb_env *env)
         goto done;
     const acq_map *m = &r.rig->map;
     const synvec_list *l = &r.l;
-    /* which stations */
     int use[MAXCH] = { 0 };
-    size_t nuse = 0;
-    if (stations) {
-        if (sig_split_list(stations, &stbuf, &stn, &nstn, err, sizeof err) != 0) {
-            status = amb_env_usage(env, "plot orbit", "--stations: %s", err);
-            goto done;
-        }
-        for (size_t k = 0; k < nstn; k++) {
-            size_t s = 0;
-            while (s < m->nstation && strcmp(m->station[s].name, stn[k]) != 0)
-                s++;
-            if (s == m->nstation || s >= MAXCH) {
-                status = amb_env_usage(env, "plot orbit", "--stations: no station '%s' in "
-                                       "the rig", stn[k]);
-                goto done;
-            }
-            use[s] = 1;
-        }
-    } else {
-        for (size_t s = 0; s < m->nstation && s < MAXCH; s++)
-            use[s] = 1;
-    }
-    for (size_t s = 0; s < m->nstation && s < MAXCH; s++)
-        nuse += use[s];
-    if (nuse == 0 || nuse > PLOT_ORBIT_MAX) {
-        status = amb_env_usage(env, "plot orbit", "%zu stations; expected 1 to %d",
-                               nuse, PLOT_ORBIT_MAX);
+    if ((status = select_stations(m, stations, use, env)) >= 0)
         goto done;
-    }
     /* the vector set: nearest the speed asked, else the largest 1X of the first station */
     size_t first = 0;
     while (!use[first])
@@ -178,8 +175,6 @@ done:
     json_decref(jst);
     free(tx.s);
     amb_free(raw);
-    free(stbuf);
-    free(stn);
     acq_source_close(src);
     sig_run_release(&r);
     return status;

@@ -93,6 +93,40 @@ done:
     return status;
 }
 
+/* The critical speeds of the first nc channels of l (ident/critspeed), at most max,
+ * into cr, the JSON array jc and the table lines tx; returns how many. A channel without
+ * a usable run gets no marker. */
+static size_t critical_marks(const synvec_list *l, size_t nc, const char *logp,
+                             plot_bode_critical *cr, size_t max, json_t *jc, plot_cli_text *tx)
+{
+    critspeed_params cp = { 0, 0, 0, 0, 0, 0 };
+    size_t ncr = 0;
+    for (size_t ch = 0; ch < nc; ch++) {
+        critspeed_peak *pk = NULL;
+        size_t npk = 0;
+        amb_diag d;
+        amb_diag_init(&d, logp);
+        if (critspeed_find_list(&cp, l, ch, 1, &pk, &npk, &d) != AMB_OK)
+            npk = 0;
+        for (size_t q = 0; q < npk && ncr < max; q++) {
+            cr[ncr++] = (plot_bode_critical){ pk[q].speed, pk[q].amp,
+                                              isfinite(pk[q].af) ? pk[q].af : 0, l->name[ch] };
+            json_array_append_new(jc, json_pack("{s:s, s:f, s:f, s:f, s:o}", "channel",
+                                                l->name[ch], "speed_rad_s", pk[q].speed,
+                                                "speed_rpm", pk[q].speed * RPM, "amp_um",
+                                                pk[q].amp * 1e6, "af", isfinite(pk[q].af) ?
+                                                json_real(pk[q].af) : json_null()));
+            char af[32] = "-";
+            if (isfinite(pk[q].af))
+                snprintf(af, sizeof af, "%.2f", pk[q].af);
+            plot_cli_printf(tx, "critical  %-6s %8.2f rad/s %7.0f rpm  %9.3f um 0-pk  AF %s\n",
+                            l->name[ch], pk[q].speed, pk[q].speed * RPM, pk[q].amp * 1e6, af);
+        }
+        amb_free(pk);
+    }
+    return ncr;
+}
+
 static int vectors_cmd(int argc, char **argv, const amb_env *env, int polar)
 {
     static const struct option kopts[] = {
@@ -105,26 +139,20 @@ static int vectors_cmd(int argc, char **argv, const amb_env *env, int polar)
     struct option t[6 + PLOT_CLI_NCOMMON + 1];
     plot_cli_opt_table(t, kopts, 6);
     plot_cli c;
-    plot_cli_init(&c, polar ? "polar" : "bode");
     long revs = 10;
-    int lag = 0, wrap = 0, nocrit = 0, o, h, status = -1;
+    plot_cli_init(&c, polar ? "polar" : "bode");
+    int lag = 0, wrap = 0, nocrit = 0, o, status = -1;
     const char *chans = NULL, *ops[2] = { NULL, NULL };
-    char spec[MAXUNB][96], *e, err[256];
-    size_t nspec = 0;
-    optind = 1;
-    opterr = 0;
-    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
-        if ((h = plot_cli_opt(&c, o, optarg, env, &status)) != 0) {
-            if (h < 0)
-                return status;
-            continue;
-        }
+    char spec[MAXUNB][96], err[256];
+    size_t nspec = 0, nchan = 0, ncr = 0;
+    while ((o = plot_cli_next(&c, argc, argv, t, env, &status)) != -1) {
+        if (o == PLOT_CLI_FAIL)
+            return status;
         switch (o) {
         case 'c': chans = optarg; break;
         case 'r':
-            revs = strtol(optarg, &e, 10);
-            if (*e || revs < 1 || revs > 1000)
-                return amb_env_usage(env, cmd, "--revs '%s': expected 1 to 1000", optarg);
+            if ((status = plot_cli_revs(optarg, &revs, cmd, env)) >= 0)
+                return status;
             break;
         case 'l': lag = 1; break;
         case 'w': wrap = 1; break;
@@ -147,12 +175,9 @@ static int vectors_cmd(int argc, char **argv, const amb_env *env, int polar)
     memset(&r, 0, sizeof r);
     char *chbuf = NULL;
     const char **chan = NULL;
-    size_t nchan = 0;
-    double *sp = NULL, *amp = NULL, *ph = NULL;
+    double *sp = NULL, *amp = NULL, *ph = NULL, *ma = NULL, *mp = NULL;
     double complex *model = NULL;
-    critspeed_peak *pk = NULL;
     plot_bode_critical *cr = NULL;
-    size_t ncr = 0;
     json_t *jc = NULL;
     plot_cli_text tx = { 0 };
     if (chans && sig_split_list(chans, &chbuf, &chan, &nchan, err, sizeof err) != 0) {
@@ -171,8 +196,10 @@ static int vectors_cmd(int argc, char **argv, const amb_env *env, int polar)
     amp = malloc(n * nc * sizeof *amp);
     ph = malloc(n * nc * sizeof *ph);
     model = nspec ? malloc(n * l->nchan * sizeof *model) : NULL;
+    ma = nspec ? malloc(n * nc * sizeof *ma) : NULL;
+    mp = nspec ? malloc(n * nc * sizeof *mp) : NULL;
     cr = malloc((64 * nc + 1) * sizeof *cr);
-    if (!sp || !amp || !ph || !cr || (nspec && !model)) {
+    if (!sp || !amp || !ph || !cr || (nspec && (!model || !ma || !mp))) {
         status = amb_env_fail(env, AMB_ENOMEM, NULL);
         goto done;
     }
@@ -186,22 +213,9 @@ static int vectors_cmd(int argc, char **argv, const amb_env *env, int polar)
             ph[ch * n + i] = carg(X);
         }
     }
-    /* the model's amplitude and phase, laid out as the measured ones */
-    double *ma = NULL, *mp = NULL;
-    if (nspec) {
-        ma = malloc(n * nc * sizeof *ma);
-        mp = malloc(n * nc * sizeof *mp);
-        if (!ma || !mp) {
-            free(ma);
-            free(mp);
-            status = amb_env_fail(env, AMB_ENOMEM, NULL);
-            goto done;
-        }
-        for (size_t ch = 0; ch < nc; ch++)
-            for (size_t i = 0; i < n; i++) {
-                ma[ch * n + i] = cabs(model[ch * n + i]);
-                mp[ch * n + i] = carg(model[ch * n + i]);
-            }
+    for (size_t k = 0; nspec && k < n * nc; k++) {   /* the model's, laid out the same */
+        ma[k] = cabs(model[k]);
+        mp[k] = carg(model[k]);
     }
     plot_bode_series bs[MAXCH];
     plot_polar_series ps[MAXCH];
@@ -220,35 +234,8 @@ static int vectors_cmd(int argc, char **argv, const amb_env *env, int polar)
     }
     /* critical speeds of each channel (ident/critspeed) */
     jc = json_array();
-    if (!polar && !nocrit) {
-        critspeed_params cp = { 0, 0, 0, 0, 0, 0 };
-        for (size_t ch = 0; ch < nc; ch++) {
-            size_t npk = 0;
-            amb_diag d;
-            amb_diag_init(&d, ops[1]);
-            if (critspeed_find_list(&cp, l, ch, 1, &pk, &npk, &d) != AMB_OK) {
-                amb_free(pk);
-                pk = NULL;
-                continue;   /* a channel without a usable run: no markers */
-            }
-            for (size_t q = 0; q < npk && ncr < 64 * nc; q++) {
-                cr[ncr++] = (plot_bode_critical){ pk[q].speed, pk[q].amp,
-                                                  isfinite(pk[q].af) ? pk[q].af : 0, l->name[ch] };
-                json_array_append_new(jc, json_pack("{s:s, s:f, s:f, s:f, s:o}", "channel",
-                                                    l->name[ch], "speed_rad_s", pk[q].speed,
-                                                    "speed_rpm", pk[q].speed * RPM, "amp_um",
-                                                    pk[q].amp * 1e6, "af",
-                                                    isfinite(pk[q].af) ? json_real(pk[q].af) : json_null()));
-                char af[32] = "-";
-                if (isfinite(pk[q].af))
-                    snprintf(af, sizeof af, "%.2f", pk[q].af);
-                plot_cli_printf(&tx, "critical  %-6s %8.2f rad/s %7.0f rpm  %9.3f um 0-pk  AF %s\n",
-                        l->name[ch], pk[q].speed, pk[q].speed * RPM, pk[q].amp * 1e6, af);
-            }
-            amb_free(pk);
-            pk = NULL;
-        }
-    }
+    if (!polar && !nocrit)
+        ncr = critical_marks(l, nc, ops[1], cr, 64 * nc, jc, &tx);
     int wc;
     if (polar) {
         plot_polar_data pd = { nser, ps, lag, 0 };
@@ -257,8 +244,6 @@ static int vectors_cmd(int argc, char **argv, const amb_env *env, int polar)
         plot_bode_data bd = { nser, bs, ncr, cr, lag, wrap };
         wc = plot_bode_write(&bd, &c.po, c.tmp_png, c.csv ? c.tmp_csv : NULL);
     }
-    free(ma);
-    free(mp);
     if ((status = plot_cli_outputs_finish(&c, wc, env)) >= 0)
         goto done;
     char head[512];
@@ -284,6 +269,8 @@ done:
     free(sp);
     free(amp);
     free(ph);
+    free(ma);
+    free(mp);
     free(model);
     free(cr);
     sig_run_release(&r);

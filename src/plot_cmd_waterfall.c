@@ -141,98 +141,117 @@ done:
     return rc;
 }
 
-int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
+/* The options of plot waterfall. */
+typedef struct wf_args {
+    spectrum_params spp;      /* nfft 0: chosen from the log */
+    plot_waterfall_spec ws;
+    const char *chname, *ops[2];
+    int against;              /* PLOT_WF_SPEED, PLOT_WF_TIME, -1: chosen from the log */
+    double fmax;              /* Hz, 0: chosen from the log */
+} wf_args;
+
+/* -1 if fine, else the exit status (printed). */
+static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args *a)
 {
     static const struct option kopts[] = {
         { "channel", required_argument, NULL, 'c' }, { "nfft", required_argument, NULL, 'n' },
         { "overlap", required_argument, NULL, 'v' }, { "window", required_argument, NULL, 'W' },
-        { "fmax", required_argument, NULL, 'f' },    { "linear", no_argument, NULL, 'L' },
+        { "a->fmax", required_argument, NULL, 'f' },    { "linear", no_argument, NULL, 'L' },
         { "db-range", required_argument, NULL, 'd' }, { "cascade", no_argument, NULL, 'C' },
-        { "against", required_argument, NULL, 'a' }, { "orders", required_argument, NULL, 'O' },
+        { "a->against", required_argument, NULL, 'a' }, { "orders", required_argument, NULL, 'O' },
         { "lines", required_argument, NULL, 'N' },
     };
     const char *cmd = "plot waterfall";
     struct option t[11 + PLOT_CLI_NCOMMON + 1];
     plot_cli_opt_table(t, kopts, 11);
-    plot_cli c;
-    plot_cli_init(&c, "waterfall");
-    spectrum_params spp = { 0, 0.75, SPECTRUM_HANN };   /* nfft 0: chosen from the log */
-    plot_waterfall_spec ws;
-    plot_waterfall_spec_init(&ws);
-    const char *chname = NULL, *ops[2] = { NULL, NULL };
-    int against = -1, o, h, status = -1;
-    double fmax = 0;
+    plot_cli_init(c, "waterfall");
+    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN };   /* nfft 0: chosen from the log */
+    plot_waterfall_spec_init(&a->ws);
+    a->chname = NULL;
+    int o, status = -1;
+    a->against = -1;
+    a->fmax = 0;
     char *e, err[256];
-    optind = 1;
-    opterr = 0;
-    while ((o = getopt_long(argc, argv, "o:", t, NULL)) != -1) {
-        if ((h = plot_cli_opt(&c, o, optarg, env, &status)) != 0) {
-            if (h < 0)
-                return status;
-            continue;
-        }
+    while ((o = plot_cli_next(c, argc, argv, t, env, &status)) != -1) {
+        if (o == PLOT_CLI_FAIL)
+            return status;
         switch (o) {
-        case 'c': chname = optarg; break;
+        case 'c': a->chname = optarg; break;
         case 'n': {
             long v = strtol(optarg, &e, 10);
             if (*e || v < 16 || v > (1L << 22) || (v & (v - 1)))
                 return amb_env_usage(env, cmd, "--nfft '%s': expected a power of two, 16 to "
                                      "4194304", optarg);
-            spp.nfft = (size_t)v;
+            a->spp.nfft = (size_t)v;
             break;
         }
         case 'v':
-            spp.overlap = strtod(optarg, &e);
-            if (*e || !(spp.overlap >= 0 && spp.overlap <= 0.95))
+            a->spp.overlap = strtod(optarg, &e);
+            if (*e || !(a->spp.overlap >= 0 && a->spp.overlap <= 0.95))
                 return amb_env_usage(env, cmd, "--overlap '%s': expected 0 to 0.95", optarg);
             break;
         case 'W':
-            if (spectrum_window_parse(optarg, &spp.window) != AMB_OK)
+            if (spectrum_window_parse(optarg, &a->spp.window) != AMB_OK)
                 return amb_env_usage(env, cmd, "--window '%s': expected rect, hann, hamming, "
                                      "blackman-harris or flattop", optarg);
             break;
         case 'f':
-            fmax = strtod(optarg, &e);
-            if (*e || !(fmax > 0) || !isfinite(fmax))
-                return amb_env_usage(env, cmd, "--fmax '%s': expected a frequency > 0 in Hz", optarg);
+            a->fmax = strtod(optarg, &e);
+            if (*e || !(a->fmax > 0) || !isfinite(a->fmax))
+                return amb_env_usage(env, cmd, "--a->fmax '%s': expected a frequency > 0 in Hz", optarg);
             break;
-        case 'L': ws.db = 0; break;
+        case 'L': a->ws.db = 0; break;
         case 'd':
-            ws.db_range = strtod(optarg, &e);
-            if (*e || !(ws.db_range >= 5 && ws.db_range <= 300))
+            a->ws.db_range = strtod(optarg, &e);
+            if (*e || !(a->ws.db_range >= 5 && a->ws.db_range <= 300))
                 return amb_env_usage(env, cmd, "--db-range '%s': expected 5 to 300 dB", optarg);
             break;
-        case 'C': ws.style = PLOT_WF_CASCADE; break;
+        case 'C': a->ws.style = PLOT_WF_CASCADE; break;
         case 'a':
-            if (!strcmp(optarg, "speed")) against = PLOT_WF_SPEED;
-            else if (!strcmp(optarg, "time")) against = PLOT_WF_TIME;
+            if (!strcmp(optarg, "speed")) a->against = PLOT_WF_SPEED;
+            else if (!strcmp(optarg, "time")) a->against = PLOT_WF_TIME;
             else
-                return amb_env_usage(env, cmd, "--against '%s': expected speed or time", optarg);
+                return amb_env_usage(env, cmd, "--a->against '%s': expected speed or time", optarg);
             break;
         case 'O': {
             size_t ord[PLOT_WF_MAX_ORDERS], no = 0;
             if (sig_parse_orders(optarg, ord, &no, PLOT_WF_MAX_ORDERS, 64, err, sizeof err) != 0)
                 return amb_env_usage(env, cmd, "--orders: %s", err);
-            ws.norder = no;
+            a->ws.norder = no;
             for (size_t k = 0; k < no; k++)
-                ws.order[k] = (double)ord[k];
+                a->ws.order[k] = (double)ord[k];
             break;
         }
         case 'N': {
             long v = strtol(optarg, &e, 10);
             if (*e || v < 2 || v > 1000)
                 return amb_env_usage(env, cmd, "--lines '%s': expected 2 to 1000", optarg);
-            ws.cascade_lines = (size_t)v;
+            a->ws.cascade_lines = (size_t)v;
             break;
         }
         default:
             return amb_env_usage(env, cmd, "unknown option '%s'", argv[optind - 1]);
         }
     }
-    if ((status = plot_cli_operands(argc, argv, 2, ops, cmd, "RIG LOG", env)) >= 0)
+    if ((status = plot_cli_operands(argc, argv, 2, a->ops, cmd, "RIG LOG", env)) >= 0)
         return status;
-    if (!chname)
+    if (!a->chname)
         return amb_env_usage(env, cmd, "--channel NAME is required");
+    return -1;
+}
+
+int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
+{
+    plot_cli c;
+    wf_args a;
+    int status = parse(argc, argv, env, &c, &a);
+    if (status >= 0)
+        return status;
+    spectrum_params spp = a.spp;
+    plot_waterfall_spec ws = a.ws;
+    const char *chname = a.chname, *const *ops = a.ops;
+    int against = a.against;
+    double fmax = a.fmax;
     if ((status = plot_cli_outputs_check(&c, env)) >= 0)
         return status;
     rig *rg = NULL;
