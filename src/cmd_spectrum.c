@@ -8,12 +8,12 @@
 #include <string.h>
 
 #include "acq_calib.h"
-#include "acq_key.h"
 #include "cli_logargs.h"
 #include "cli_units.h"
 #include "commands.h"
 #include "rig.h"
 #include "sig_cli.h"
+#include "sig_speed.h"
 #include "spectrum.h"
 
 const char cmd_spectrum_help[] =
@@ -61,36 +61,6 @@ typedef struct spec_opts {
     double fmax;
     int force, json;
 } spec_opts;
-
-/* Rotor speed at each sample from the key: 2 pi over the last complete revolution. */
-typedef struct keyspeed {
-    acq_key *key;
-    double prev, last;     /* s, the last two edges (NaN: none yet) */
-    double *ev;
-    size_t ecap;
-} keyspeed;
-
-static int keyspeed_fill(keyspeed *k, const double *x, size_t n, long long first, double t0,
-                         double fs, double *w, amb_diag *d)
-{
-    size_t ne = 0, j = 0;
-    int rc = acq_key_feed(k->key, x, n, first, t0, k->ev, k->ecap, &ne, d);
-    if (rc != AMB_OK)
-        return rc;
-    for (size_t i = 0; i < n; i++) {
-        double t = t0 + (double)i / fs;
-        while (j < ne && k->ev[j] <= t) {
-            k->prev = k->last;
-            k->last = k->ev[j++];
-        }
-        w[i] = isnan(k->prev) ? NAN : 2.0 * M_PI / (k->last - k->prev);
-    }
-    for (; j < ne; j++) {
-        k->prev = k->last;
-        k->last = k->ev[j];
-    }
-    return AMB_OK;
-}
 
 enum { O_CHAN = 256, O_WIN, O_NFFT, O_OVER, O_ORDERS, O_FMAX, O_CSV, O_FORCE, O_JSON };
 
@@ -165,6 +135,84 @@ static int parse(int argc, char **argv, const amb_env *env, spec_opts *o, const 
     return -1;
 }
 
+/* What the frames need: the log, the channel's calibration and unit, the speed. */
+typedef struct spec_run {
+    const char *logp;
+    const acq_info *in;
+    int ci;                /* the channel */
+    acq_poly cal;
+    const char *unit;
+    double fac;            /* display units per SI unit */
+    char speednote[160];
+    size_t nbin, kmax;     /* bins, bins written to the CSV */
+    double df;             /* Hz per bin */
+} spec_run;
+
+static void print_head(FILE *f, const spec_opts *o, const spec_run *r)
+{
+    fprintf(f, "log       %s (%s, %.9g Hz)\n", r->logp, r->in->format, r->in->fs_hz);
+    fprintf(f, "channel   %s, amplitude in %s zero-to-peak%s\n", o->chan, r->unit,
+            r->cal.ncoef ? " (calibrated with the rig's polynomial)" : "");
+    fprintf(f, "frames    %zu samples (%.4g s), %s window, overlap %.2f, %.6g Hz per "
+            "bin\n", o->sp.nfft, (double)o->sp.nfft / r->in->fs_hz,
+            spectrum_window_name(o->sp.window), o->sp.overlap, r->df);
+    fprintf(f, "speed     %s\n\n", r->speednote);
+    fprintf(f, "%10s %10s %8s", "time[s]", "speed", "speed");
+    for (size_t k = 0; k < o->norders; k++) {
+        char h[32];
+        snprintf(h, sizeof h, "%zuX", o->orders[k]);
+        fprintf(f, " %9s %11s", h, h);
+    }
+    fprintf(f, " %9s %11s\n%10s %10s %8s", "peak", "peak", "", "[rad/s]", "[rpm]");
+    for (size_t k = 0; k <= o->norders; k++) {
+        char h[32];
+        snprintf(h, sizeof h, "[%s]", r->unit);
+        fprintf(f, " %9s %11s", "[Hz]", h);
+    }
+    fputc('\n', f);
+}
+
+/* One frame at time t, speed sw: a table line or a JSON object appended to frames, and
+ * its bins to the CSV (csv may be NULL). */
+static void report_frame(FILE *f, const spec_opts *o, const spec_run *r, const double *amp,
+                         double t, double sw, json_t *frames, FILE *csv)
+{
+    size_t kp = 1;
+    for (size_t k = 1; k < r->nbin; k++)
+        if (amp[k] > amp[kp])
+            kp = k;
+    json_t *fr = NULL, *ol = NULL;
+    if (o->json) {
+        fr = json_pack("{s:f, s:o, s:f, s:f}", "t_s", t, "speed_rad_s",
+                       isnan(sw) ? json_null() : json_real(sw), "peak_hz", (double)kp * r->df,
+                       "peak_amp", amp[kp] * r->fac);
+        ol = json_array();
+    } else {
+        fprintf(f, "%10.4f %10.3f %8.1f", t, sw, sw * RPM);
+    }
+    for (size_t k = 0; k < o->norders; k++) {
+        double fo = (double)o->orders[k] * sw / (2 * M_PI);
+        double a = spectrum_amp_at(amp, r->nbin, r->df, fo) * r->fac;
+        if (o->json)
+            json_array_append_new(ol, json_pack("{s:I, s:o, s:o}", "order",
+                                  (json_int_t)o->orders[k], "freq_hz",
+                                  isnan(fo) ? json_null() : json_real(fo), "amp",
+                                  isnan(a) ? json_null() : json_real(a)));
+        else if (isnan(a))
+            fprintf(f, " %9s %11s", "-", "-");
+        else
+            fprintf(f, " %9.3f %11.4f", fo, a);
+    }
+    if (o->json) {
+        json_object_set_new(fr, "orders", ol);
+        json_array_append_new(frames, fr);
+    } else {
+        fprintf(f, " %9.3f %11.4f\n", (double)kp * r->df, amp[kp] * r->fac);
+    }
+    for (size_t k = 0; csv && k < r->kmax; k++)
+        fprintf(csv, "%.6f,%.6g,%.6g,%.6g\n", t, sw, (double)k * r->df, amp[k] * r->fac);
+}
+
 int cmd_spectrum(int argc, char **argv, const amb_env *env)
 {
     spec_opts o;
@@ -181,174 +229,79 @@ int cmd_spectrum(int argc, char **argv, const amb_env *env)
     rig *rg = NULL;
     acq_source *s = NULL;
     spectrum *sp = NULL;
-    keyspeed ks = { NULL, NAN, NAN, NULL, 0 };
-    double *x = NULL, *w = NULL, *amp = NULL;
+    sig_speed *spd = NULL;
+    double *x = NULL, *amp = NULL;
     json_t *frames = NULL;
     sig_out out = { 0 };
     acq_block b;
     acq_block_init(&b);
+    spec_run r;
+    memset(&r, 0, sizeof r);
+    r.logp = logp;
     if ((rc = rig_load(rigp, &rg, &d)) != AMB_OK || (rc = acq_source_open(logp, &s, &d)) != AMB_OK)
         goto fail;
-    const acq_info *in = acq_source_info(s);
+    const acq_info *in = r.in = acq_source_info(s);
     amb_diag_init(&d, logp);
-    int ci = acq_info_channel(in, o.chan);
-    if (ci < 0) {
+    if ((r.ci = acq_info_channel(in, o.chan)) < 0) {
         rc = amb_diag_set(&d, 0, 0, "no channel '%s'; expected one of the log's columns",
                           o.chan);
         goto fail;
     }
-    acq_poly cal = { 0, { 0 } };
-    acq_quantity q = in->chan[ci].quantity;
-    for (size_t k = 0; k < rg->map.nstation; k++) {
-        const acq_station *st = &rg->map.station[k];
-        const acq_poly *p = strcmp(st->xchan, o.chan) == 0 ? &st->xcal
-                          : strcmp(st->ychan, o.chan) == 0 ? &st->ycal : NULL;
-        if (p) {
-            cal = *p;
-            if (q == ACQ_Q_LENGTH || p->ncoef)
-                q = ACQ_Q_LENGTH;
-        }
-    }
-    double fac;
-    const char *unit = sig_unit(q, &fac);
-    /* speed source */
-    int si = rg->map.speedchan[0] ? acq_info_channel(in, rg->map.speedchan) : -1, ki = -1;
-    char speednote[160];
-    if (si >= 0) {
-        snprintf(speednote, sizeof speednote, "speed channel '%s', mean over each frame",
+    r.unit = sig_unit(sig_speed_channel_cal(&rg->map, o.chan, in->chan[r.ci].quantity, &r.cal),
+                      &r.fac);
+    if ((rc = sig_speed_create(&rg->map, in, &spd)) != AMB_OK)
+        goto fail;
+    if (sig_speed_source(spd) == SIG_SPEED_CHANNEL)
+        snprintf(r.speednote, sizeof r.speednote, "speed channel '%s', mean over each frame",
                  rg->map.speedchan);
-    } else if (rg->map.keychan[0] && (ki = acq_info_channel(in, rg->map.keychan)) >= 0) {
-        acq_key_params kp = { rg->map.key_threshold, rg->map.key_hysteresis,
-                              8.0 / in->fs_hz };
-        if ((rc = acq_key_create(&kp, in->fs_hz, &ks.key)) != AMB_OK)
-            goto fail;
-        snprintf(speednote, sizeof speednote, "keyphasor '%s': 2 pi over the last complete "
-                 "revolution, mean over each frame", rg->map.keychan);
-    } else {
-        snprintf(speednote, sizeof speednote, "none (no speed channel or keyphasor in the "
-                 "log)");
-    }
+    else if (sig_speed_source(spd) == SIG_SPEED_KEY)
+        snprintf(r.speednote, sizeof r.speednote, "keyphasor '%s': 2 pi over the last "
+                 "complete revolution, mean over each frame", rg->map.keychan);
+    else
+        snprintf(r.speednote, sizeof r.speednote, "none (no speed channel or keyphasor in "
+                 "the log)");
     if ((rc = spectrum_create(&o.sp, in->fs_hz, &sp)) != AMB_OK) {
         amb_diag_set(&d, 0, 0, "spectrum parameters do not suit the log (fs %g Hz)",
                      in->fs_hz);
         goto fail;
     }
-    const size_t nbin = spectrum_nbin(sp);
-    const double df = spectrum_df(sp);
-    size_t kmax = nbin;
-    if (o.fmax > 0 && (size_t)floor(o.fmax / df) + 1 < nbin)
-        kmax = (size_t)floor(o.fmax / df) + 1;
+    r.nbin = r.kmax = spectrum_nbin(sp);
+    r.df = spectrum_df(sp);
+    if (o.fmax > 0 && (size_t)floor(o.fmax / r.df) + 1 < r.nbin)
+        r.kmax = (size_t)floor(o.fmax / r.df) + 1;
     rc = AMB_ENOMEM;
-    if (!(amp = malloc(nbin * sizeof *amp)))
+    if (!(amp = malloc(r.nbin * sizeof *amp)) || (o.json && !(frames = json_array())))
         goto fail;
     if (o.csv) {
         if ((rc = sig_out_open(&out, o.csv, o.force, &d)) != AMB_OK)
             goto fail;
-        fprintf(out.f, "t[s],speed[rad/s],freq[Hz],amp[%s]\n", unit);
-    }
-    if (o.json && !(frames = json_array())) {
-        rc = AMB_ENOMEM;
-        goto fail;
+        fprintf(out.f, "t[s],speed[rad/s],freq[Hz],amp[%s]\n", r.unit);
     }
     FILE *f = env->out;
-    if (!o.json) {
-        fprintf(f, "log       %s (%s, %.9g Hz)\n", logp, in->format, in->fs_hz);
-        fprintf(f, "channel   %s, amplitude in %s zero-to-peak%s\n", o.chan, unit,
-                cal.ncoef ? " (calibrated with the rig's polynomial)" : "");
-        fprintf(f, "frames    %zu samples (%.4g s), %s window, overlap %.2f, %.6g Hz per "
-                "bin\n", o.sp.nfft, (double)o.sp.nfft / in->fs_hz,
-                spectrum_window_name(o.sp.window), o.sp.overlap, df);
-        fprintf(f, "speed     %s\n\n", speednote);
-        fprintf(f, "%10s %10s %8s", "time[s]", "speed", "speed");
-        for (size_t k = 0; k < o.norders; k++) {
-            char h[32];
-            snprintf(h, sizeof h, "%zuX", o.orders[k]);
-            fprintf(f, " %9s %11s", h, h);
-        }
-        fprintf(f, " %9s %11s\n%10s %10s %8s", "peak", "peak", "", "[rad/s]", "[rpm]");
-        for (size_t k = 0; k <= o.norders; k++) {
-            char h[32];
-            snprintf(h, sizeof h, "[%s]", unit);
-            fprintf(f, " %9s %11s", "[Hz]", h);
-        }
-        fputc('\n', f);
-    }
+    if (!o.json)
+        print_head(f, &o, &r);
     size_t nframe = 0, cap = 0;
     int rrc;
     while ((rrc = acq_source_next(s, &b, &d)) == AMB_OK) {
         const size_t n = b.nsamp;
         if (n > cap) {
-            double *nx = realloc(x, n * sizeof *x), *nw = nx ? realloc(w, n * sizeof *w) : NULL;
-            if (nx)
-                x = nx;
-            if (!nx || !nw) {
-                rc = AMB_ENOMEM;
+            double *nx = realloc(x, n * sizeof *x);
+            rc = AMB_ENOMEM;
+            if (!nx)
                 goto fail;
-            }
-            w = nw;
+            x = nx;
             cap = n;
         }
-        memcpy(x, b.x + (size_t)ci * b.stride, n * sizeof *x);
-        acq_calib_apply(&cal, x, n);
+        memcpy(x, b.x + (size_t)r.ci * b.stride, n * sizeof *x);
+        acq_calib_apply(&r.cal, x, n);
         const double *wp = NULL;
-        if (si >= 0) {
-            wp = b.x + (size_t)si * b.stride;
-        } else if (ks.key) {
-            if (!ks.ev) {
-                ks.ecap = 65536;
-                if (!(ks.ev = malloc(ks.ecap * sizeof *ks.ev))) {
-                    rc = AMB_ENOMEM;
-                    goto fail;
-                }
-            }
-            amb_diag_init(&d, logp);
-            if ((rc = keyspeed_fill(&ks, b.x + (size_t)ki * b.stride, n, b.first, b.t0,
-                                    in->fs_hz, w, &d)) != AMB_OK)
-                goto fail;
-            wp = w;
-        }
-        if ((rc = spectrum_feed(sp, x, wp, n, b.first, b.t0)) != AMB_OK)
+        amb_diag_init(&d, logp);
+        if ((rc = sig_speed_block(spd, &b, &wp, &d)) != AMB_OK ||
+            (rc = spectrum_feed(sp, x, wp, n, b.first, b.t0)) != AMB_OK)
             goto fail;
         double t, sw;
-        while (spectrum_next(sp, amp, &t, &sw) == AMB_OK) {
-            nframe++;
-            size_t kp = 1;
-            for (size_t k = 1; k < nbin; k++)
-                if (amp[k] > amp[kp])
-                    kp = k;
-            json_t *fr = NULL, *ol = NULL;
-            if (o.json) {
-                fr = json_pack("{s:f, s:o, s:f, s:f}", "t_s", t, "speed_rad_s",
-                               isnan(sw) ? json_null() : json_real(sw), "peak_hz",
-                               (double)kp * df, "peak_amp", amp[kp] * fac);
-                ol = json_array();
-            } else {
-                fprintf(f, "%10.4f %10.3f %8.1f", t, sw, sw * RPM);
-            }
-            for (size_t k = 0; k < o.norders; k++) {
-                double fo = (double)o.orders[k] * sw / (2 * M_PI);
-                double a = spectrum_amp_at(amp, nbin, df, fo) * fac;
-                if (o.json)
-                    json_array_append_new(ol, json_pack("{s:I, s:o, s:o}", "order",
-                                          (json_int_t)o.orders[k], "freq_hz",
-                                          isnan(fo) ? json_null() : json_real(fo), "amp",
-                                          isnan(a) ? json_null() : json_real(a)));
-                else if (isnan(a))
-                    fprintf(f, " %9s %11s", "-", "-");
-                else
-                    fprintf(f, " %9.3f %11.4f", fo, a);
-            }
-            if (o.json) {
-                json_object_set_new(fr, "orders", ol);
-                json_array_append_new(frames, fr);
-            } else {
-                fprintf(f, " %9.3f %11.4f\n", (double)kp * df, amp[kp] * fac);
-            }
-            if (out.f)
-                for (size_t k = 0; k < kmax; k++)
-                    fprintf(out.f, "%.6f,%.6g,%.6g,%.6g\n", t, sw, (double)k * df,
-                            amp[k] * fac);
-        }
+        for (; spectrum_next(sp, amp, &t, &sw) == AMB_OK; nframe++)
+            report_frame(f, &o, &r, amp, t, sw, frames, out.f);
     }
     if (rrc != AMB_EOF) {
         rc = rrc;
@@ -356,10 +309,10 @@ int cmd_spectrum(int argc, char **argv, const amb_env *env)
     }
     if (o.json) {
         json_t *j = json_pack("{s:s, s:s, s:f, s:s, s:s, s:I, s:f, s:s, s:f, s:I, s:s, s:o}",
-                              "log", logp, "channel", o.chan, "fs_hz", in->fs_hz, "unit", unit,
+                              "log", logp, "channel", o.chan, "fs_hz", in->fs_hz, "unit", r.unit,
                               "window", spectrum_window_name(o.sp.window), "nfft",
                               (json_int_t)o.sp.nfft, "overlap", o.sp.overlap, "speed",
-                              speednote, "df_hz", df, "bins", (json_int_t)nbin, "csv",
+                              r.speednote, "df_hz", r.df, "bins", (json_int_t)r.nbin, "csv",
                               o.csv ? o.csv : "", "frames", frames);
         frames = NULL;
         if (sig_json_print(f, j) != 0)
@@ -379,10 +332,8 @@ fail:
 done:
     json_decref(frames);
     free(x);
-    free(w);
     free(amp);
-    free(ks.ev);
-    acq_key_free(ks.key);
+    sig_speed_free(spd);
     spectrum_free(sp);
     acq_block_release(&b);
     acq_source_close(s);

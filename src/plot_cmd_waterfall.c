@@ -10,54 +10,20 @@
 #include <string.h>
 
 #include "acq_calib.h"
-#include "acq_key.h"
 #include "plot_cli.h"
 #include "plot_cmd.h"
 #include "plot_units.h"
 #include "plot_waterfall.h"
 #include "rig.h"
+#include "sig_speed.h"
 #include "spectrum.h"
 
 #define RPM PLOT_RPM_PER_RAD_S
 
-/* Rotor speed at each sample from the key: 2 pi over the last complete revolution (the
- * same estimate 'ambkit spectrum' uses). */
-typedef struct keyspeed {
-    acq_key *key;
-    double prev, last;
-    double ev[4096];
-} keyspeed;
-
-static int keyspeed_fill(keyspeed *k, const double *x, size_t n, long long first, double t0,
-                         double fs, double *w, amb_diag *d)
-{
-    size_t done = 0;
-    int rc = AMB_OK;
-    while (done < n && rc == AMB_OK) {
-        size_t ne = 0, j = 0, chunk = n - done < 4096 ? n - done : 4096;
-        rc = acq_key_feed(k->key, x + done, chunk, first + (long long)done,
-                          t0 + (double)done / fs, k->ev, 4096, &ne, d);
-        for (size_t i = 0; i < chunk && rc == AMB_OK; i++) {
-            double t = t0 + (double)(done + i) / fs;
-            while (j < ne && k->ev[j] <= t) {
-                k->prev = k->last;
-                k->last = k->ev[j++];
-            }
-            w[done + i] = isnan(k->prev) ? NAN : 2.0 * M_PI / (k->last - k->prev);
-        }
-        for (; j < ne; j++) {
-            k->prev = k->last;
-            k->last = k->ev[j];
-        }
-        done += chunk;
-    }
-    return rc;
-}
-
 /* One pass over the log: the channel's samples (calibrated) and speeds, block by block.
  * With sp == NULL only the speed and time ranges are gathered. */
 typedef struct wf_pass {
-    int ci, si, ki;
+    int ci;                     /* the channel */
     acq_poly cal;
     double fs;
     double smin, smax, t0, t1;
@@ -68,22 +34,14 @@ static int wf_run(const char *logp, const rig *rg, wf_pass *p, spectrum *sp, plo
 {
     acq_source *s = NULL;
     acq_block b;
-    keyspeed *ks = NULL;
-    double *x = NULL, *sw = NULL;
+    sig_speed *spd = NULL;
+    double *x = NULL;
     size_t cap = 0;
     int rc;
     acq_block_init(&b);
-    if ((rc = acq_source_open(logp, &s, d)) != AMB_OK)
+    if ((rc = acq_source_open(logp, &s, d)) != AMB_OK ||
+        (rc = sig_speed_create(&rg->map, acq_source_info(s), &spd)) != AMB_OK)
         goto done;
-    if (p->ki >= 0) {
-        acq_key_params kp = { rg->map.key_threshold, rg->map.key_hysteresis, 8.0 / p->fs };
-        rc = AMB_ENOMEM;
-        if (!(ks = calloc(1, sizeof *ks)))
-            goto done;
-        ks->prev = ks->last = NAN;
-        if ((rc = acq_key_create(&kp, p->fs, &ks->key)) != AMB_OK)
-            goto done;
-    }
     p->smin = INFINITY;
     p->smax = -INFINITY;
     p->t0 = INFINITY;
@@ -91,25 +49,17 @@ static int wf_run(const char *logp, const rig *rg, wf_pass *p, spectrum *sp, plo
     while ((rc = acq_source_next(s, &b, d)) == AMB_OK) {
         const size_t n = b.nsamp;
         if (n > cap) {
-            double *nx = realloc(x, n * sizeof *x), *nw = nx ? realloc(sw, n * sizeof *sw) : NULL;
-            if (nx)
-                x = nx;
-            if (!nx || !nw) {
+            double *nx = realloc(x, n * sizeof *x);
+            if (!nx) {
                 rc = AMB_ENOMEM;
                 goto done;
             }
-            sw = nw;
+            x = nx;
             cap = n;
         }
         const double *wp = NULL;
-        if (p->si >= 0) {
-            wp = b.x + (size_t)p->si * b.stride;
-        } else if (ks) {
-            if ((rc = keyspeed_fill(ks, b.x + (size_t)p->ki * b.stride, n, b.first, b.t0, p->fs,
-                                    sw, d)) != AMB_OK)
-                goto done;
-            wp = sw;
-        }
+        if ((rc = sig_speed_block(spd, &b, &wp, d)) != AMB_OK)
+            goto done;
         for (size_t i = 0; wp && i < n; i++)
             if (isfinite(wp[i])) {
                 p->smin = fmin(p->smin, wp[i]);
@@ -131,11 +81,8 @@ static int wf_run(const char *logp, const rig *rg, wf_pass *p, spectrum *sp, plo
     if (rc == AMB_EOF)
         rc = AMB_OK;
 done:
-    if (ks)
-        acq_key_free(ks->key);
-    free(ks);
+    sig_speed_free(spd);
     free(x);
-    free(sw);
     acq_block_release(&b);
     acq_source_close(s);
     return rc;
@@ -267,28 +214,16 @@ int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
         goto done;
     }
     const acq_info *in = acq_source_info(s);
-    wf_pass p = { -1, -1, -1, { 0, { 0 } }, in->fs_hz, 0, 0, 0, 0 };
+    wf_pass p = { -1, { 0, { 0 } }, in->fs_hz, 0, 0, 0, 0 };
     amb_diag_init(&d, ops[1]);
     if ((p.ci = acq_info_channel(in, chname)) < 0) {
         amb_diag_set(&d, 0, 0, "no channel '%s'; expected one of the log's columns", chname);
         status = amb_env_fail(env, AMB_EINPUT, &d);
         goto done;
     }
-    acq_quantity q = in->chan[p.ci].quantity;
-    for (size_t k = 0; k < rg->map.nstation; k++) {
-        const acq_station *st = &rg->map.station[k];
-        const acq_poly *pp = !strcmp(st->xchan, chname) ? &st->xcal : !strcmp(st->ychan, chname) ? &st->ycal : NULL;
-        if (pp) {
-            p.cal = *pp;
-            if (pp->ncoef)
-                q = ACQ_Q_LENGTH;
-        }
-    }
+    acq_quantity q = sig_speed_channel_cal(&rg->map, chname, in->chan[p.ci].quantity, &p.cal);
     double fac;
     const char *unit = sig_unit(q, &fac);
-    p.si = rg->map.speedchan[0] ? acq_info_channel(in, rg->map.speedchan) : -1;
-    if (p.si < 0 && rg->map.keychan[0])
-        p.ki = acq_info_channel(in, rg->map.keychan);
     const double fs = in->fs_hz;
     char format[16];
     snprintf(format, sizeof format, "%s", in->format ? in->format : "?");
