@@ -159,7 +159,15 @@ static acq_meta_item *make_meta(const acq_info *in, const char *source, const ch
     return m;
 }
 
-int cmd_acquire(int argc, char **argv, const amb_env *env)
+/* The command line. */
+typedef struct acq_args {
+    const char *source, *out, *daqp, *part, *rigp;
+    double duration;           /* s, 0: until stopped */
+    int reconnect, quiet, force, json, is_tcp, is_comedi;
+} acq_args;
+
+/* The options into a (a --salvage run is done here). -1 to record, else the exit status. */
+static int parse(int argc, char **argv, const amb_env *env, acq_args *a)
 {
     static const struct option opts[] = {
         { "source", required_argument, NULL, 's' },
@@ -173,28 +181,27 @@ int cmd_acquire(int argc, char **argv, const amb_env *env)
         { "json", no_argument, NULL, 'j' },
         { NULL, 0, NULL, 0 },
     };
-    const char *source = NULL, *out = NULL, *daqp = NULL, *part = NULL;
-    double duration = 0;
-    int reconnect = 0, quiet = 0, force = 0, json = 0, c;
+    int c;
     char err[200];
+    memset(a, 0, sizeof *a);
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "s:o:d:qf", opts, NULL)) != -1) {
         switch (c) {
-        case 's': source = optarg; break;
-        case 'o': out = optarg; break;
+        case 's': a->source = optarg; break;
+        case 'o': a->out = optarg; break;
         case 'd':
-            if (cli_number(optarg, &duration, err, sizeof err) != 0 || !(duration > 0)
-                || !(duration < 1e9))
+            if (cli_number(optarg, &a->duration, err, sizeof err) != 0 || !(a->duration > 0)
+                || !(a->duration < 1e9))
                 return amb_env_usage(env, "acquire", "--duration '%s': expected seconds > 0",
                                      optarg);
             break;
-        case 'R': reconnect = 1; break;
-        case 'D': daqp = optarg; break;
-        case 'q': quiet = 1; break;
-        case 'f': force = 1; break;
-        case 'S': part = optarg; break;
-        case 'j': json = 1; break;
+        case 'R': a->reconnect = 1; break;
+        case 'D': a->daqp = optarg; break;
+        case 'q': a->quiet = 1; break;
+        case 'f': a->force = 1; break;
+        case 'S': a->part = optarg; break;
+        case 'j': a->json = 1; break;
         default:
             if (optopt)
                 return amb_env_usage(env, "acquire", "option '%s' needs a value",
@@ -202,48 +209,173 @@ int cmd_acquire(int argc, char **argv, const amb_env *env)
             return amb_env_usage(env, "acquire", "unknown option '%s'", argv[optind - 1]);
         }
     }
-    if (!out)
+    if (!a->out)
         return amb_env_usage(env, "acquire", "missing -o RUN.amb (the log to write)");
-    if (!ends_with_amb(out))
+    if (!ends_with_amb(a->out))
         return amb_env_usage(env, "acquire", "-o %s: acquire writes .amb logs (blocks with "
                              "sequence numbers and CRC); expected a name ending in .amb "
-                             "(`ambkit convert` makes CSV or .mat from it)", out);
-    if (part) {
-        if (argc - optind != 0 || source)
+                             "(`ambkit convert` makes CSV or .mat from it)", a->out);
+    if (a->part) {
+        if (argc - optind != 0 || a->source)
             return amb_env_usage(env, "acquire", "--salvage takes only -o, --force, --json");
-        return salvage_mode(env, part, out, force, json);
+        return salvage_mode(env, a->part, a->out, a->force, a->json);
     }
     if (argc - optind != 1)
         return amb_env_usage(env, "acquire", argc - optind < 1 ? "missing RIG (the rig "
                              "description)" : "one RIG only");
-    if (!source)
+    if (!a->source)
         return amb_env_usage(env, "acquire", "missing --source (tcp://HOST:PORT or "
                              "comedi:DEVICE)");
-    int is_tcp = strncmp(source, "tcp://", 6) == 0, is_comedi = strncmp(source, "comedi:", 7) == 0;
-    if (!is_tcp && !is_comedi)
+    a->is_tcp = strncmp(a->source, "tcp://", 6) == 0;
+    a->is_comedi = strncmp(a->source, "comedi:", 7) == 0;
+    if (!a->is_tcp && !a->is_comedi)
         return amb_env_usage(env, "acquire", "--source '%s': expected tcp://HOST:PORT or "
-                             "comedi:DEVICE", source);
-    if (is_comedi && reconnect)
+                             "comedi:DEVICE", a->source);
+    if (a->is_comedi && a->reconnect)
         return amb_env_usage(env, "acquire", "--reconnect is for tcp:// sources");
-    const char *rigp = argv[optind];
+    a->rigp = argv[optind];
+    return -1;
+}
+
+/* The live source of --source: tcp:// or comedi:. A stage status (AMB_EOF: stopped while
+ * connecting). */
+static int open_source(const acq_args *a, acq_comedi_spec *daq, volatile sig_atomic_t *stop,
+                       wait_ctx *wc, acq_tcp_stats *tst, acq_comedi_stats *cst,
+                       acq_source **src, amb_diag *d, const amb_env *env)
+{
+    if (a->is_tcp) {
+        acq_tcp_opts to = { .reconnect = a->reconnect, .stop = stop, .on_wait = on_wait,
+                            .wait_ctx = wc, .stats = tst };
+        if (a->reconnect && !a->quiet)
+            fprintf(env->err, "%s: acquire: connecting to %s (with --reconnect: waiting "
+                    "until it answers; Ctrl-C to give up)\n", env->argv0, a->source);
+        return acq_tcp_open(a->source, &to, src, d);
+    }
+#ifdef AMBKIT_HAVE_COMEDI
+    acq_comedi_opts co = { .stop = stop, .on_wait = on_wait, .wait_ctx = wc, .stats = cst };
+    return acq_comedi_open(daq, &co, src, d);
+#else
+    (void)daq;
+    (void)cst;
+    return acq_diag_put(d, a->source + 7, 0, 0, -1, "this ambkit was built without "
+                        "comedilib; expected a build with libcomedi-dev installed");
+#endif
+}
+
+/* Refuse to replace the log without --force, or to start over an interrupted one; name
+ * its .part and .part.keep files (n bytes each). -1 if fine, else the exit status. */
+static int check_outputs(const acq_args *a, char *part_path, char *keep_path, size_t n,
+                         const amb_env *env)
+{
     struct stat sbuf;
-    if (!force && stat(out, &sbuf) == 0) {
+    if (!a->force && stat(a->out, &sbuf) == 0) {
         amb_diag d;
-        acq_diag_put(&d, out, 0, 0, -1, "exists; not replaced without --force");
+        acq_diag_put(&d, a->out, 0, 0, -1, "exists; not replaced without --force");
         return amb_env_fail(env, AMB_EINPUT, &d);
     }
-    char part_path[4200], keep_path[4200];
-    snprintf(part_path, sizeof part_path, "%s.part", out);
-    snprintf(keep_path, sizeof keep_path, "%s.part.keep", out);
-    if (!force && lstat(part_path, &sbuf) == 0) {
+    snprintf(part_path, n, "%s.part", a->out);
+    snprintf(keep_path, n, "%s.part.keep", a->out);
+    if (!a->force && lstat(part_path, &sbuf) == 0) {
         amb_diag d;
         acq_diag_put(&d, part_path, 0, 0, -1, "exists: a recording was interrupted (or is "
                      "running); expected it gone: keep its data with `ambkit acquire "
-                     "--salvage %s -o %s`, or remove it", part_path, out);
+                     "--salvage %s -o %s`, or remove it", part_path, a->out);
         return amb_env_fail(env, AMB_EINPUT, &d);
     }
+    return -1;
+}
 
-    int status = EXIT_DONE, rc;
+/* Close the log w (taken) after a recording that ended as st says, keeping what it
+ * holds: on a write error the intact blocks are salvaged from part_path first; else a
+ * second name (keep_path) holds the data while the end marker goes on, salvaged if that
+ * fails. Returns 1 if out holds the data; *close_rc and cd say how the close went. */
+static int close_log(acq_writer *w, const acq_record_stats *st, const char *part_path,
+                     const char *keep_path, const char *out, int force,
+                     acq_salvage_result *sr, int *close_rc, amb_diag *cd)
+{
+    int kept = 0;
+    memset(sr, 0, sizeof *sr);
+    if (st->end == ACQ_RECORD_END_WRITE_ERROR) {
+        *close_rc = acq_salvage_amb(part_path, out, force, sr, cd);
+        kept = *close_rc == AMB_OK;
+        acq_writer_close(w, NULL);
+        return kept;
+    }
+    int linked = link(part_path, keep_path) == 0;
+    *close_rc = acq_writer_close(w, cd);
+    if (*close_rc != AMB_OK && linked) {
+        amb_diag sd;
+        kept = acq_salvage_amb(keep_path, out, force, sr, &sd) == AMB_OK;
+    } else {
+        kept = *close_rc == AMB_OK;
+    }
+    if (linked)
+        unlink(keep_path);
+    return kept;
+}
+
+/* The summary of a recording: a table, or one JSON document. EXIT_DONE or EXIT_INTERNAL. */
+static int report(const amb_env *env, const acq_args *a, const acq_info *in,
+                  const acq_record_stats *st, const acq_tcp_stats *tst,
+                  const acq_comedi_stats *cst, acquire_live *live, long long nkept,
+                  int complete, int kept, const char *endstr)
+{
+    const char *note = acquire_live_note(live);
+    if (a->json) {
+        json_t *o = json_pack(
+            "{s:s, s:s, s:b, s:I, s:I, s:f, s:f, s:f, s:I, s:I, s:I, s:I, s:f, s:I, s:s, "
+            "s:I, s:I, s:s, s:I}",
+            "output", a->out, "source", a->source, "complete", complete,
+            "channels", (json_int_t)in->nchan, "samples", (json_int_t)nkept,
+            "fs_hz", in->fs_hz, "data_s", (double)nkept / in->fs_hz, "wall_s", st->wall_s,
+            "blocks", (json_int_t)st->nblocks, "gaps", (json_int_t)st->ngaps,
+            "samples_lost", (json_int_t)st->nlost, "syncs", (json_int_t)st->nsync,
+            "max_unsynced_s", st->max_unsynced_s, "reconnections",
+            (json_int_t)(tst->nconnects > 0 ? tst->nconnects - 1 : 0), "end", endstr,
+            "bytes_received", (json_int_t)tst->nbytes, "file_bytes",
+            (json_int_t)file_size(a->out), "note", note,
+            "revolutions", (json_int_t)acquire_live_revs(live));
+        return emit_json(env, o, "acquire");
+    }
+    {
+        fprintf(env->out, "recorded   %s from %s\n", a->out, a->source);
+        fprintf(env->out, "channels   %zu at %.9g Hz\n", in->nchan, in->fs_hz);
+        fprintf(env->out, "samples    %lld per channel: %.6g s of data in %.3g s\n", nkept,
+                (double)nkept / in->fs_hz, st->wall_s);
+        fprintf(env->out, "gaps       %lld (%lld samples lost)\n", st->ngaps, st->nlost);
+        fprintf(env->out, "on disk    %lld fsyncs; data waited at most %.3f s for one\n",
+                st->nsync, st->max_unsynced_s);
+        if (a->is_tcp)
+            fprintf(env->out, "stream     %lld blocks, %lld bytes, %ld reconnection%s\n",
+                    tst->nblocks, tst->nbytes, tst->nconnects > 0 ? tst->nconnects - 1 : 0,
+                    tst->nconnects == 2 ? "" : "s");
+        if (a->is_comedi)
+            fprintf(env->out, "board      %d channels calibrated, %lld samples clipped\n",
+                    cst->calibrated, cst->nclipped);
+        fprintf(env->out, "end        %s\n", endstr);
+        fprintf(env->out, "file       %lld bytes%s\n", file_size(a->out),
+                kept ? "" : " (not written)");
+        if (note[0])
+            fprintf(env->out, "note       %s\n", note);
+    }
+    return EXIT_DONE;
+}
+
+int cmd_acquire(int argc, char **argv, const amb_env *env)
+{
+    acq_args a;
+    int pst = parse(argc, argv, env, &a);
+    if (pst >= 0)
+        return pst;
+    const char *source = a.source, *out = a.out, *daqp = a.daqp, *rigp = a.rigp;
+    double duration = a.duration;
+    int quiet = a.quiet, force = a.force;
+    int is_tcp = a.is_tcp, is_comedi = a.is_comedi;
+    char part_path[4200], keep_path[4200];
+    int status = check_outputs(&a, part_path, keep_path, sizeof part_path, env), rc;
+    if (status >= 0)
+        return status;
+    status = EXIT_DONE;
     amb_diag d;
     rig *r = NULL;
     acq_source *src = NULL;
@@ -283,23 +415,7 @@ int cmd_acquire(int argc, char **argv, const amb_env *env)
     }
     have_sig = 1;
     volatile sig_atomic_t *stop = cli_signal_flag();
-    if (is_tcp) {
-        acq_tcp_opts to = { .reconnect = reconnect, .stop = stop, .on_wait = on_wait,
-                            .wait_ctx = &wc, .stats = &tst };
-        if (reconnect && !quiet)
-            fprintf(env->err, "%s: acquire: connecting to %s (with --reconnect: waiting "
-                    "until it answers; Ctrl-C to give up)\n", env->argv0, source);
-        rc = acq_tcp_open(source, &to, &src, &d);
-    } else {
-#ifdef AMBKIT_HAVE_COMEDI
-        acq_comedi_opts co = { .stop = stop, .on_wait = on_wait, .wait_ctx = &wc,
-                               .stats = &cst };
-        rc = acq_comedi_open(daq, &co, &src, &d);
-#else
-        rc = acq_diag_put(&d, source + 7, 0, 0, -1, "this ambkit was built without "
-                          "comedilib; expected a build with libcomedi-dev installed");
-#endif
-    }
+    rc = open_source(&a, daq, stop, &wc, &tst, &cst, &src, &d, env);
     if (rc == AMB_EOF) {      /* Ctrl-C while connecting */
         fprintf(env->err, "%s: acquire: stopped before anything was recorded\n", env->argv0);
         status = EXIT_DONE;
@@ -348,33 +464,11 @@ int cmd_acquire(int argc, char **argv, const amb_env *env)
     wc.rec = NULL;
     acquire_live_end(live);
     acq_record_stats st = *acq_record_stats_get(rec);
-    int kept = 0, close_rc = AMB_OK;
+    int close_rc, kept;
     amb_diag cd;
     acq_salvage_result sr;
-    memset(&sr, 0, sizeof sr);
-    if (st.end == ACQ_RECORD_END_WRITE_ERROR) {
-        /* the writer has failed and its close would remove the .part file: take out the
-         * intact blocks first */
-        close_rc = acq_salvage_amb(part_path, out, force, &sr, &cd);
-        kept = close_rc == AMB_OK;
-        acq_writer_close(w, NULL);
-        w = NULL;
-    } else {
-        /* a second name for the data while the end marker goes on: if even that write
-         * fails, the blocks are still there to salvage */
-        int linked = link(part_path, keep_path) == 0;
-        close_rc = acq_writer_close(w, &cd);
-        w = NULL;
-        if (close_rc != AMB_OK && linked) {
-            amb_diag sd;
-            if (acq_salvage_amb(keep_path, out, force, &sr, &sd) == AMB_OK)
-                kept = 1;
-        } else {
-            kept = close_rc == AMB_OK;
-        }
-        if (linked)
-            unlink(keep_path);
-    }
+    kept = close_log(w, &st, part_path, keep_path, out, force, &sr, &close_rc, &cd);
+    w = NULL;
     if (rrc != AMB_OK)
         status = amb_env_fail(env, rrc, &rd);
     if (close_rc != AMB_OK && st.end != ACQ_RECORD_END_WRITE_ERROR)
@@ -388,49 +482,14 @@ int cmd_acquire(int argc, char **argv, const amb_env *env)
     if (is_tcp && tst.end == ACQ_TCP_END_GONE)
         fprintf(env->err, "%s: acquire: warning: the sender went away (%s); %s holds "
                 "everything received\n", env->argv0, tst.gone_why, out);
-    const char *note = acquire_live_note(live);
     const char *endstr = is_tcp && st.end == ACQ_RECORD_END_SOURCE
                              ? (tst.end == ACQ_TCP_END_GONE ? "sender gone" : "end of stream")
                              : acq_record_end_str(st.end);
     long long nkept = st.end == ACQ_RECORD_END_WRITE_ERROR ? sr.nsamp : st.nsamp;
-    if (json) {
-        json_t *o = json_pack(
-            "{s:s, s:s, s:b, s:I, s:I, s:f, s:f, s:f, s:I, s:I, s:I, s:I, s:f, s:I, s:s, "
-            "s:I, s:I, s:s, s:I}",
-            "output", out, "source", source, "complete", kept && status == EXIT_DONE,
-            "channels", (json_int_t)in->nchan, "samples", (json_int_t)nkept,
-            "fs_hz", in->fs_hz, "data_s", (double)nkept / in->fs_hz, "wall_s", st.wall_s,
-            "blocks", (json_int_t)st.nblocks, "gaps", (json_int_t)st.ngaps,
-            "samples_lost", (json_int_t)st.nlost, "syncs", (json_int_t)st.nsync,
-            "max_unsynced_s", st.max_unsynced_s, "reconnections",
-            (json_int_t)(tst.nconnects > 0 ? tst.nconnects - 1 : 0), "end", endstr,
-            "bytes_received", (json_int_t)tst.nbytes, "file_bytes",
-            (json_int_t)file_size(out), "note", note,
-            "revolutions", (json_int_t)acquire_live_revs(live));
-        int js = emit_json(env, o, "acquire");
-        if (status == EXIT_DONE)
-            status = js;
-    } else {
-        fprintf(env->out, "recorded   %s from %s\n", out, source);
-        fprintf(env->out, "channels   %zu at %.9g Hz\n", in->nchan, in->fs_hz);
-        fprintf(env->out, "samples    %lld per channel: %.6g s of data in %.3g s\n", nkept,
-                (double)nkept / in->fs_hz, st.wall_s);
-        fprintf(env->out, "gaps       %lld (%lld samples lost)\n", st.ngaps, st.nlost);
-        fprintf(env->out, "on disk    %lld fsyncs; data waited at most %.3f s for one\n",
-                st.nsync, st.max_unsynced_s);
-        if (is_tcp)
-            fprintf(env->out, "stream     %lld blocks, %lld bytes, %ld reconnection%s\n",
-                    tst.nblocks, tst.nbytes, tst.nconnects > 0 ? tst.nconnects - 1 : 0,
-                    tst.nconnects == 2 ? "" : "s");
-        if (is_comedi)
-            fprintf(env->out, "board      %d channels calibrated, %lld samples clipped\n",
-                    cst.calibrated, cst.nclipped);
-        fprintf(env->out, "end        %s\n", endstr);
-        fprintf(env->out, "file       %lld bytes%s\n", file_size(out),
-                kept ? "" : " (not written)");
-        if (note[0])
-            fprintf(env->out, "note       %s\n", note);
-    }
+    int rs = report(env, &a, in, &st, &tst, &cst, live, nkept, kept && status == EXIT_DONE,
+                    kept, endstr);
+    if (status == EXIT_DONE)
+        status = rs;
 done:
     acq_record_free(rec);
     acquire_live_free(live);
