@@ -33,7 +33,7 @@ const char cmd_campbell_help[] =
     "  --stiffness K      isotropic spring on each bearing axis, N/m\n"
     "  --controller       the PID-controlled magnetic bearings (default)\n"
     "  --count N          mode numbers followed (each a forward and a backward branch\n"
-    "                     once spinning); default 6\n"
+    "                     once spinning), 1 to 1000; default 6\n"
     "  --undamped         leave out the structural damping\n"
     "  --refine K         split every shaft element into K; default 1\n"
     "  --json             one JSON document (branches with frequency_rad_per_s per speed)\n"

@@ -34,7 +34,7 @@ const char cmd_modes_help[] =
     "\n"
     "options:\n"
     "  --speed W      rotor speed, rad/s, or with a unit ('3000rpm', '50Hz'); default 0\n"
-    "  --count N      mode numbers shown; default 10\n"
+    "  --count N      mode numbers shown, 1 to 1000; default 10\n"
     "  --shapes       also print each mode's shape: x and y at every node (largest\n"
     "                 translation = 1; amplitude and phase in deg)\n"
     "  --undamped     leave out the structural damping\n"
