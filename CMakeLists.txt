@@ -45,10 +45,13 @@ find_library(BLAS_LIB NAMES openblas blas REQUIRED)
 find_library(ARPACK_LIB arpack REQUIRED)
 find_library(MATH_LIB m)
 
+# Dense (LAPACK, what balance/ needs) and sparse + dense (SuiteSparse, ARPACK: ident/).
+add_library(amb_lapack INTERFACE)
+target_link_libraries(amb_lapack INTERFACE ${LAPACKE_LIB} ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
 add_library(amb_linalg INTERFACE)
 target_include_directories(amb_linalg INTERFACE ${SUITESPARSE_INCLUDE_DIR})
 target_link_libraries(amb_linalg INTERFACE ${UMFPACK_LIB} ${CHOLMOD_LIB} ${SSCONFIG_LIB}
-  ${ARPACK_LIB} ${LAPACKE_LIB} ${LAPACK_LIB} ${BLAS_LIB} ${MATH_LIB})
+  ${ARPACK_LIB} amb_lapack)
 
 enable_testing()
 

@@ -3,4 +3,4 @@
 file(GLOB BAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 add_library(amb_balance STATIC ${BAL_SOURCES})
 target_include_directories(amb_balance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(amb_balance PUBLIC amb_base amb_linalg)
+target_link_libraries(amb_balance PUBLIC amb_base amb_lapack)
