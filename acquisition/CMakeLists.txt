@@ -1,4 +1,6 @@
 # amb_acq: readers, calibration, keyphasor and angle, synchronous vectors, spectra.
+# base/ is the bottom layer every stage links (its own target, amb_base).
+add_subdirectory(base)
 file(GLOB ACQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 if(NOT COMEDI_FOUND)
   list(FILTER ACQ_SOURCES EXCLUDE REGEX "acq_comedi\\.c$")
@@ -7,7 +9,7 @@ add_library(amb_acq STATIC ${ACQ_SOURCES})
 target_include_directories(amb_acq PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)   # crc32 of .amb blocks, folded
-target_link_libraries(amb_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB
+target_link_libraries(amb_acq PUBLIC amb_base PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB
                       PkgConfig::ISAL ${MATH_LIB})
 if(COMEDI_FOUND)
   target_link_libraries(amb_acq PUBLIC PkgConfig::COMEDI)
