@@ -31,7 +31,9 @@ typedef struct csv {
     char sep;
     size_t ncol;
     double *to_si;             /* ncol */
+    long *hcol;                /* ncol: column of each header cell */
     int tcol;                  /* time column, -1 if none */
+    int index_col;             /* 1: column 1 is an index (pandas), not delivered */
     double prev_t;             /* s, time of the last row delivered or parsed */
     int have_prev;
     double dt_lo, dt_hi;       /* s, allowed time step (0, 0: not known yet) */
@@ -363,6 +365,7 @@ static void csv_close(void *impl)
     amb_free(c->first_lines);
     amb_free(c->chan);
     amb_free(c->to_si);
+    amb_free(c->hcol);
     amb_free(c->buf);
     amb_free(c);
 }
@@ -406,15 +409,16 @@ static int parse_meta(csv *c, const char *ls, const char *le, amb_diag *d)
 }
 
 /* Choose the separator the header row uses: the most frequent of , \t ; outside
- * brackets (ties in that order); a single column reads as comma separated. */
+ * brackets and parentheses (ties in that order); a single column reads as comma
+ * separated. */
 static char detect_sep(const char *ls, const char *le)
 {
     size_t n[3] = { 0, 0, 0 };
     int depth = 0;
     for (const char *p = ls; p < le; p++) {
-        if (*p == '[')
+        if (*p == '[' || *p == '(')
             depth++;
-        else if (*p == ']' && depth > 0)
+        else if ((*p == ']' || *p == ')') && depth > 0)
             depth--;
         else if (!depth) {
             n[0] += *p == ',';
@@ -428,6 +432,133 @@ static char detect_sep(const char *ls, const char *le)
         if (n[i] > n[best])
             best = i;
     return seps[best];
+}
+
+/* [s, e) is a unit of the table (blanks around it allowed)? */
+static int known_unit(const char *s, const char *e)
+{
+    while (s < e && *s == ' ')
+        s++;
+    while (e > s && e[-1] == ' ')
+        e--;
+    char u[ACQ_UNIT_MAX];
+    acq_quantity q;
+    double f;
+    if (e - s >= ACQ_UNIT_MAX)
+        return 0;
+    memcpy(u, s, (size_t)(e - s));
+    u[e - s] = '\0';
+    return acq_channel_unit(u, &q, &f) == AMB_OK;
+}
+
+/* Where the unit of header cell [s, e) is: name [unit], name (unit) (the unit must be
+ * one of the table), or name/unit and name in unit (only when it is one: otherwise the
+ * '/' or the word belongs to the name). Sets *ne (end of the name), *us, *ue (the unit,
+ * us == ue: none) and returns the bracket that opens it ('[', '(', or 0). */
+static char cell_unit(const char *s, const char *e, const char **ne, const char **us,
+                      const char **ue)
+{
+    *ne = e;
+    *us = *ue = e;
+    if (e > s && (e[-1] == ']' || e[-1] == ')')) {
+        char open = e[-1] == ']' ? '[' : '(';
+        const char *br = NULL;
+        for (const char *q = s; q < e - 1; q++)
+            if (*q == open)
+                br = q;                     /* the last one: "speed[rad/s]" */
+        if (br) {
+            *ne = br;
+            *us = br + 1;
+            *ue = e - 1;
+            return open;
+        }
+    }
+    for (const char *q = s; q + 3 < e; q++)  /* "time in ms" */
+        if (q > s && q[0] == ' ' && q[1] == 'i' && q[2] == 'n' && q[3] == ' '
+            && known_unit(q + 4, e)) {
+            *ne = q;
+            *us = q + 4;
+            *ue = e;
+            return 0;
+        }
+    for (const char *q = s; q < e; q++)      /* "xA/um", "speed/rad/s" */
+        if (*q == '/' && q > s && known_unit(q + 1, e)) {
+            *ne = q;
+            *us = q + 1;
+            *ue = e;
+            return 0;
+        }
+    return 0;
+}
+
+/* A pandas index column: the first column, unnamed, "index" or "Unnamed: 0", no unit. */
+static int is_index(size_t i, const char *s, const char *ne, const char *us, const char *ue)
+{
+    size_t n = (size_t)(ne - s);
+    return i == 0 && us == ue && (n == 0 || (n == 5 && strncasecmp(s, "index", 5) == 0)
+                                  || (n == 10 && memcmp(s, "Unnamed: 0", 10) == 0));
+}
+
+/* One header cell [s, e) (blanks and quotes off) into column i. */
+static int header_cell(csv *c, size_t i, const char *ls, const char *s, const char *e,
+                       amb_diag *d)
+{
+    long col = (long)(s - ls) + 1;
+    const char *ne, *us, *ue;
+    char open = cell_unit(s, e, &ne, &us, &ue);
+    while (ne > s && (ne[-1] == ' ' || ne[-1] == '\t'))
+        ne--;
+    char nm[ACQ_NAME_MAX], un[ACQ_UNIT_MAX];
+    if (is_index(i, s, ne, us, ue)) {
+        c->index_col = 1;
+        snprintf(nm, sizeof nm, "%s", "index");
+    } else {
+        if (ne == s)
+            return acq_diag_put(d, c->name, c->line, col, -1,
+                                "column %zu has no name; expected name[unit]", i + 1);
+        if ((size_t)(ne - s) >= ACQ_NAME_MAX)
+            return acq_diag_put(d, c->name, c->line, col, -1,
+                                "column name of %zu bytes; expected at most %d",
+                                (size_t)(ne - s), ACQ_NAME_MAX - 1);
+        for (const char *q = s; q < ne; q++)
+            if (*q == '[' || *q == '(')
+                return acq_diag_put(d, c->name, c->line, (long)(q - ls) + 1, -1,
+                                    "unit of column %zu is not closed; expected name[unit] "
+                                    "or name (unit) and nothing after the bracket", i + 1);
+        for (const char *q = s; q < ne; q++)
+            if ((unsigned char)*q < 0x20 || *q == 0x7f || *q == '"' || *q == ']')
+                return acq_diag_put(d, c->name, c->line, (long)(q - ls) + 1, -1,
+                                    "control character, quote or bracket in column name %zu; "
+                                    "expected name[unit], name (unit), name/unit or name in "
+                                    "unit", i + 1);
+        memcpy(nm, s, (size_t)(ne - s));
+        nm[ne - s] = '\0';
+    }
+    while (us < ue && *us == ' ')
+        us++;
+    while (ue > us && ue[-1] == ' ')
+        ue--;
+    size_t ul = (size_t)(ue - us);
+    if (ul < ACQ_UNIT_MAX) {
+        memcpy(un, us, ul);
+        un[ul] = '\0';
+    }
+    if (ul >= ACQ_UNIT_MAX || acq_channel_set(&c->chan[i], nm, un) != AMB_OK)
+        return acq_diag_put(d, c->name, c->line, (long)(us - ls) + 1, -1,
+                            "unknown unit '%c%.*s%c' of column '%s'; expected %s",
+                            open ? open : '\'', (int)(ul > 16 ? 16 : ul), us,
+                            open == '[' ? ']' : open ? ')' : '\'', nm,
+                            acq_channel_known_units());
+    c->hcol[i] = col;
+    for (size_t j = 0; j < i; j++)
+        if (strcmp(c->chan[j].name, nm) == 0)
+            return acq_diag_put(d, c->name, c->line, col, -1,
+                                "column name '%s' given twice (columns %zu and %zu); "
+                                "expected distinct names", nm, j + 1, i + 1);
+    if (c->tcol < 0 && c->chan[i].quantity == ACQ_Q_TIME)
+        c->tcol = (int)i;
+    c->to_si[i] = c->chan[i].to_si;
+    return AMB_OK;
 }
 
 static int parse_header(csv *c, const char *ls, const char *le, amb_diag *d)
@@ -449,7 +580,8 @@ static int parse_header(csv *c, const char *ls, const char *le, amb_diag *d)
     }
     c->chan = amb_calloc(ncol, sizeof *c->chan);
     c->to_si = amb_calloc(ncol, sizeof *c->to_si);
-    if (!c->chan || !c->to_si)
+    c->hcol = amb_calloc(ncol, sizeof *c->hcol);
+    if (!c->chan || !c->to_si || !c->hcol)
         return AMB_ENOMEM;
     c->ncol = ncol;
     c->tcol = -1;
@@ -458,8 +590,8 @@ static int parse_header(csv *c, const char *ls, const char *le, amb_diag *d)
         const char *fe = p;
         int depth = 0;
         while (fe < le && (*fe != c->sep || depth)) {
-            depth += *fe == '[';
-            depth -= *fe == ']' && depth > 0;
+            depth += *fe == '[' || *fe == '(';
+            depth -= (*fe == ']' || *fe == ')') && depth > 0;
             fe++;
         }
         const char *s = p, *e = fe;
@@ -471,58 +603,9 @@ static int parse_header(csv *c, const char *ls, const char *le, amb_diag *d)
             s++;
             e--;
         }
-        long col = (long)(s - ls) + 1;
-        const char *br = memchr(s, '[', (size_t)(e - s));
-        const char *ne = br ? br : e;
-        while (ne > s && (ne[-1] == ' ' || ne[-1] == '\t'))
-            ne--;
-        char nm[ACQ_NAME_MAX], un[ACQ_UNIT_MAX];
-        if (ne == s)
-            return acq_diag_put(d, c->name, c->line, col, -1,
-                                "column %zu has no name; expected name[unit]", i + 1);
-        if ((size_t)(ne - s) >= ACQ_NAME_MAX)
-            return acq_diag_put(d, c->name, c->line, col, -1,
-                                "column name of %zu bytes; expected at most %d",
-                                (size_t)(ne - s), ACQ_NAME_MAX - 1);
-        for (const char *q = s; q < ne; q++)
-            if ((unsigned char)*q < 0x20 || *q == 0x7f || *q == '"' || *q == ']')
-                return acq_diag_put(d, c->name, c->line, (long)(q - ls) + 1, -1,
-                                    "control character, quote or ']' in column name %zu; "
-                                    "expected name[unit]", i + 1);
-        memcpy(nm, s, (size_t)(ne - s));
-        nm[ne - s] = '\0';
-        un[0] = '\0';
-        if (br) {
-            const char *us = br + 1, *ue = memchr(us, ']', (size_t)(e - us));
-            if (!ue || ue + 1 != e)
-                return acq_diag_put(d, c->name, c->line, (long)(br - ls) + 1, -1,
-                                    "unit of column '%s' is not closed; expected name[unit] "
-                                    "and nothing after ']'", nm);
-            while (us < ue && *us == ' ')
-                us++;
-            const char *uend = ue;
-            while (uend > us && uend[-1] == ' ')
-                uend--;
-            size_t ul = (size_t)(uend - us);
-            if (ul < ACQ_UNIT_MAX) {
-                memcpy(un, us, ul);
-                un[ul] = '\0';
-            }
-            if (ul >= ACQ_UNIT_MAX || acq_channel_set(&c->chan[i], nm, un) != AMB_OK)
-                return acq_diag_put(d, c->name, c->line, (long)(br - ls) + 2, -1,
-                                    "unknown unit '[%.*s]' of column '%s'; expected %s",
-                                    (int)(ul > 16 ? 16 : ul), us, nm, acq_channel_known_units());
-        } else if (acq_channel_set(&c->chan[i], nm, "") != AMB_OK) {
-            return AMB_EINTERNAL;
-        }
-        for (size_t j = 0; j < i; j++)
-            if (strcmp(c->chan[j].name, nm) == 0)
-                return acq_diag_put(d, c->name, c->line, col, -1,
-                                    "column name '%s' given twice (columns %zu and %zu); "
-                                    "expected distinct names", nm, j + 1, i + 1);
-        if (c->tcol < 0 && c->chan[i].quantity == ACQ_Q_TIME)
-            c->tcol = (int)i;
-        c->to_si[i] = c->chan[i].to_si;
+        int rc = header_cell(c, i, ls, s, e, d);
+        if (rc != AMB_OK)
+            return rc;
         p = fe < le ? fe + 1 : fe;
     }
     if (c->tcol < 0)   /* an unlabelled "t" or "time" column is the time in s */
@@ -678,6 +761,8 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
     c->info.nmeta = c->meta.n;
     c->info.meta = c->meta.item;
     c->info.format = "csv";
+    c->info.header_line = header_line;
+    c->info.header_col = c->hcol;
     return acq_source_wrap(&csv_backend, c, &c->info, out);
 fail:
     csv_close(c);

@@ -7,6 +7,7 @@
 #include <matio.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 #include <sys/stat.h>
@@ -61,14 +62,23 @@ static int vector_len(const matvar_t *v, size_t *n)
     return *n >= 1;
 }
 
-/* Values [pos, pos + cnt) of v as doubles. */
+/* Values [pos, pos + cnt) of v as doubles: from its data if the variable was read whole
+ * (a compressed v5 file), else through matio's linear read. */
 static int read_values(matsrc *m, matvar_t *v, size_t pos, size_t cnt, double *out)
 {
-    if (pos > INT32_MAX || cnt > INT32_MAX)
-        return -1;
-    if (Mat_VarReadDataLinear(m->mat, v, m->tmp, (int)pos, 1, (int)cnt) != 0)
-        return -1;
     const unsigned char *t = m->tmp;
+    if (v->data) {
+        size_t esz = Mat_SizeOfClass(v->class_type), n = 0;
+        if (esz == 0 || !vector_len(v, &n) || pos > n || cnt > n - pos
+            || v->nbytes < (pos + cnt) * esz)
+            return -1;
+        t = (const unsigned char *)v->data + pos * esz;
+    } else {
+        if (pos > INT32_MAX || cnt > INT32_MAX)
+            return -1;
+        if (Mat_VarReadDataLinear(m->mat, v, m->tmp, (int)pos, 1, (int)cnt) != 0)
+            return -1;
+    }
 #define CONV(T) do { const T *p = (const T *)(const void *)t; \
         for (size_t i = 0; i < cnt; i++) out[i] = (double)p[i]; } while (0)
     switch (v->class_type) {
@@ -255,45 +265,65 @@ static int meta_var(matsrc *m, matvar_t *v, amb_diag *d)
     return rc;
 }
 
-/* "Platform/Model Root/\"xA[mm]\"" -> name "xA", unit "mm". */
-static int dspace_name(matsrc *m, const char *text, size_t k, acq_channel *ch, amb_diag *d)
+/* [*b, *e) without blanks (and the double quotes ControlDesk puts around names) at
+ * either end. */
+static void trim(char **b, char **e)
 {
-    const char *s = strrchr(text, '/');
-    s = s ? s + 1 : text;
+    while (*b < *e && (**b == ' ' || **b == '"'))
+        (*b)++;
+    while (*e > *b && ((*e)[-1] == ' ' || (*e)[-1] == '"'))
+        (*e)--;
+}
+
+/* A ControlDesk signal name: "Model Root/Sensors/xA" is xA; a trailing [unit] is the unit
+ * even with a '/' in it ("Model Root/Sensors/\"speed[rad/s]\"" is speed in rad/s);
+ * without one, `unit_field` (Y(k).Unit, NULL if absent) is. Quotes and blanks trimmed. */
+static int dspace_name(matsrc *m, const char *text, const char *unit_field, size_t k,
+                       acq_channel *ch, amb_diag *d)
+{
     char clean[TEXT_MAX];
     size_t n = 0;
-    for (; *s && n + 1 < sizeof clean; s++)
-        if (*s != '"' && *s != '\n')
+    for (const char *s = text; *s && n + 1 < sizeof clean; s++)
+        if (*s != '"' && *s != '\n' && *s != '\r')
             clean[n++] = *s;
     clean[n] = '\0';
     char *b = clean, *e = clean + n;
-    while (b < e && *b == ' ')
-        b++;
-    while (e > b && e[-1] == ' ')
-        e--;
-    *e = '\0';
+    trim(&b, &e);
     char unit[TEXT_MAX] = "";
-    char *br = strrchr(b, '[');
-    if (br && e > br && e[-1] == ']') {
-        e[-1] = '\0';
-        snprintf(unit, sizeof unit, "%s", br + 1);
-        char *ue = unit + strlen(unit);
-        while (ue > unit && ue[-1] == ' ')
-            *--ue = '\0';
-        char *us = unit;
-        while (*us == ' ')
+    char *br = NULL;
+    if (e > b && e[-1] == ']')
+        for (char *q = b; q < e - 1; q++)
+            if (*q == '[')
+                br = q;
+    if (br) {
+        char *us = br + 1, *ue = e - 1;
+        trim(&us, &ue);
+        snprintf(unit, sizeof unit, "%.*s", (int)(ue - us), us);
+        e = br;
+    } else if (unit_field) {
+        char tmp[TEXT_MAX];
+        snprintf(tmp, sizeof tmp, "%s", unit_field);
+        char *us = tmp, *ue = tmp + strlen(tmp);
+        trim(&us, &ue);
+        if (ue - us >= 2 && *us == '[' && ue[-1] == ']') {
             us++;
-        memmove(unit, us, strlen(us) + 1);
-        *br = '\0';
-        for (char *q = br; q > b && q[-1] == ' ';)
-            *--q = '\0';
+            ue--;
+            trim(&us, &ue);
+        }
+        snprintf(unit, sizeof unit, "%.*s", (int)(ue - us), us);
     }
+    for (char *q = b; q < e; q++)   /* the last path component */
+        if (*q == '/')
+            b = q + 1;
+    trim(&b, &e);
+    *e = '\0';
     if (!*b || strlen(b) >= ACQ_NAME_MAX)
         return acq_diag_put(d, m->name, 0, 0, -1, "signal Y(%zu) name '%.60s' is empty or longer "
                             "than %d bytes", k + 1, text, ACQ_NAME_MAX - 1);
     if (strlen(unit) >= ACQ_UNIT_MAX || acq_channel_set(ch, b, unit) != AMB_OK)
-        return acq_diag_put(d, m->name, 0, 0, -1, "signal Y(%zu) '%s': unknown unit '[%.16s]'; "
-                            "expected %s", k + 1, b, unit, acq_channel_known_units());
+        return acq_diag_put(d, m->name, 0, 0, -1, "signal Y(%zu) '%s': unknown unit '[%.16s]'%s; "
+                            "expected %s", k + 1, b, unit, br || !unit_field ? "" : " (its Unit)",
+                            acq_channel_known_units());
     return AMB_OK;
 }
 
@@ -318,10 +348,6 @@ static int alloc_chans(matsrc *m, size_t n)
 
 static int open_dspace(matsrc *m, matvar_t *rec, amb_diag *d)
 {
-    if (rec->compression != MAT_COMPRESSION_NONE)
-        return acq_diag_put(d, m->name, 0, 0, -1, "dSPACE recording '%s' is in a compressed v5 "
-                            "file, whose struct fields matio cannot read; expected it saved "
-                            "with -v7.3 or -v6", rec->name);
     matvar_t *X = Mat_VarGetStructFieldByName(rec, "X", 0);
     matvar_t *Y = Mat_VarGetStructFieldByName(rec, "Y", 0);
     size_t ny = Mat_VarGetSize(Y) ? Y->dims[0] * Y->dims[1] : 0, n;
@@ -349,7 +375,16 @@ static int open_dspace(matsrc *m, matvar_t *rec, amb_diag *d)
         if (field_text(m, nm, text, sizeof text) != 0)
             return acq_diag_put(d, m->name, 0, 0, -1, "dSPACE recording '%s': Y(%zu).Name is "
                                 "not text; expected the signal's name", rec->name, k + 1);
-        rc = dspace_name(m, text, k, &m->chan[k + 1], d);
+        matvar_t *uv = Mat_VarGetStructFieldByName(Y, "Unit", k);
+        char *unit = NULL;
+        if (uv && uv->class_type == MAT_C_CHAR) {
+            if (!(unit = amb_alloc(TEXT_MAX, 1)))
+                return AMB_ENOMEM;
+            if (field_text(m, uv, unit, TEXT_MAX) != 0)
+                unit[0] = '\0';
+        }
+        rc = dspace_name(m, text, unit, k, &m->chan[k + 1], d);
+        amb_free(unit);
         if (rc != AMB_OK)
             return rc;
         if (!dv || !vector_len(dv, &n) || n != m->n)
@@ -509,9 +544,9 @@ static int mat_next(void *impl, acq_block *b, amb_diag *dd)
     for (size_t c = 0; c < m->info.nchan; c++) {
         double *x = b->x + c * b->stride;
         if (read_values(m, m->var[c], m->pos, cnt, x) != 0) {
-            rc = acq_diag_put(d, m->name, 0, 0, -1, "cannot read samples %zu to %zu of '%s' "
-                              "(matio reads no struct fields of compressed v5 files: save with "
-                              "-v7.3 or -v6)", m->pos, m->pos + cnt - 1, m->chan[c].name);
+            rc = acq_diag_put(d, m->name, 0, 0, -1, "cannot read samples %zu to %zu of '%s'; "
+                              "expected a readable numeric vector", m->pos, m->pos + cnt - 1,
+                              m->chan[c].name);
             goto fail;
         }
         const double s = m->chan[c].to_si;
@@ -568,6 +603,62 @@ static void mat_close(void *impl)
     amb_free(m);
 }
 
+/* The memory limit for compressed v5 variables read whole, bytes: AMBKIT_MAT_MAX_MIB
+ * (MiB) from the environment, else ACQ_MAT_MAX_MIB. 0 if the setting is not a number. */
+static double whole_limit(void)
+{
+    const char *e = getenv("AMBKIT_MAT_MAX_MIB");
+    double v = ACQ_MAT_MAX_MIB;
+    if (e && *e) {
+        const char *end;
+        if (acq_num_parse(e, e + strlen(e), &v, &end) != ACQ_NUM_OK || *end || !(v > 0))
+            return 0;
+    }
+    return v * 1048576.0;
+}
+
+/* A variable the reader needs whole: a struct (a dSPACE recording, units, meta) or a
+ * numeric vector of two or more samples (a channel). */
+static int wanted(matvar_t *v)
+{
+    size_t n;
+    return v->class_type == MAT_C_STRUCT || (vector_len(v, &n) && n >= 2);
+}
+
+/* matio reads the fields of compressed v5 structs only with the whole variable, and
+ * re-inflates a compressed vector from its start for every partial read: so compressed
+ * variables are read whole, within the memory limit (their uncompressed size, summed). */
+static int read_compressed(matsrc *m, amb_diag *d)
+{
+    double need = 0, limit = whole_limit();
+    for (size_t i = 0; i < m->nkeep; i++)
+        if (m->keep[i]->compression != MAT_COMPRESSION_NONE && wanted(m->keep[i]))
+            need += (double)Mat_VarGetSize(m->keep[i]);
+    if (need == 0)
+        return AMB_OK;
+    if (limit == 0)
+        return acq_diag_put(d, m->name, 0, 0, -1, "AMBKIT_MAT_MAX_MIB='%.20s'; expected a "
+                            "memory limit in MiB > 0", getenv("AMBKIT_MAT_MAX_MIB"));
+    if (need > limit)
+        return acq_diag_put(d, m->name, 0, 0, -1, "a compressed (v7) .mat is read whole and this "
+                            "one needs %.3g MiB, above the limit of %.3g MiB; expected a "
+                            "smaller file, a higher AMBKIT_MAT_MAX_MIB, or the file saved with "
+                            "-v7.3 or -v6 (read in blocks)", need / 1048576.0,
+                            limit / 1048576.0);
+    for (size_t i = 0; i < m->nkeep; i++) {
+        matvar_t *v = m->keep[i];
+        if (v->compression == MAT_COMPRESSION_NONE || !wanted(v) || !v->name)
+            continue;
+        matvar_t *w = Mat_VarRead(m->mat, v->name);
+        if (!w)
+            return acq_diag_put(d, m->name, 0, 0, -1, "cannot read the compressed variable "
+                                "'%.60s' whole; expected a readable MAT v5 file", v->name);
+        Mat_VarFree(v);
+        m->keep[i] = w;
+    }
+    return AMB_OK;
+}
+
 static const acq_backend mat_backend = { "mat", mat_next, mat_close };
 
 int acq_mat_open(const char *path, acq_source **out, amb_diag *diag)
@@ -610,9 +701,12 @@ int acq_mat_open(const char *path, acq_source **out, amb_diag *diag)
             goto fail;
         }
         m->keep[m->nkeep++] = v;
-        if (!rec && is_dspace(v))
-            rec = v;
     }
+    if ((rc = read_compressed(m, diag)) != AMB_OK)
+        goto fail;
+    for (size_t i = 0; i < m->nkeep && !rec; i++)
+        if (is_dspace(m->keep[i]))
+            rec = m->keep[i];
     for (size_t i = 0; i < m->nkeep; i++)
         if (m->keep[i]->name && strcmp(m->keep[i]->name, "meta") == 0
             && (rc = meta_var(m, m->keep[i], diag)) != AMB_OK)

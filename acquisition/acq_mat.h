@@ -11,10 +11,11 @@
  *    struct `meta` (char or numeric scalar fields), and numeric scalars (fs_hz = 5000)
  *    taken as metadata.
  * The sample rate comes from fs_hz in the metadata, else from the time vector.
- * Channels are read block by block with matio's linear reads (v5 uncompressed, v7.3);
- * in compressed v5 files each block re-inflates its variable from the start (slow for
- * long logs), and matio cannot read struct fields of compressed v5 files at all (the
- * reader says so: save with -v7.3 or -v6).
+ * Channels are read block by block with matio's linear reads in v6 and v7.3 files.
+ * Compressed v5 files (MATLAB's default `save`) are read whole into memory when opened
+ * (matio reads struct fields of compressed variables only so): the variables used, at
+ * their uncompressed size, within a limit of AMBKIT_MAT_MAX_MIB MiB from the
+ * environment (default ACQ_MAT_MAX_MIB), else an error saying how much is needed.
  * The writer (acq_mat_writer.c) writes the plain layout as MAT 7.3 (HDF5), appending
  * each block to the channels' variables, so it runs in bounded memory too.
  */
@@ -26,6 +27,8 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+#define ACQ_MAT_MAX_MIB 1024   /* MiB: default limit for a compressed v5 file read whole */
 
 int acq_mat_open(const char *path, acq_source **out, amb_diag *diag);
 

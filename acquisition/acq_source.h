@@ -74,6 +74,10 @@ typedef struct acq_info {
     size_t nmeta;
     acq_meta_item *meta;       /* nmeta, in file order */
     const char *format;        /* "csv", "mat", "amb", "tcp", "comedi" */
+    const char *assumed;       /* what the reader assumed, for people ("';' separated,
+                                * decimal comma"); NULL: nothing worth saying */
+    long header_line;          /* the line of a CSV header row, 0: none */
+    const long *header_col;    /* nchan: column of each channel's header cell, or NULL */
 } acq_info;
 
 /* A block of samples: channel c, sample i is x[c * stride + i], i < nsamp. */

@@ -75,6 +75,8 @@ extern const acq_writer_backend acq_csv_writer, acq_amb_writer, acq_mat_writer;
 int acq_channel_set(acq_channel *ch, const char *name, const char *unit);
 /* "m, mm, um, s, ..." for messages that say which units are expected. */
 const char *acq_channel_known_units(void);
+/* The quantity of unit tag `unit` and its factor to SI; AMB_EINPUT if unknown. */
+int acq_channel_unit(const char *unit, acq_quantity *q, double *to_si);
 /* "length", "speed", ... (ACQ_Q_NONE: "none"). */
 const char *acq_quantity_name(acq_quantity q);
 

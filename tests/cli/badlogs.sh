@@ -25,7 +25,7 @@ bad inf.csv        "$H\nt[s],x[V]\n0,1\n0.1,-Inf\n"           ':4:5: NaN or Inf 
 bad back.csv       "$H\nt[s],x[V]\n0,1\n0.1,1\n0.05,1\n"      ':5:1: time 0\.05 s is before the previous sample'
 bad repeat.csv     "$H\nt[s],x[V]\n0,1\n0.1,1\n0.1,1\n"       ':5:1: time 0\.1 s repeats'
 bad norate.csv     "x[V],y[V]\n0,1\n1,2\n"                    ':1: sample rate missing: no .# fs_hz: \.\.\.. metadata line and no time column'
-bad unit.csv       "$H\nt[s],x[furlong]\n0,1\n"               ":2:8: unknown unit '\[furlong\]' of column 'x'; expected m, mm, um"
+bad unit.csv       "$H\nt[s],x[furlong]\n0,1\n"               ":2:8: unknown unit '\[furlong\]' of column 'x'; expected s, ms, us, m, mm, um"
 bad comma.csv      "$H\nt[s];x[V]\n0;1,5\n"                   ':3:4: decimal comma in column 2'
 # the errors after good rows come after the good rows: info says how far it got
 printf "$H\nt[s],x[V]\n0,1\n0.1,2\n0.2,x\n" > "$TMP/late.csv"

@@ -24,6 +24,18 @@ static void assert_close(double got, double want, double rel)
     }
 }
 
+/* Open path, which must succeed (the reader's message if not). */
+static acq_source *open_ok(const char *path)
+{
+    acq_source *s = NULL;
+    amb_diag d;
+    if (acq_source_open(path, &s, &d) != AMB_OK) {
+        print_error("%s: %s\n", path, d.what);
+        fail();
+    }
+    return s;
+}
+
 static matvar_t *text_var(const char *name, const char *s)
 {
     size_t dims[2] = { 1, strlen(s) };
@@ -41,39 +53,51 @@ static double sig(int k, size_t i)
     return k == 0 ? (double)i / 1000.0 : (double)k * 0.5 + 1e-3 * (double)(i % 1000);
 }
 
-/* rec.X.Name = 'Time', rec.X.Data = t; rec.Y(k).Name = path with [unit], rec.Y(k).Data */
-static void write_dspace(const char *path, enum mat_ft ver, const char *const *names, size_t ny,
-                         size_t n, int compress)
+/* rec.X.Name = 'Time', rec.X.Data = t; rec.Y(k).Name = path with [unit], rec.Y(k).Data,
+ * rec.Y(k).Unit = units[k] (no Unit field if units is NULL) */
+static void write_dspace_u(const char *path, enum mat_ft ver, const char *const *names,
+                           const char *const *units, size_t ny, size_t n, int compress)
 {
     mat_t *m = Mat_CreateVer(path, NULL, ver);
     assert_non_null(m);
     const char *top[] = { "X", "Y", "Description", NULL };
-    const char *xf[] = { "Name", "Type", "Data", NULL };
+    const char *xf[] = { "Name", "Type", "Data", "Unit", NULL };
     size_t one[2] = { 1, 1 }, yd[2] = { 1, ny };
     matvar_t *rec = Mat_VarCreateStruct2("rec", 2, one, top);
     matvar_t *X = Mat_VarCreateStruct2("X", 2, one, xf);
-    matvar_t *Y = Mat_VarCreateStruct2("Y", 2, yd, xf);
+    matvar_t *Y = units ? Mat_VarCreateStruct2("Y", 2, yd, xf)
+                        : Mat_VarCreateStruct("Y", 2, yd, xf, 3);
     double *x = malloc(n * sizeof *x);
     for (size_t i = 0; i < n; i++)
         x[i] = sig(0, i);
     Mat_VarSetStructFieldByName(X, "Name", 0, text_var(NULL, "Time"));
     Mat_VarSetStructFieldByName(X, "Data", 0, vec(NULL, x, n));
+    Mat_VarSetStructFieldByName(X, "Unit", 0, text_var(NULL, "s"));
     for (size_t k = 0; k < ny; k++) {
         for (size_t i = 0; i < n; i++)
             x[i] = sig((int)k + 1, i);
         Mat_VarSetStructFieldByName(Y, "Name", k, text_var(NULL, names[k]));
         Mat_VarSetStructFieldByName(Y, "Data", k, vec(NULL, x, n));
+        Mat_VarSetStructFieldByName(Y, "Type", k, text_var(NULL, "Continuous"));
+        if (units)
+            Mat_VarSetStructFieldByName(Y, "Unit", k, text_var(NULL, units[k]));
     }
     Mat_VarSetStructFieldByName(rec, "X", 0, X);
     Mat_VarSetStructFieldByName(rec, "Y", 0, Y);
     Mat_VarSetStructFieldByName(rec, "Description", 0, text_var(NULL, "test recording"));
     assert_int_equal(Mat_VarWrite(m, rec, compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE), 0);
     matvar_t *meta = text_var("meta", "kp_r: 18400\noperator: J. Li");
-    assert_int_equal(Mat_VarWrite(m, meta, MAT_COMPRESSION_NONE), 0);
+    assert_int_equal(Mat_VarWrite(m, meta, compress ? MAT_COMPRESSION_ZLIB : MAT_COMPRESSION_NONE), 0);
     Mat_VarFree(meta);
     Mat_VarFree(rec);
     Mat_Close(m);
     free(x);
+}
+
+static void write_dspace(const char *path, enum mat_ft ver, const char *const *names, size_t ny,
+                         size_t n, int compress)
+{
+    write_dspace_u(path, ver, names, NULL, ny, n, compress);
 }
 
 static void test_dspace(void **state)
@@ -85,9 +109,8 @@ static void test_dspace(void **state)
     for (int v = 0; v < 2; v++) {
         const char *path = tmp_path(v ? "ds73.mat" : "ds5.mat");
         write_dspace(path, vers[v], names, 3, N, 0);
-        acq_source *s = NULL;
+        acq_source *s = open_ok(path);
         amb_diag d;
-        assert_int_equal(acq_source_open(path, &s, &d), AMB_OK);
         const acq_info *in = acq_source_info(s);
         assert_string_equal(in->format, "mat");
         assert_int_equal(in->nchan, 4);
@@ -122,18 +145,106 @@ static void test_dspace(void **state)
         acq_block_release(&b);
         acq_source_close(s);
     }
-    /* compressed v5: matio cannot read the fields; said so, not crashed */
-    const char *path = tmp_path("dsz.mat");
-    write_dspace(path, MAT_FT_MAT5, names, 3, 100, 1);
     acq_source *s = NULL;
     amb_diag d;
-    assert_int_equal(acq_source_open(path, &s, &d), AMB_EINPUT);
-    assert_non_null(strstr(d.what, "compressed"));
+    const char *path = tmp_path("ds73.mat");
     /* a bad unit in a signal name */
     static const char *const bad[] = { "x[furlong]" };
     write_dspace(path, MAT_FT_MAT73, bad, 1, 10, 0);
     assert_int_equal(acq_source_open(path, &s, &d), AMB_EINPUT);
     assert_non_null(strstr(d.what, "unknown unit '[furlong]'"));
+}
+
+/* Names and units as ControlDesk writes them: block paths, the unit in Y(k).Unit or in
+ * brackets at the end of the name with a '/' in it, quotes around the name; compressed
+ * (MATLAB's default save) and not. */
+static void test_dspace_controldesk(void **state)
+{
+    (void)state;
+    static const char *const names[] = { "Model Root/Sensors/xA", " \"Model Root/Sensors/speed[rad/s]\"",
+                                         "Model Root/Sensors/yA", "Platform/Model Root/\"key\"",
+                                         "Model Root/Sensors/n[rpm]" };
+    static const char *const units[] = { "mm", "", "[\xc2\xb5m]", " V ", "rad/s" };
+    static const char *const want_name[] = { "xA", "speed", "yA", "key", "n" };
+    static const char *const want_unit[] = { "mm", "rad/s", "\xc2\xb5m", "V", "rpm" };
+    static const double want_si[] = { 1e-3, 1.0, 1e-6, 1.0, 6.283185307179586 / 60 };
+    {
+        const char *path = tmp_path("cd.mat");
+        write_dspace_u(path, MAT_FT_MAT5, names, units, 5, 3000, 0);
+        acq_source *s = open_ok(path);
+        amb_diag d;
+        const acq_info *in = acq_source_info(s);
+        assert_int_equal(in->nchan, 6);
+        for (int k = 0; k < 5; k++) {
+            assert_string_equal(in->chan[k + 1].name, want_name[k]);
+            assert_string_equal(in->chan[k + 1].unit, want_unit[k]);   /* the name's wins */
+            assert_close(in->chan[k + 1].to_si, want_si[k], 1e-15);
+        }
+        acq_block b;
+        acq_block_init(&b);
+        assert_int_equal(acq_source_next(s, &b, &d), AMB_OK);
+        assert_int_equal(b.nsamp, 3000);
+        for (int k = 0; k < 5; k++)
+            assert_close(b.x[(size_t)(k + 1) * b.stride + 2999], sig(k + 1, 2999) * want_si[k],
+                         4e-16);
+        acq_block_release(&b);
+        acq_source_close(s);
+    }
+    /* a unit of the wrong sort in Unit is refused, naming the signal */
+    static const char *const bad_u[] = { "mm", "furlong", "um", "V", "rpm" };
+    const char *path = tmp_path("cd.mat");
+    write_dspace_u(path, MAT_FT_MAT5, names, bad_u, 5, 10, 0);
+    acq_source *s = NULL;
+    amb_diag d;
+    assert_int_equal(acq_source_open(path, &s, &d), AMB_OK);   /* speed's [rad/s] wins */
+    acq_source_close(s);
+    static const char *const bad_u2[] = { "mm", "", "furlong", "V", "rpm" };
+    write_dspace_u(path, MAT_FT_MAT5, names, bad_u2, 5, 10, 0);
+    assert_int_equal(acq_source_open(path, &s, &d), AMB_EINPUT);
+    assert_non_null(strstr(d.what, "signal Y(3) 'yA': unknown unit '[furlong]' (its Unit)"));
+}
+
+/* MATLAB's default save (compressed v5) of a ControlDesk recording, written by hand
+ * with zlib by tests/data/dspace_mat.py (not matio) from `ambkit simulate
+ * samples/bath-rig.yaml --speed 300 --duration 0.1 --fs 2000 --noise-um 0.3`: units in
+ * Y(k).Unit ('mm', 'V') and in the name ("Model Root/Sensors/speed[rad/s]"), read whole
+ * within the memory limit, and refused above it. */
+static void test_dspace_compressed(void **state)
+{
+    (void)state;
+    char path[600];
+    const char *dir = getenv("AMBKIT_TESTDATA");
+    snprintf(path, sizeof path, "%s/controldesk-v7.mat", dir ? dir : "tests/data");
+    static const char *const want_name[] = { "Time", "xA", "yA", "xB", "yB", "speed", "key" };
+    static const char *const want_unit[] = { "s", "mm", "mm", "mm", "mm", "rad/s", "V" };
+    acq_source *s = open_ok(path);
+    const acq_info *in = acq_source_info(s);
+    assert_int_equal(in->nchan, 7);
+    for (int k = 0; k < 7; k++) {
+        assert_string_equal(in->chan[k].name, want_name[k]);
+        assert_string_equal(in->chan[k].unit, want_unit[k]);
+    }
+    assert_close(in->fs_hz, 2000.0, 1e-9);   /* 200 samples, t = i / 2000 */
+    assert_string_equal(acq_info_meta(in, "kp_r"), "15300");
+    acq_block b;
+    acq_block_init(&b);
+    amb_diag d;
+    assert_int_equal(acq_source_next(s, &b, &d), AMB_OK);
+    assert_int_equal(b.nsamp, 200);
+    for (size_t i = 0; i < b.nsamp; i++) {
+        assert_close(b.x[5 * b.stride + i], 300.0, 1e-15);   /* --speed 300, in rad/s */
+        assert_true(fabs(b.x[b.stride + i]) < 1e-3);          /* xA in m: mm went to SI */
+    }
+    assert_int_equal(acq_source_next(s, &b, &d), AMB_EOF);
+    acq_block_release(&b);
+    acq_source_close(s);
+    setenv("AMBKIT_MAT_MAX_MIB", "0.001", 1);   /* 1 KiB; the file needs 7 x 200 x 8 B + */
+    assert_int_equal(acq_source_open(path, &s, &d), AMB_EINPUT);
+    assert_non_null(strstr(d.what, "above the limit of 0.001 MiB"));
+    setenv("AMBKIT_MAT_MAX_MIB", "lots", 1);
+    assert_int_equal(acq_source_open(path, &s, &d), AMB_EINPUT);
+    assert_non_null(strstr(d.what, "AMBKIT_MAT_MAX_MIB='lots'"));
+    unsetenv("AMBKIT_MAT_MAX_MIB");
 }
 
 /* The plain layout through the writer and back; CSV text -> .mat -> values. */
@@ -332,6 +443,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dspace),
+        cmocka_unit_test(test_dspace_controldesk),
+        cmocka_unit_test(test_dspace_compressed),
         cmocka_unit_test(test_plain_round_trip),
         cmocka_unit_test(test_plain_by_hand),
         cmocka_unit_test(test_bad_mat),
