@@ -102,6 +102,8 @@ static void print_table(FILE *f, const char *log, const acq_info *in, const acq_
     double dur = (double)st->nsamp / in->fs_hz;
     fprintf(f, "log         %s (%s)%s\n", log, in->format, complete ? "" : "  INCOMPLETE: "
             "read stopped at an error (below)");
+    if (in->assumed)
+        fprintf(f, "read as     %s\n", in->assumed);
     fprintf(f, "samples     %lld\n", st->nsamp);
     fprintf(f, "rate        %.9g Hz\n", in->fs_hz);
     fprintf(f, "duration    %.6g s (t = %.9g s to %.9g s)\n", dur, st->t_first, st->t_last);
@@ -175,6 +177,7 @@ static json_t *info_json(const char *log, const acq_info *in, const acq_logstat 
     json_object_set_new(o, "log", json_string(log));
     json_object_set_new(o, "format", json_string(in->format));
     json_object_set_new(o, "complete", json_boolean(err == NULL));
+    json_object_set_new(o, "read_as", in->assumed ? json_string(in->assumed) : json_null());
     json_object_set_new(o, "samples", json_integer(st->nsamp));
     json_object_set_new(o, "fs_hz", json_real(in->fs_hz));
     json_object_set_new(o, "duration_s", json_real((double)st->nsamp / in->fs_hz));
