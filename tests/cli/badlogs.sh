@@ -26,7 +26,11 @@ bad back.csv       "$H\nt[s],x[V]\n0,1\n0.1,1\n0.05,1\n"      ':5:1: time 0\.05 
 bad repeat.csv     "$H\nt[s],x[V]\n0,1\n0.1,1\n0.1,1\n"       ':5:1: time 0\.1 s repeats'
 bad norate.csv     "x[V],y[V]\n0,1\n1,2\n"                    ':1: sample rate missing: no .# fs_hz: \.\.\.. metadata line and no time column'
 bad unit.csv       "$H\nt[s],x[furlong]\n0,1\n"               ":2:8: unknown unit '\[furlong\]' of column 'x'; expected s, ms, us, m, mm, um"
-bad comma.csv      "$H\nt[s];x[V]\n0;1,5\n"                   ':3:4: decimal comma in column 2'
+# a ';' file takes its decimal separator from its first row; a row that changes it is
+# an error (a ';' file with a decimal comma throughout is read: tests/cli/lablogs.sh)
+bad comma.csv      "$H\nt[s];x[V]\n0;1.5\n0.1;1,5\n"           ':4:6: decimal comma in column 2; expected .\.. as decimal point'
+bad point.csv      "$H\nt[s];x[V]\n0;1,5\n0,1;1.5\n"           ':4:6: decimal point in column 2; expected .,. as decimal separator'
+bad kind.csv       "$H\nt[s],x (rad/m)\n0,1\n"                ":2:10: unknown unit .\(rad/m\). of column 'x'"
 # the errors after good rows come after the good rows: info says how far it got
 printf "$H\nt[s],x[V]\n0,1\n0.1,2\n0.2,x\n" > "$TMP/late.csv"
 expect_status 2 "$AMBKIT" info "$TMP/late.csv"
