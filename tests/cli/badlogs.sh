@@ -30,7 +30,7 @@ bad unit.csv       "$H\nt[s],x[furlong]\n0,1\n"               ":2:8: unknown uni
 # an error (a ';' file with a decimal comma throughout is read: tests/cli/lablogs.sh)
 bad comma.csv      "$H\nt[s];x[V]\n0;1.5\n0.1;1,5\n"           ':4:6: decimal comma in column 2; expected .\.. as decimal point'
 bad point.csv      "$H\nt[s];x[V]\n0;1,5\n0,1;1.5\n"           ':4:6: decimal point in column 2; expected .,. as decimal separator'
-bad kind.csv       "$H\nt[s],x (rad/m)\n0,1\n"                ":2:10: unknown unit .\(rad/m\). of column 'x'"
+bad kind.csv       "$H\nt[s],x (rad/m)\n0,1\n"                ":2:9: unknown unit .\(rad/m\). of column 'x'"
 # the errors after good rows come after the good rows: info says how far it got
 printf "$H\nt[s],x[V]\n0,1\n0.1,2\n0.2,x\n" > "$TMP/late.csv"
 expect_status 2 "$AMBKIT" info "$TMP/late.csv"
