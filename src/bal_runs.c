@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "synvec_pipe.h"
+#include "rig_channels.h"
 
 #define RPM (60.0 / (2 * M_PI))
 
@@ -29,7 +30,7 @@ static int read_log(const rig *r, const char *path, synvec_list *l, amb_diag *d)
     memset(&par, 0, sizeof par);
     par.sv.norder = 1;                     /* 1X only */
     par.sv.nrev = 1;                       /* one vector set per revolution */
-    int rc = acq_source_open(path, &src, d);
+    int rc = rig_open_log(r, path, &src, NULL, d);
     if (rc != AMB_OK)
         goto done;
     if ((rc = synvec_pipe_create(&par, &r->map, acq_source_info(src), &p, d)) != AMB_OK ||

@@ -10,6 +10,7 @@
 #include "cli_logargs.h"
 #include "commands.h"
 #include "rig.h"
+#include "rig_channels.h"
 
 const char cmd_convert_help[] =
     "usage: ambkit convert [RIG] LOG -o OUT [--force] [--keep-partial] [--json]\n"
@@ -105,7 +106,7 @@ int cmd_convert(int argc, char **argv, const amb_env *env)
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
-    if ((rc = acq_source_open(log, &s, &d)) != AMB_OK) {
+    if ((rc = r ? rig_open_log(r, log, &s, NULL, &d) : acq_source_open(log, &s, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;
     }

@@ -13,6 +13,7 @@
 #include "cli_units.h"
 #include "commands.h"
 #include "rig.h"
+#include "rig_channels.h"
 
 const char cmd_info_help[] =
     "usage: ambkit info [RIG] LOG [--key NAME] [--threshold V] [--max-speed SPEED] [--json]\n"
@@ -278,13 +279,14 @@ int cmd_info(int argc, char **argv, const amb_env *env)
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
-    if ((rc = acq_source_open(log, &s, &d)) != AMB_OK) {
+    int unplaced = 0;   /* roles of the rig the log lacks: a channels: block is suggested */
+    if ((rc = r ? rig_open_log(r, log, &s, &unplaced, &d) : acq_source_open(log, &s, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
     const acq_info *in = acq_source_info(s);
     acq_logstat_opts lo = { 0 };
-    if ((rc = choose_channels(r, in, &o, log, &lo, &speed_chan, &d)) != AMB_OK) {
+    if ((rc = choose_channels(unplaced ? NULL : r, in, &o, log, &lo, &speed_chan, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
@@ -321,6 +323,8 @@ int cmd_info(int argc, char **argv, const amb_env *env)
     } else {
         print_table(env->out, log, in, st, speed_chan, complete);
     }
+    if (unplaced)
+        rig_channels_suggest(r, in, o.json ? env->err : env->out);
     if (!complete)
         status = amb_env_fail(env, rrc, &d);
     else if (st->key_rc)

@@ -15,6 +15,7 @@
 #include "rig.h"
 #include "sig_cli.h"
 #include "spectrum.h"
+#include "rig_channels.h"
 
 const char cmd_spectrum_help[] =
     "usage: ambkit spectrum RIG LOG --channel NAME [--window W] [--nfft N] [--overlap F]\n"
@@ -187,7 +188,7 @@ int cmd_spectrum(int argc, char **argv, const amb_env *env)
     sig_out out = { 0 };
     acq_block b;
     acq_block_init(&b);
-    if ((rc = rig_load(rigp, &rg, &d)) != AMB_OK || (rc = acq_source_open(logp, &s, &d)) != AMB_OK)
+    if ((rc = rig_load(rigp, &rg, &d)) != AMB_OK || (rc = rig_open_log(rg, logp, &s, NULL, &d)) != AMB_OK)
         goto fail;
     const acq_info *in = acq_source_info(s);
     amb_diag_init(&d, logp);

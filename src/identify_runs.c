@@ -9,6 +9,7 @@
 #include "acq_source.h"
 #include "identify_cli.h"
 #include "synvec_pipe.h"
+#include "rig_channels.h"
 
 static double now_s(void)
 {
@@ -71,7 +72,7 @@ int identify_log_read(const identify_opts *o, size_t i, const rig *r, identify_l
         for (int f = 1; f < 4; f++)
             snprintf(lg->pid_from[a][f], sizeof lg->pid_from[a][f], "rig");
     }
-    if ((rc = acq_source_open(path, &src, diag)) != AMB_OK)
+    if ((rc = rig_open_log(r, path, &src, NULL, diag)) != AMB_OK)
         goto done;
     const acq_info *info = acq_source_info(src);
     lg->fs_hz = info->fs_hz;

@@ -3,6 +3,7 @@
 #ifndef RIG_H
 #define RIG_H
 
+#include "acq_chmap.h"
 #include "acq_map.h"
 #include "amb_base.h"
 #include "bal_plane.h"
@@ -12,6 +13,7 @@ typedef struct rig {
     char name[128];
     rotor_desc rotor;      /* shaft, disks, AMBs with PID, sensors, damping */
     acq_map map;           /* log channels of sensors, key, speed; calibration */
+    acq_chmap chmap;       /* the roles' log channels (channels:, rig_channels.c) */
     size_t nplane;
     bal_plane *plane;      /* balancing planes */
     double fs_hz;          /* controller / logging sample rate, Hz (0: not given) */

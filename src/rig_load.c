@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "rig_channels.h"
 #include "yaml_doc.h"
 
 #define ELEM_MAX 10000          /* more elements than any rotor model needs */
@@ -724,7 +725,7 @@ static int load_doc(const yaml_doc *doc, rig *r, amb_diag *d)
     static const char *const keys[] = { "version", "name", "sample_rate", "axis_angle",
                                         "materials", "shaft", "disks", "ambs", "sensors",
                                         "keyphasor", "speed", "planes", "damping",
-                                        "daq", NULL };   /* daq: read by cli_daq.c */
+                                        "daq", "channels", NULL };   /* daq: read by cli_daq.c */
     ctx c = { d, r, NULL, 0, 0, M_PI / 4 };
     yaml_doc_node root = yaml_doc_root(doc);
     long version = 1;
@@ -745,7 +746,8 @@ static int load_doc(const yaml_doc *doc, rig *r, amb_diag *d)
         (rc = load_ambs(&c, &root)) ||
         (rc = load_channels(&c, &root)) ||
         (rc = load_planes(&c, &root)) ||
-        (rc = load_damping(&c, &root)))
+        (rc = load_damping(&c, &root)) ||
+        (rc = rig_channels_load(&root, r, d)))
         goto done;
     r->map.axis_angle = c.axis_angle;
 done:
@@ -798,6 +800,7 @@ rig *rig_free(rig *r)
     amb_free(r->rotor.amb);
     amb_free(r->rotor.sensor);
     amb_free(r->map.station);
+    acq_chmap_release(&r->chmap);
     amb_free(r->plane);
     amb_free(r);
     return NULL;

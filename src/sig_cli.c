@@ -1,5 +1,6 @@
 /* sig_cli.c - shared pieces of the signal commands. */
 #include "sig_cli.h"
+#include "rig_channels.h"
 
 #include <errno.h>
 #include <jansson.h>
@@ -20,7 +21,7 @@ int sig_run_log(const char *rigp, const char *logp, const synvec_pipe_params *pp
     acq_block_init(&b);
     if ((rc = rig_load(rigp, &r->rig, d)) != AMB_OK)
         goto done;
-    if ((rc = acq_source_open(logp, &s, d)) != AMB_OK)
+    if ((rc = rig_open_log(r->rig, logp, &s, NULL, d)) != AMB_OK)
         goto done;
     const acq_info *in = acq_source_info(s);
     r->fs_hz = in->fs_hz;
