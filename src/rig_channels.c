@@ -185,13 +185,14 @@ void rig_channels_suggest(const rig *r, const acq_info *in, FILE *f)
                     pick[k] = (int)c;
                     taken[c] = 1;
                 }
-    for (size_t k = 0; k < m->n; k++)            /* sensors: the lengths left, in order */
-        for (size_t c = 0; c < in->nchan && pick[k] < 0; c++)
-            if (m->role[k].kind == ACQ_ROLE_SENSOR && !taken[c]
-                && in->chan[c].quantity == ACQ_Q_LENGTH) {
-                pick[k] = (int)c;
-                taken[c] = 1;
-            }
+    for (int pass = 0; pass < 2; pass++)         /* sensors: lengths left, then unitless */
+        for (size_t k = 0; k < m->n; k++)
+            for (size_t c = 0; c < in->nchan && pick[k] < 0; c++)
+                if (m->role[k].kind == ACQ_ROLE_SENSOR && !taken[c] && (int)c != in->time_chan
+                    && in->chan[c].quantity == (pass ? ACQ_Q_NONE : ACQ_Q_LENGTH)) {
+                    pick[k] = (int)c;
+                    taken[c] = 1;
+                }
     fprintf(f, "roles       %zu of %zu not found in the log by the rig's names:", missing, m->n);
     for (size_t k = 0, i = 0; k < m->n; k++) {
         int other;
