@@ -53,25 +53,26 @@ static int is_glob(const char *p)
     return strpbrk(p, "*?[") != NULL;
 }
 
-int acq_chmap_match(const acq_chmap_role *r, const acq_info *info, int *other)
+int acq_chmap_match(const acq_chmap_role *r, const acq_info *info, const int *taken,
+                    int *first, int *second)
 {
-    int found = -1;
-    *other = -1;
+    *first = *second = -1;
     for (size_t i = 0; i < info->nchan; i++)
         if (strcmp(info->chan[i].name, r->pattern) == 0)
-            return (int)i;   /* an exact name wins over a pattern */
+            return *first = (int)i;   /* an exact name wins over a pattern */
     if (!is_glob(r->pattern))
         return -1;
     for (size_t i = 0; i < info->nchan; i++) {
-        if ((int)i == info->time_chan || fnmatch(r->pattern, info->chan[i].name, 0) != 0)
+        if ((int)i == info->time_chan || (taken && taken[i] >= 0)
+            || fnmatch(r->pattern, info->chan[i].name, 0) != 0)
             continue;
-        if (found >= 0) {
-            *other = (int)i;
+        if (*first >= 0) {
+            *second = (int)i;
             return -2;
         }
-        found = (int)i;
+        *first = (int)i;
     }
-    return found;
+    return *first;
 }
 
 typedef struct chsrc {
@@ -118,16 +119,18 @@ static int at_rig(amb_diag *d, const acq_chmap_role *r, const char *fmt, const c
     return acq_diag_put(d, r->file, r->line, r->col, -1, "channels.%s: %s", r->role, msg);
 }
 
-/* The log channel of role r: its index, or an error (given roles only) in d. */
-static int place(const acq_chmap_role *r, const acq_info *info, const char *log, int *idx,
-                 amb_diag *d)
+/* The log channel of role r among those not taken: its index, or an error (given roles
+ * only) in d. */
+static int place(const acq_chmap_role *r, const acq_info *info, const int *taken,
+                 const char *log, int *idx, amb_diag *d)
 {
-    int other;
-    *idx = acq_chmap_match(r, info, &other);
+    int a, b;
+    *idx = acq_chmap_match(r, info, taken, &a, &b);
     if (*idx == -2)
-        return at_rig(d, r, "'%s' matches more than one channel of the log ('%s' and "
-                      "another); expected a pattern that matches one", r->pattern,
-                      info->chan[other].name);
+        return acq_diag_put(d, r->file, r->line, r->col, -1, "channels.%s: '%s' matches "
+                            "more than one channel of the log ('%s' and '%s'); expected a "
+                            "pattern that matches one", r->role, r->pattern,
+                            info->chan[a].name, info->chan[b].name);
     if (*idx == -1 && r->given) {
         char list[300] = "";
         size_t k = 0;
@@ -195,10 +198,13 @@ int acq_chmap_open(const acq_chmap *m, acq_source *in, const char *log, acq_sour
         s->scale[i] = 1.0;
         used[i] = -1;
     }
-    for (size_t k = 0; k < m->n; k++) {
-        const acq_chmap_role *r = &m->role[k];
+    for (size_t n = 0; n < 2 * m->n; n++) {   /* exact names first, then patterns */
+        const acq_chmap_role *r = &m->role[n % m->n];
         int i;
-        if ((rc = place(r, info, log, &i, diag)) != AMB_OK)
+        if ((n < m->n) != (acq_info_channel(info, r->pattern) >= 0))
+            continue;
+        size_t k = n % m->n;
+        if ((rc = place(r, info, used, log, &i, diag)) != AMB_OK)
             goto fail;
         if (i < 0)
             continue;

@@ -51,9 +51,11 @@ int acq_chmap_unit_fits(acq_role_kind k, const char *unit);
 /* "a length (m, mm, um, mil, in) or a voltage (V, mV)" and the like, for messages. */
 const char *acq_chmap_kind_units(acq_role_kind k);
 
-/* Index of the log channel role r names in info: >= 0, -1 if none matches, -2 if a
- * pattern matches more than one (*other: the second). */
-int acq_chmap_match(const acq_chmap_role *r, const acq_info *info, int *other);
+/* Index of the log channel role r names in info: its exact name, else the one channel
+ * the pattern matches among those not taken (taken[i] >= 0; taken may be NULL) and not
+ * the time; -1 if none, -2 if several (*first and *second: two of them). */
+int acq_chmap_match(const acq_chmap_role *r, const acq_info *info, const int *taken,
+                    int *first, int *second);
 
 /* Resolve every role against in's channels and wrap in (taken over: closed on failure
  * too) into *out. A role given in channels: that matches no channel, or several, is an

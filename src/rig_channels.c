@@ -112,8 +112,8 @@ int rig_open_log(const rig *r, const char *path, acq_source **out, int *unplaced
         *unplaced = 0;
         const acq_info *in = acq_source_info(s);
         for (size_t k = 0; k < r->chmap.n; k++) {
-            int other;
-            *unplaced += acq_chmap_match(&r->chmap.role[k], in, &other) < 0;
+            int a, b;
+            *unplaced += acq_chmap_match(&r->chmap.role[k], in, NULL, &a, &b) < 0;
         }
         if (*unplaced) {
             *out = s;
@@ -171,8 +171,8 @@ void rig_channels_suggest(const rig *r, const acq_info *in, FILE *f)
     memset(taken, 0, sizeof taken);
     size_t missing = 0;
     for (size_t k = 0; k < m->n; k++) {
-        int other;
-        pick[k] = acq_chmap_match(&m->role[k], in, &other);
+        int b;
+        pick[k] = acq_chmap_match(&m->role[k], in, NULL, &b, &b);
         if (pick[k] >= 0)
             taken[pick[k]] = 1;
         else
@@ -195,8 +195,8 @@ void rig_channels_suggest(const rig *r, const acq_info *in, FILE *f)
                 }
     fprintf(f, "roles       %zu of %zu not found in the log by the rig's names:", missing, m->n);
     for (size_t k = 0, i = 0; k < m->n; k++) {
-        int other;
-        if (acq_chmap_match(&m->role[k], in, &other) < 0)
+        int a, b;
+        if (acq_chmap_match(&m->role[k], in, NULL, &a, &b) < 0)
             fprintf(f, "%s %s ('%s')", i++ ? "," : "", m->role[k].role, m->role[k].pattern);
     }
     fprintf(f, "\nsuggested   channels: block for the rig (check each line; it replaces a "

@@ -355,6 +355,82 @@ static int teardown(void **state)
     return 0;
 }
 
+/* Headers as labs write them: every unit form, a pandas index (unnamed, "index",
+ * "Unnamed: 0"), time in ms and us, and a ';' file with a decimal comma. Each case is a
+ * header and one data row with the value 2.5 (2,5) in every column; want: the channel's
+ * name, unit and the SI value 2.5 x the unit's factor (from the unit table, by hand). */
+static void test_lab_headers(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *text;
+        const char *name[4], *unit[4];
+        double si[4];          /* SI value of 2.5 in each channel */
+        const char *assumed;   /* what the reader says it assumed, NULL: nothing */
+    } cases[] = {
+        { "# fs_hz: 10\nxA [mm],yA (um),speed/rad/s,key in mV\n2.5,2.5,2.5,2.5\n",
+          { "xA", "yA", "speed", "key" }, { "mm", "um", "rad/s", "mV" },
+          { 2.5e-3, 2.5e-6, 2.5, 2.5e-3 }, NULL },
+        { "# fs_hz: 10\n,t (ms),x (mil),n (kHz)\n0,2.5,2.5,2.5\n",
+          { "t", "x", "n", NULL }, { "ms", "mil", "kHz", NULL },
+          { 2.5e-3, 2.5 * 25.4e-6, 2.5 * 2 * M_PI * 1e3, 0 }, "column 1 an index (not read)" },
+        { "# fs_hz: 10\nindex,time in us,x in in,i (mA)\n7,2.5,2.5,2.5\n",
+          { "time", "x", "i", NULL }, { "us", "in", "mA", NULL },
+          { 2.5e-6, 2.5 * 0.0254, 2.5e-3, 0 }, "column 1 an index (not read)" },
+        { "# fs_hz: 10\nUnnamed: 0,\"xA [um]\",speed (Hz),i [A]\n0,2.5,2.5,2.5\n",
+          { "xA", "speed", "i", NULL }, { "um", "Hz", "A", NULL },
+          { 2.5e-6, 2.5 * 2 * M_PI, 2.5, 0 }, "column 1 an index (not read)" },
+        { "# fs_hz: 10\nt [s];x [mm];n (rpm)\n2,5;2,5;2,5\n",
+          { "t", "x", "n", NULL }, { "s", "mm", "rpm", NULL },
+          { 2.5, 2.5e-3, 2.5 * 2 * M_PI / 60, 0 }, "';' separated, decimal comma" },
+        { "# fs_hz: 10\nt\tx/V\tA/B\n2.5\t2.5\t2.5\n",   /* "A/B": no unit, the name */
+          { "t", "x", "A/B", NULL }, { "", "V", "", NULL },
+          { 2.5, 2.5, 2.5, 0 }, "'tab' separated, decimal point" },
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        acq_source *s = NULL;
+        amb_diag d;
+        if (csv_from_text(cases[k].text, &s, &d) != AMB_OK) {
+            print_error("case %zu: %s\n", k, d.what);
+            fail();
+        }
+        const acq_info *in = acq_source_info(s);
+        size_t n = 0;
+        while (n < 4 && cases[k].name[n])
+            n++;
+        assert_int_equal(in->nchan, n);
+        if (cases[k].assumed)
+            assert_string_equal(in->assumed, cases[k].assumed);
+        else
+            assert_null(in->assumed);
+        acq_block b;
+        acq_block_init(&b);
+        assert_int_equal(acq_source_next(s, &b, &d), AMB_OK);
+        for (size_t c = 0; c < n; c++) {
+            assert_string_equal(in->chan[c].name, cases[k].name[c]);
+            assert_string_equal(in->chan[c].unit, cases[k].unit[c]);
+            assert_close(b.x[c * b.stride], cases[k].si[c], 2 * REL);
+        }
+        acq_block_release(&b);
+        acq_source_close(s);
+    }
+    /* refusals at the header cell: an unknown (unit), an index only */
+    static const struct { const char *text; long col; const char *words; } refused[] = {
+        { "# fs_hz: 10\nt[s],x (furlong)\n0,1\n", 9, "unknown unit '(furlong)' of column 'x'" },
+        { "# fs_hz: 10\nt[s],x (mm\n0,1\n", 8, "not closed" },
+        { "# fs_hz: 10\nindex\n0\n", 1, "only an index column" },
+    };
+    for (size_t k = 0; k < sizeof refused / sizeof refused[0]; k++) {
+        acq_source *s = NULL;
+        amb_diag d;
+        assert_int_equal(csv_from_text(refused[k].text, &s, &d), AMB_EINPUT);
+        if (d.line != 2 || d.col != refused[k].col || !strstr(d.what, refused[k].words)) {
+            print_error("bad %zu: %ld:%ld %s\n", k, d.line, d.col, d.what);
+            fail();
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -366,6 +442,7 @@ int main(void)
         cmocka_unit_test(test_limits),
         cmocka_unit_test(test_alloc_failures),
         cmocka_unit_test(test_files_and_units),
+        cmocka_unit_test(test_lab_headers),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
