@@ -131,10 +131,10 @@ expect_status 0 "$A" info "$RIG" "$TMP/bare.csv"
 expect_grep '^  A.x: \{name: "probe_1_X", unit: "\?"\}   # the log gives no unit' "$TMP/out"
 # a pattern that matches two channels, one that matches none, a role the rig lacks,
 # a unit of the wrong kind: errors at the rig's line
-sed 's/name: "\*1_Y", unit: mm/name: "probe_1_*", unit: mm/' "$TMP/bare-rig.yaml" > "$TMP/r2.yaml"
+sed 's/name: "\*1_Y", unit: mm/name: "probe_*", unit: mm/' "$TMP/bare-rig.yaml" > "$TMP/r2.yaml"
 expect_status 2 "$A" sync "$TMP/r2.yaml" "$TMP/bare.csv"
-L=$(grep -n 'probe_1_\*' "$TMP/r2.yaml" | cut -d: -f1)
-expect_grep "^ambkit: $TMP/r2.yaml:$L:[0-9]+: channels.A.y: 'probe_1_\*' matches more than one channel" "$TMP/err"
+L=$(grep -n 'probe_\*' "$TMP/r2.yaml" | cut -d: -f1)   # exact names are taken first
+expect_grep "^ambkit: $TMP/r2.yaml:$L:[0-9]+: channels.A.y: 'probe_\*' matches more than one channel of the log \('probe_1_Y' and 'probe_2_X'\)" "$TMP/err"
 sed 's/"\*_2_X"/"*_3_X"/' "$TMP/bare-rig.yaml" > "$TMP/r3.yaml"
 expect_status 2 "$A" sync "$TMP/r3.yaml" "$TMP/bare.csv"
 expect_grep "channels.B.x: no channel of .*bare.csv matches '\*_3_X'; expected one of 'probe_1_X'" "$TMP/err"
