@@ -13,6 +13,7 @@
 #include "acq_chmap.h"
 #include "acq_csv.h"
 #include "acq_num.h"
+#include "fuzz_source.h"
 
 static void check_number(const uint8_t *data, size_t size)
 {
@@ -73,24 +74,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         s = raw;
     }
-    const acq_info *info = acq_source_info(s);
-    if (!(info->fs_hz > 0) || !isfinite(info->fs_hz) || info->nchan < 1
-        || info->nchan > ACQ_CHAN_MAX)
-        abort();
-    acq_block b;
-    acq_block_init(&b);
-    long long next = 0;
-    while (acq_source_next(s, &b, &d) == AMB_OK) {
-        if (b.nchan != info->nchan || b.nsamp < 1 || b.nsamp > acq_block_samples(b.nchan)
-            || b.first != next)
-            abort();
-        for (size_t c = 0; c < b.nchan; c++)
-            for (size_t i = 0; i < b.nsamp; i++)
-                if (!isfinite(b.x[c * b.stride + i]))
-                    abort();
-        next += (long long)b.nsamp;
-    }
-    acq_block_release(&b);
-    acq_source_close(s);
+    fuzz_source_check(s);
     return 0;
 }
