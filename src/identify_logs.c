@@ -97,11 +97,11 @@ static void print_table(FILE *f, const report *R)
     /* settings taken from the rig */
     for (size_t j = 0; j < R->nrun; j++)
         for (int a = 0; a < 2; a++)
-            for (int k = 0; k < 4; k++)
+            for (int k = 1; k < 4; k++)
                 if (strcmp(R->lg[j].pid_from[a][k], "rig") == 0) {
                     fprintf(f, "  note: run %zu: %s_%s not in the log or --settings: the rig's "
-                            "value was used\n", j + 1, k == 0 ? "kp" : k == 1 ? "kint"
-                            : k == 2 ? "kd" : "fb", axn[a]);
+                            "value was used\n", j + 1, k == 1 ? "kint" : k == 2 ? "kd" : "fb",
+                            axn[a]);
                     goto notes_done;
                 }
 notes_done:

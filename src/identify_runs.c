@@ -59,8 +59,7 @@ int identify_log_read(const identify_opts *o, size_t i, const rig *r, identify_l
     snprintf(lg->name, sizeof lg->name, "%s", path);
     lg->run.name = lg->name;
 
-    /* settings: the rig's PID, then the log's metadata, then --settings; kp, which
-     * changes from run to run, from the rig only when neither gives it */
+    /* settings: the rig's PID (not kp), then the log's metadata, then --settings */
     if (r->rotor.namb == 0) {
         amb_diag_init(diag, o->rig_path);
         rc = amb_diag_set(diag, 0, 0, "the rig has no magnetic bearing; expected an 'ambs' "
@@ -92,11 +91,6 @@ int identify_log_read(const identify_opts *o, size_t i, const rig *r, identify_l
     for (size_t k = 0; k < o->nset; k++)
         if (o->set_run[k] < 0 || (size_t)o->set_run[k] == i)
             apply(lg, &o->set[k], "--settings");
-    for (int a = 0; a < 2; a++)   /* a log without metadata: the rig's kp, said so */
-        if (isnan(lg->run.pid[a].kp) && r->rotor.amb[0].pid[a].kp > 0) {
-            lg->run.pid[a].kp = r->rotor.amb[0].pid[a].kp;
-            snprintf(lg->pid_from[a][0], sizeof lg->pid_from[a][0], "rig");
-        }
     for (int a = 0; a < 2; a++)
         if (isnan(lg->run.pid[a].kp)) {
             amb_diag_init(diag, path);
