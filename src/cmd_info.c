@@ -52,7 +52,9 @@ const char cmd_info_help[] =
     "\n"
     "examples:\n"
     "  ambkit info run3.csv\n"
-    "  ambkit info samples/bath-rig.yaml run3.amb --json\n";
+    "  ambkit info samples/bath-rig.yaml run3.amb --json\n"
+    "  ambkit info samples/bath-rig.yaml tests/data/controldesk-v7.mat\n"
+    "                     (MATLAB's default save of a ControlDesk recording)\n";
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 
