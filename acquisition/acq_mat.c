@@ -631,6 +631,8 @@ static int wanted(matvar_t *v)
 static int read_compressed(matsrc *m, amb_diag *d)
 {
     double need = 0, limit = whole_limit();
+    if (Mat_GetVersion(m->mat) != MAT_FT_MAT5)
+        return AMB_OK;   /* v7.3 (HDF5) reads in blocks, compressed or not */
     for (size_t i = 0; i < m->nkeep; i++)
         if (m->keep[i]->compression != MAT_COMPRESSION_NONE && wanted(m->keep[i]))
             need += (double)Mat_VarGetSize(m->keep[i]);
