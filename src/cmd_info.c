@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "key_faults.h"
 #include "rig.h"
+#include "rig_channels.h"
 
 const char cmd_info_help[] =
     "usage: ambkit info [RIG] LOG [--key NAME] [--threshold V] [--max-speed SPEED] [--json]\n"
@@ -37,6 +38,12 @@ const char cmd_info_help[] =
     "missed pulse (re-inserted from the fit), a jump (no smooth speed explains the edge:\n"
     "the run of revolutions ends there).\n"
     "\n"
+    "With RIG, the rig's channels: map (docs/rig.md) names the log's channels. When the\n"
+    "log lacks some of the rig's names, info lists them and prints a channels: block\n"
+    "that places each role it can (by name, then by unit), to check and paste into RIG.\n"
+    "A CSV that is not plain ',' and '.' (';' with a decimal comma, a pandas index\n"
+    "column) is said so in a 'read as' line (docs/logs.md).\n"
+    "\n"
     "A log that cannot be read to its end (a bad row, a damaged .amb block) is summarised\n"
     "up to the error, marked incomplete, and the error is reported (exit 2). So is a\n"
     "keyphasor with no consistent pulse train left (a fault in more than one revolution\n"
@@ -55,7 +62,9 @@ const char cmd_info_help[] =
     "\n"
     "examples:\n"
     "  ambkit info samples/runup-kp15900.amb\n"
-    "  ambkit info samples/bath-rig.yaml samples/runup-kp15900.amb --json\n";
+    "  ambkit info samples/bath-rig.yaml samples/runup-kp15900.amb --json\n"
+    "  ambkit info samples/bath-rig.yaml tests/data/controldesk-v7.mat\n"
+    "                     (MATLAB's default save of a ControlDesk recording)\n";
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 
@@ -112,6 +121,8 @@ static void print_table(FILE *f, const char *log, const acq_info *in, const acq_
     double dur = (double)st->nsamp / in->fs_hz;
     fprintf(f, "log         %s (%s)%s\n", log, in->format, complete ? "" : "  INCOMPLETE: "
             "read stopped at an error (below)");
+    if (in->assumed)
+        fprintf(f, "read as     %s\n", in->assumed);
     fprintf(f, "samples     %lld\n", st->nsamp);
     fprintf(f, "rate        %.9g Hz\n", in->fs_hz);
     fprintf(f, "duration    %.6g s (t = %.9g s to %.9g s)\n", dur, st->t_first, st->t_last);
@@ -188,6 +199,7 @@ static json_t *info_json(const char *log, const acq_info *in, const acq_logstat 
     json_object_set_new(o, "log", json_string(log));
     json_object_set_new(o, "format", json_string(in->format));
     json_object_set_new(o, "complete", json_boolean(err == NULL));
+    json_object_set_new(o, "read_as", in->assumed ? json_string(in->assumed) : json_null());
     json_object_set_new(o, "samples", json_integer(st->nsamp));
     json_object_set_new(o, "fs_hz", json_real(in->fs_hz));
     json_object_set_new(o, "duration_s", json_real((double)st->nsamp / in->fs_hz));
@@ -290,13 +302,14 @@ int cmd_info(int argc, char **argv, const amb_env *env)
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
-    if ((rc = acq_source_open(log, &s, &d)) != AMB_OK) {
+    int unplaced = 0;   /* roles of the rig the log lacks: a channels: block is suggested */
+    if ((rc = r ? rig_open_log(r, log, &s, &unplaced, &d) : acq_source_open(log, &s, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
     const acq_info *in = acq_source_info(s);
     acq_logstat_opts lo = { 0 };
-    if ((rc = choose_channels(r, in, &o, log, &lo, &speed_chan, &d)) != AMB_OK) {
+    if ((rc = choose_channels(unplaced ? NULL : r, in, &o, log, &lo, &speed_chan, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
@@ -343,6 +356,8 @@ int cmd_info(int argc, char **argv, const amb_env *env)
     } else {
         print_table(env->out, log, in, st, &kf, speed_chan, complete);
     }
+    if (unplaced)
+        rig_channels_suggest(r, in, o.json ? env->err : env->out);
     if (!complete)
         status = amb_env_fail(env, rrc, &d);
     else if (st->key_rc)
