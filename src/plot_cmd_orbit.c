@@ -13,6 +13,7 @@
 #include "plot_cmd.h"
 #include "plot_orbit.h"
 #include "plot_units.h"
+#include "rig_channels.h"
 #include "synvec_orbit.h"
 
 #define RPM PLOT_RPM_PER_RAD_S
@@ -117,7 +118,7 @@ int plot_cmd_orbit(int argc, char **argv, const amb_env *env)
     size_t cap = 0, nraw = 0;
     int rc;
     amb_diag_init(&d, ops[1]);
-    if ((rc = acq_source_open(ops[1], &src, &d)) != AMB_OK ||
+    if ((rc = rig_open_log(r.rig, ops[1], &src, NULL, &d)) != AMB_OK ||
         (rc = synvec_orbit_raw(src, m, sv->t_start, sv->t_end, &raw, &cap, &nraw, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;

@@ -15,6 +15,7 @@
 #include "plot_units.h"
 #include "plot_waterfall.h"
 #include "rig.h"
+#include "rig_channels.h"
 #include "sig_speed.h"
 #include "spectrum.h"
 
@@ -39,7 +40,7 @@ static int wf_run(const char *logp, const rig *rg, wf_pass *p, spectrum *sp, plo
     size_t cap = 0;
     int rc;
     acq_block_init(&b);
-    if ((rc = acq_source_open(logp, &s, d)) != AMB_OK ||
+    if ((rc = rig_open_log(rg, logp, &s, NULL, d)) != AMB_OK ||
         (rc = sig_speed_create(&rg->map, acq_source_info(s), &spd)) != AMB_OK)
         goto done;
     p->smin = INFINITY;
@@ -209,7 +210,7 @@ int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
     amb_diag d;
     int rc;
     amb_diag_init(&d, NULL);
-    if ((rc = rig_load(ops[0], &rg, &d)) != AMB_OK || (rc = acq_source_open(ops[1], &s, &d)) != AMB_OK) {
+    if ((rc = rig_load(ops[0], &rg, &d)) != AMB_OK || (rc = rig_open_log(rg, ops[1], &s, NULL, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;
     }
