@@ -70,7 +70,7 @@ void acq_calib_rs(double a, const double *x, const double *y, double *r, double 
     const double c = cos(a), sn = sin(a);
     for (size_t i = 0; i < n; i++) {
         double xi = x[i], yi = y[i];
-        r[i] = c * xi + sn * yi;           /* DESIGN.md: r = (x + y)/sqrt 2 at 45 deg */
+        r[i] = c * xi + sn * yi;           /* docs/conventions.md: r = (x + y)/sqrt 2 at 45 deg */
         s[i] = -sn * xi + c * yi;          /*            s = (-x + y)/sqrt 2 */
     }
 }

@@ -7,7 +7,7 @@
  * Calibration must come before resampling or filtering (a polynomial does not commute
  * with them), so it is applied to the samples of each block.
  *
- * AMB control axes (DESIGN.md): the r axis is the x axis turned by the axis angle a
+ * AMB control axes (docs/conventions.md): the r axis is the x axis turned by the axis angle a
  * (pi/4 on the thesis rig):  r = x cos a + y sin a,  s = -x sin a + y cos a,
  * i.e. r = (x + y)/sqrt 2, s = (-x + y)/sqrt 2 for 45 deg. The same rotation applies to
  * real samples and to complex synchronous vectors (it is linear with real coefficients).

@@ -1,4 +1,4 @@
-/* acq_csv.h - the CSV rig-log reader (format: docs/logs.md, DESIGN.md "Rig log, CSV").
+/* acq_csv.h - the CSV rig-log reader (format: docs/logs.md, docs/conventions.md "Rig log, CSV").
  *
  * Leading "# key: value" metadata lines, one header row of names with optional [unit],
  * then one row of numbers per sample; the separator (comma, tab or semicolon) is the one

@@ -159,7 +159,7 @@ int synvec_extract_create(const synvec_params *p, size_t nchan, double fs_hz,
         }
         e->hresp[m] = 2.0 * s * (double)sub / KRESM;
     }
-    /* plan once, before the arrays are used (STYLE.md habit 5) */
+    /* plan once, before the arrays are used (docs/develop.md, Style) */
     int n = (int)q.npts;
     e->plan = fftw_plan_many_dft_r2c(1, &n, (int)nchan, e->y, NULL, 1, n, e->F, NULL, 1,
                                      (int)nb, FFTW_ESTIMATE);

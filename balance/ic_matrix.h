@@ -3,7 +3,7 @@
  * Rows are measurement points: speeds x sensors, row = speed * nsensor + sensor, with the
  * x and y sensors of a station as separate rows. Columns are balancing planes. Entry
  * (i, j) is the synchronous vibration at row i per unit mass at plane j (thesis eq. E.6):
- * SI inside, m/kg, complex in the DESIGN.md convention (x ~ Re{X e^{i theta}}; a mass m at
+ * SI inside, m/kg, complex in the docs/conventions.md convention (x ~ Re{X e^{i theta}}; a mass m at
  * angle alpha is W = m e^{i alpha}). The balancing stage needs nothing but these arrays.
  */
 #ifndef IC_MATRIX_H

@@ -1,7 +1,7 @@
 /* amb_model.h - one active magnetic bearing axis: PID on the sensor displacement, current
  * amplifier, controller delay, linearised force, and the nonlinear force law.
  *
- * Per axis (DESIGN.md, thesis eqs. 2.6, 2.8, 3.4-3.6):
+ * Per axis (docs/conventions.md, thesis eqs. 2.6, 2.8, 3.4-3.6):
  *     i = -g(s) y,   g(s) = (kp + kint/s + kd fb s/(s + fb)) * A(s) * D(s)
  *     f = ki i + ks d
  * y: displacement along the axis at the sensor node, d: at the bearing node (m); i (A),
@@ -12,7 +12,7 @@
  * 600 rad/s for one 5 kHz sample).  The effective stiffness is ke = kp ki - ks (eq. 5.1).
  *
  * Axes r and s of bearing b point along u_r = (cos beta, sin beta), u_s = (-sin beta,
- * cos beta) in the x-y plane, beta = rotor_amb.axis_angle (pi/4: DESIGN.md's r/s).
+ * cos beta) in the x-y plane, beta = rotor_amb.axis_angle (pi/4: docs/conventions.md's r/s).
  * Parameters travel as amb_axis, one per bearing axis, ax[2 b + a] (a = ROTOR_AXIS_R/S),
  * so that identification can override ki, ks and the PID per axis without touching the
  * rotor description.

@@ -1,7 +1,7 @@
 /* ident_match.h - Method 1, the thesis's critical-speed matching (section 5.1) done
  * exactly, for every run and both control axes.
  *
- * (1) Measure. For each run, station k and axis a (r, s of DESIGN.md:
+ * (1) Measure. For each run, station k and axis a (r, s of docs/conventions.md:
  *     X_r = cos(beta) X_x + sin(beta) X_y,  X_s = -sin(beta) X_x + cos(beta) X_y),
  *     every peak of |X_a| against speed (critspeed.h: run-up and run-down segments, all
  *     peaks, not only the first; smoothing 2% of the run's mean speed). Each peak is

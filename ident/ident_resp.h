@@ -7,7 +7,7 @@
  *     [K - w^2 M + i w (C + w G) + sum_j (ki_j g_j(iw) b_j s_j^T - ks_j b_j b_j^T)] H = F
  * (rows s_j, b_j: displacement along axis j at its sensor and at its bearing node;
  * g_j the controller of amb_model.h with amplifier and exact delay). A unit unbalance
- * W = 1 kg m at plane node n (DESIGN.md: m e (cos(theta + alpha), sin(theta + alpha)))
+ * W = 1 kg m at plane node n (docs/conventions.md: m e (cos(theta + alpha), sin(theta + alpha)))
  * is the force w^2 (e_x - i e_y) at n; the output is x and y at every sensor station.
  *
  * Column p of R(w) (2 nstation outputs) is the response to a unit unbalance in plane p

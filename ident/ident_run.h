@@ -5,7 +5,7 @@
  *
  * Vectors follow synvec.h: x(t) ~ Re{X e^{i theta}}, |X| zero-to-peak in m, arg X a
  * phase lead, theta from the keyphasor. The model's unbalance response uses the same
- * convention (a mass at angle alpha from the zero mark is W = m e^{i alpha}, DESIGN.md),
+ * convention (a mass at angle alpha from the zero mark is W = m e^{i alpha}, docs/conventions.md),
  * so measured and modelled vectors compare directly.
  */
 #ifndef IDENT_RUN_H

@@ -2,7 +2,7 @@
  *
  * src/ fills it from the rig description (YAML); ident/ builds matrices from it.
  * Nodes are numbered from 0 here (the rig file numbers them from 1); node i sits at
- * z_i = sum of the lengths of elements 0..i-1, z from the drive end (DESIGN.md).
+ * z_i = sum of the lengths of elements 0..i-1, z from the drive end (docs/conventions.md).
  * DOF order per node: x, y, rotation about x (phi_x), rotation about y (phi_y);
  * node i owns global DOFs 4i..4i+3.
  */
@@ -32,7 +32,7 @@ typedef struct rotor_disk {
     double Ip;          /* kg m^2, polar inertia */
 } rotor_disk;
 
-/* One PID, thesis eq. 3.6 / DESIGN.md: i = -(kp x + kint int x + kd fb/(s+fb) s x). */
+/* One PID, thesis eq. 3.6 / docs/conventions.md: i = -(kp x + kint int x + kd fb/(s+fb) s x). */
 typedef struct rotor_pid {
     double kp;          /* A/m */
     double kint;        /* A/(m s) */
@@ -46,7 +46,7 @@ typedef struct rotor_amb {
     char name[32];      /* "A", "B" */
     size_t node;        /* bearing node, 0-based */
     size_t sensor_node; /* node whose displacement the controller reads (non-collocation) */
-    double axis_angle;  /* rad, angle of the r axis from +x (pi/4 for DESIGN.md's r/s) */
+    double axis_angle;  /* rad, angle of the r axis from +x (pi/4 for docs/conventions.md's r/s) */
     double ki[2];       /* N/A, current gain per axis r, s (thesis eq. 2.10) */
     double ks[2];       /* N/m, negative stiffness per axis (positive number; force +ks x) */
     rotor_pid pid[2];   /* per axis r, s */
@@ -86,7 +86,7 @@ typedef struct rotor_desc {
     rotor_damping damping;
 } rotor_desc;
 
-/* An unbalance: mass m at radius e on node, at angle alpha (DESIGN.md convention). */
+/* An unbalance: mass m at radius e on node, at angle alpha (docs/conventions.md convention). */
 typedef struct rotor_unbalance {
     size_t node;        /* 0-based */
     double m;           /* kg */

@@ -9,7 +9,7 @@
  * displacement along axis j at the sensor and the bearing node, U_j = b_j^T puts the
  * force there).  A mass m at radius e, angle alpha on node n gives
  *     F_x = Omega^2 m e e^{i alpha},  F_y = -i Omega^2 m e e^{i alpha}
- * (DESIGN.md: force m e Omega^2 (cos(theta+alpha), sin(theta+alpha))), and the result at
+ * (docs/conventions.md: force m e Omega^2 (cos(theta+alpha), sin(theta+alpha))), and the result at
  * station k is X = (Q_x, Q_y) there: x(t) = Re{X e^{i theta}}, |X| zero-to-peak (m),
  * arg X the phase lead.
  *

@@ -3,7 +3,7 @@
  * plane a polar sketch of the disk with its holes, the correction (and trial) mass as a
  * vector and the correction split over the holes.
  *
- * Angles follow DESIGN.md: a mass at angle alpha sits alpha from the zero mark in the
+ * Angles follow docs/conventions.md: a mass at angle alpha sits alpha from the zero mark in the
  * direction of rotation; the sketch draws the rotation counter-clockwise (x right,
  * y up, shaft turning from +x toward +y) with the zero mark at the right. The numbers
  * are the caller's (balance/); nothing is computed here.

@@ -2,7 +2,7 @@
  * (rpm), critical speeds marked with a line and their amplification factor, model
  * predictions dashed over the measurements.
  *
- * Phase follows DESIGN.md (arg X, a lead); with lag = 1 the picture shows -arg X and
+ * Phase follows docs/conventions.md (arg X, a lead); with lag = 1 the picture shows -arg X and
  * says "lag". The phase is unwrapped along speed for drawing (no jumps of 360 deg)
  * unless wrap = 1. The critical speeds and amplification factors are the caller's
  * (ident/critspeed); nothing here finds peaks.

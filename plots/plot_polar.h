@@ -1,7 +1,7 @@
 /* plot_polar.h - the tip of the 1X vector over a run on a polar grid (amplitude rings,
  * phase spokes), with speeds labelled along the curve.
  *
- * The vector X (DESIGN.md: |X| zero-to-peak, arg X a phase lead) is drawn at angle
+ * The vector X (docs/conventions.md: |X| zero-to-peak, arg X a phase lead) is drawn at angle
  * arg X counter-clockwise from 0 deg at the right; with lag = 1 at -arg X (the lag
  * convention), and the picture says which. Model series are dashed.
  */

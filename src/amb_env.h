@@ -1,5 +1,5 @@
 /* amb_env.h - what every subcommand gets from main: the program name and the streams.
- * No globals: state travels here (STYLE.md habit 11). */
+ * No globals: state travels here (docs/develop.md, Style). */
 #ifndef AMB_ENV_H
 #define AMB_ENV_H
 
@@ -13,7 +13,7 @@ typedef struct amb_env {
     FILE *err;             /* stderr: diagnostics */
 } amb_env;
 
-/* Exit statuses (DESIGN.md). */
+/* Exit statuses (docs/conventions.md). */
 enum { EXIT_DONE = 0, EXIT_USAGE = 1, EXIT_INPUT = 2, EXIT_INTERNAL = 3 };
 
 /* Print a diagnostic in the style "ambkit: file:line:col: what" and return the exit

@@ -59,7 +59,7 @@ typedef struct bal_cli_result {
     int solve_rc;               /* AMB_OK or AMB_WCOND */
 } bal_cli_result;
 
-/* calloc that exits 3 when out of memory (src/ may: STYLE.md 7); never NULL. */
+/* calloc that exits 3 when out of memory (src/ may: docs/develop.md, style); never NULL. */
 void *bal_cli_xcalloc(size_t n, size_t size);
 /* "ambkit balance: OPT: " + fmt with what, on stderr; returns EXIT_INPUT. */
 int bal_cli_bad_option(const amb_env *env, const char *opt, const char *fmt, const char *what);

@@ -1,4 +1,4 @@
-/* bal_polar.h - complex numbers as "amplitude at degrees" (DESIGN.md conventions). */
+/* bal_polar.h - complex numbers as "amplitude at degrees" (docs/conventions.md conventions). */
 #ifndef BAL_POLAR_H
 #define BAL_POLAR_H
 

@@ -12,7 +12,7 @@ int cli_number(const char *s, double *v, char *err, size_t errlen);
 int cli_speed(const char *s, const char *def_unit, double *rad_s, char *err, size_t errlen);
 /* Length: "0.4mm", "400um", "0.0004m" -> m. A bare number is in def_unit. */
 int cli_length(const char *s, const char *def_unit, double *m, char *err, size_t errlen);
-/* Mass at an angle: "7g@45" or "7g@45deg" -> kg and rad (DESIGN.md convention). */
+/* Mass at an angle: "7g@45" or "7g@45deg" -> kg and rad (docs/conventions.md convention). */
 int cli_mass_angle(const char *s, double *kg, double *rad, char *err, size_t errlen);
 /* A range "a:b" or "a:b:step" of speeds (each part as cli_speed). n is 2 or 3. */
 int cli_speed_range(const char *s, const char *def_unit, double v[3], int *n,

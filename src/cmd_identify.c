@@ -55,7 +55,7 @@ const char cmd_identify_help[] =
     "\n"
     "Each RUN is a rig log (.csv, .mat, .amb) whose metadata holds the run's controller\n"
     "settings kp_r, kp_s (A/m), kint_r, kint_s (A/(m s)), kd_r, kd_s (A s/m), fb (rad/s)\n"
-    "(DESIGN.md); settings missing there come from --settings, else the rig's PID (kp\n"
+    "(docs/conventions.md); settings missing there come from --settings, else the rig's PID (kp\n"
     "must be given by one of the first two).\n"
     "\n"
     "options:\n"

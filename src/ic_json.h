@@ -9,7 +9,7 @@
  *                                                    row measured (null: not known)
  *     "influence": [[[re, im], [re, im]], ...] }         nrow arrays of nplane [re, im]
  * "unit" is "um/g" when written; "um/g", "mm/g" and "m/kg" are read. Values are
- * vibration per unit mass in the DESIGN.md convention.
+ * vibration per unit mass in the docs/conventions.md convention.
  */
 #ifndef IC_JSON_H
 #define IC_JSON_H

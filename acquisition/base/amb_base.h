@@ -3,7 +3,7 @@
  * Every stage function returns one of the AMB_* codes (negative = error, positive =
  * a condition the caller may act on, 0 = done). Parsers fill an amb_diag with the
  * file, line, column and a message saying what was wrong and what was expected; only
- * src/ turns it into words on stderr and into an exit status (DESIGN.md: 2 bad input,
+ * src/ turns it into words on stderr and into an exit status (docs/conventions.md: 2 bad input,
  * 3 internal failure).
  *
  * All stage allocations go through amb_alloc/amb_calloc/amb_realloc, which check the

@@ -9,7 +9,7 @@ RIG="$AMBKIT_SAMPLES/bath-rig.yaml"
 near() { awk -v x="$1" -v y="$2" -v r="$3" 'BEGIN { d = x - y; if (d < 0) d = -d; exit !(d <= r * (y < 0 ? -y : y)) }'; }
 
 # Thesis Table 2.1: free-free modes 3-5 at 830, 2270, 4210 rad/s; a correct Timoshenko
-# model lands within about 2 % (shared/rigs/bath-rig.md); the test allows 2.5 %.
+# model lands within about 2 % (samples/README.md); the test allows 2.5 %.
 expect_status 0 "$AMBKIT" modes "$RIG" --free --count 7 --json
 cp "$TMP/out" "$TMP/free.json"
 for m in "3 830" "4 2270" "5 4210"; do
