@@ -201,10 +201,14 @@ int ident_match_peaks_measure(mctx *c, amb_diag *diag)
                                run->speed[ip->mi1] <= mhi)
                             ip->mi1++;
                     }
-                    /* the replicas' seed from the data they replicate, not from where
-                     * the run stands in the argument list: the same run gives the same
-                     * u(Nc) and bias in any order */
-                    uint64_t seed = ident_match_peaks_seed(comp + i0, i1 - i0) ^ (k * 101 + (uint64_t)a * 7);
+                    /* the replicas' seed from the peak itself (its window's length and
+                     * the vertex's place in it, station, axis), not from where the run
+                     * stands in the argument list, nor from the data's last bits: the
+                     * same run gives the same u(Nc) and bias in any order and in any
+                     * file format (a log rounded to 9 digits keeps its seeds) */
+                    uint64_t seed = ((uint64_t)(i1 - i0) * 0x9E3779B97F4A7C15u) ^
+                                    ((uint64_t)(ic - i0) * 0xC2B2AE3D27D4EB4Fu) ^
+                                    (k * 101 + (uint64_t)a * 7);
                     if ((rc = boot_u(&cp, run, comp, xb, ip, seed, &ip->u, &ip->bias)) !=
                         AMB_OK) {
                         amb_free(pk);

@@ -25,6 +25,10 @@ def folder_of(rel):
     return d if d in LAYER else None
 
 
+# headers CMake generates into the build tree, with the folder whose .in file makes them
+GENERATED = {"ambkit_version.h": "src"}
+
+
 def main(argv):
     if len(argv) > 1:
         print(__doc__.strip(), file=sys.stderr)
@@ -51,6 +55,8 @@ def main(argv):
                 n += 1
                 inc = os.path.basename(m.group(1))
                 there = header.get(inc)
+                if there is None and inc in GENERATED:
+                    continue
                 if there is None:
                     print("breach: %s:%d includes \"%s\", not a header of the tree"
                           % (rel, lineno, m.group(1)))
