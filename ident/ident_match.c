@@ -329,6 +329,52 @@ static int scale_start(mctx *c, size_t j, const double ki[2], double ke[2],
     return AMB_OK;
 }
 
+/* One column of the weighted Jacobian de/dke_a of run j at ke (e its residuals there),
+ * by a forward difference. The matched model peak is continuous in ke only piecewise:
+ * where two modes of the run lie close (r and s peaks a rad/s or two apart) the
+ * finder's vertex can jump from one hump of the component to the other between ke and
+ * ke + h, and a difference across that jump is a slope many times any real one (a
+ * Jacobian that then makes the Gauss-Newton crawl: steps of 0.1% of ke towards a
+ * minimum 4% away). A mode's speed moves at most as sqrt of a stiffness,
+ * |dNc/dke| <= Nc / (2 ke); an entry above twice that, u |de/dke| > Nc / ke, is taken
+ * for a jump: the column is formed backwards too and each entry is the smaller of the
+ * two (a jump lies on one side). AMB_OK or run_residual's error. */
+static int fd_column(mctx *c, size_t j, const double ki[2], const double ke[2], int a,
+                     double complex *U, const double *e, double *et, size_t ne, double *Jc)
+{
+    double kt[2] = { ke[0], ke[1] }, h = FD_REL * ke[a];
+    size_t nt;
+    kt[a] += h;
+    int rc = run_residual(c, j, ki, kt, U, et, &nt, 0);
+    if (rc != AMB_OK)
+        return rc;
+    for (size_t m = 0; m < ne; m++)
+        Jc[m] = (et[m] - e[m]) / h;
+    int jump = 0;
+    size_t m = 0;
+    for (size_t q = 0; q < c->res->npeak && m < ne; q++) {
+        const ident_peak *pk = &c->res->peak[q];
+        if (pk->run != j || (pk->flags & IDENT_PEAK_EDGE) || !pk->used)
+            continue;
+        jump |= pk->u * fabs(Jc[m]) > pk->nc / ke[a];
+        m++;
+    }
+    if (!jump)
+        return AMB_OK;
+    kt[a] = ke[a] - h;
+    rc = run_residual(c, j, ki, kt, U, et, &nt, 0);
+    if (rc == AMB_ESINGULAR)
+        return AMB_OK;                /* a peak lost below: the forward column stays */
+    if (rc != AMB_OK)
+        return rc;
+    for (m = 0; m < ne; m++) {
+        double b = (e[m] - et[m]) / h;
+        if (fabs(b) < fabs(Jc[m]))
+            Jc[m] = b;
+    }
+    return AMB_OK;
+}
+
 /* The Gauss-Newton step d = -H^-1 g for nf (1 or 2) unknowns, the condition of H, and
  * *small = 1 when the step is below 0.05 of the standard uncertainty it would change
  * (sqrt of the diagonal of H^-1): the finder's own jitter is about that size. 0, or -1
@@ -421,15 +467,10 @@ static int solve_run(mctx *c, size_t j, const double ki[2], double ke[2],
             memcpy(J, Jk, (size_t)nf * ne * sizeof *J);
         if (!have) {
             fresh = 1;
-            for (int k = 0; k < nf; k++) {
-                double kt[2] = { ke[0], ke[1] };
-                double h = FD_REL * ke[free_ax[k]];
-                kt[free_ax[k]] += h;
-                if ((rc = run_residual(c, j, ki, kt, U, et, &nt, 0)) != AMB_OK)
+            for (int k = 0; k < nf; k++)
+                if ((rc = fd_column(c, j, ki, ke, free_ax[k], U, e, et, ne, J + k * ne)) !=
+                    AMB_OK)
                     goto done;
-                for (size_t m = 0; m < ne; m++)
-                    J[k * ne + m] = (et[m] - e[m]) / h;
-            }
             memcpy(Jk, J, (size_t)nf * ne * sizeof *J);
             c->jn[j] = ne;
             c->jnf[j] = nf;

@@ -157,6 +157,14 @@ int kefit_solve(const kefit_params *p, const kefit_run *runs, size_t n,
     if (res->dof > 0 && res->nkp >= 2 && res->sigma > 0.0) {
         u_ke = res->sigma;
         u_from = "the scatter";
+        /* as the interval: a few runs can scatter little about the line by chance (on 1
+         * dof s falls below a fifth of sigma one time in six), their own ke uncertainty
+         * cannot; the larger decides (propagated: the equal ke uncertainty that gives
+         * the propagated se of ki) */
+        if (res->se_ki_prop > 0.0 && res->se_ki_prop * sqrt(sxx) > u_ke) {
+            u_ke = res->se_ki_prop * sqrt(sxx);
+            u_from = "the runs' ke uncertainty";
+        }
     } else if (all_sd) {
         u_ke = 0.0;
         for (size_t j = 0; j < n; j++)

@@ -23,7 +23,9 @@
  * c = sum kp / sqrt(n sum kp^2), so cond = (1 + c)/(1 - c) ~ 4 m^2 n / Sxx. What matters
  * for the answer is the relative standard error of ki, u_ke / (ki sqrt Sxx): the data
  * separate ki from ks when at least two kp differ and that error (with u_ke the scatter
- * s, else the propagated u, else the assumed rel_ke_assumed * ke) is below max_rel_se_ki.
+ * s or, where larger, the runs' ke uncertainty propagated, se_ki_prop sqrt Sxx: a few
+ * runs can scatter little by chance; without scatter the rms of the u_j; else the
+ * assumed rel_ke_assumed * ke) is below max_rel_se_ki.
  * Otherwise only ke per run is known; suggest_kp gives three kp values across the stable
  * range [kp_lo, kp_hi] (the ends carry the information about the slope; the middle one
  * gives a residual degree of freedom) and the error of ki they would give.
