@@ -145,6 +145,25 @@ static void test_not_separable(void **state)
     kefit_solve(&p, close, 2, &res, NULL, NULL);
     assert_true(res.suggest_kp[0] == 9000 && res.suggest_kp[2] == 20000);
 
+    /* three runs that lie on the line by chance (residuals +10, -20, +10 N/m) but carry
+     * 5000 N/m of ke uncertainty each, kp 10500/11000/11500 A/m: the scatter alone gives
+     * ki to 24.5 / (ki sqrt 5e5) = 0.035%, the runs' own uncertainty carried through the
+     * estimator u / sqrt(Sxx) = 5000 / 707.1 = 7.07 N/A (7.2%, computed here): not
+     * separable; with 200 N/m each (0.29%) it is */
+    kefit_run chance[3];
+    const double off[3] = { 10, -20, 10 };
+    for (int j = 0; j < 3; j++) {
+        double kp = 10500 + 500 * j;
+        chance[j] = (kefit_run){ kp, kp * KI - KS + off[j], 5000 };
+    }
+    assert_int_equal(kefit_solve(NULL, chance, 3, &res, NULL, NULL), AMB_WCOND);
+    assert_false(res.separable);
+    assert_true(fabs(res.rel_se_ki - 5000 / sqrt(2 * 500.0 * 500.0) / res.ki) < 1e-9);
+    for (int j = 0; j < 3; j++)
+        chance[j].ke_sd = 200;
+    assert_int_equal(kefit_solve(NULL, chance, 3, &res, NULL, NULL), AMB_OK);
+    assert_true(res.separable);
+
     kefit_run bad = { -1, 1e5, 0 };
     assert_int_equal(kefit_solve(NULL, &bad, 1, &res, NULL, NULL), AMB_EINPUT);
     assert_int_equal(kefit_solve(NULL, NULL, 0, &res, NULL, NULL), AMB_EINPUT);
