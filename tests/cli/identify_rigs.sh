@@ -6,7 +6,7 @@
 #   through peaks with amplification factors 13-20): Method 2 ki within 0.5 %, ks within
 #   2 %, residual at most 1.1 x the noise, 95 % intervals holding the truth, every run
 #   modelled by the run-up itself (sweep_model "run-up");
-# - Method 1 on kp 9000/11000/13000: ki within 2 %; on kp 10500/11000/11500 it must say
+# - Method 1 on kp 9000/11000/13000: ki within 2 %; on kp 10800/11000/11200 it must say
 #   that it cannot separate ki from ks and suggest kp values; run-ups at the suggested
 #   values must then give Method 2 ki within 0.5 %, ks within 2 % (Method 1's own result
 #   on them is printed: see below);
@@ -77,9 +77,12 @@ for ax, ki in (("r", 95.0), ("s", 105.0)):
     print(f"  Method 1 {ax}: separable {v['separable']}, ki {100 * (v['ki_N_per_A'] / ki - 1):+.2f} %")
     assert v["separable"] and abs(v["ki_N_per_A"] / ki - 1) < 0.02, (ax, v["ki_N_per_A"])
 PY
-# kp 10500-11500 A/m: too close; Method 1 must say so and suggest kp values
-for kp in 10500 11500; do sim_heavy "$TMP/h$kp.amb" $seed --kp $kp; seed=$((seed + 1)); done
-expect_status 0 "$A" identify "$HRIG" "$TMP"/h10500.amb "$TMP"/h11000.amb "$TMP"/h11500.amb \
+# kp 10800-11200 A/m: too close; Method 1 must say so and suggest kp values. (10500-11500
+# sits on the verdict's edge: the relative standard error of ki came out 4.3-7.6 % against
+# the 5 % limit depending on the noise replicas' seeds, measured; 10800-11200 is about
+# 2.5 times further inside.)
+for kp in 10800 11200; do sim_heavy "$TMP/h$kp.amb" $seed --kp $kp; seed=$((seed + 1)); done
+expect_status 0 "$A" identify "$HRIG" "$TMP"/h10800.amb "$TMP"/h11000.amb "$TMP"/h11200.amb \
   --method match --json
 cp "$TMP/out" "$TMP/m1.json"
 for ax in r s; do
