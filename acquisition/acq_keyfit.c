@@ -1,6 +1,8 @@
 /* acq_keyfit.c - angle marks from key edges by a local cubic fit; key faults. */
 #include "acq_keyfit.h"
 
+#include "acq_polysum.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -108,17 +110,11 @@ static int polyfit(const double *u, const double *y, size_t m, int deg, double c
                    double *h00)
 {
     const int nc = deg + 1;
-    double A[4][4] = { { 0 } }, b[4] = { 0 }, L[4][4] = { { 0 } };
-    for (size_t i = 0; i < m; i++) {
-        double pw[7] = { 1 };
-        for (int j = 1; j < 2 * nc - 1; j++)
-            pw[j] = pw[j - 1] * u[i];
-        for (int r = 0; r < nc; r++) {
-            b[r] += pw[r] * y[i];
-            for (int s = 0; s < nc; s++)
-                A[r][s] += pw[r + s];
-        }
-    }
+    double A[4][4] = { { 0 } }, b[4], L[4][4] = { { 0 } }, S[7];
+    acq_polysum(u, y, NULL, m, nc, S, b);          /* sums of u^j and u^r y */
+    for (int r = 0; r < nc; r++)
+        for (int s = 0; s < nc; s++)
+            A[r][s] = S[r + s];
     for (int r = 0; r < nc; r++)                   /* Cholesky A = L L' */
         for (int s = 0; s <= r; s++) {
             double v = A[r][s];
@@ -173,29 +169,50 @@ static double period_at(const acq_keyfit *f, size_t i)
     return (f->t[a + 1] - f->t[a]) / (double)(f->k[a + 1] - f->k[a]);
 }
 
-/* Index of the buffer edge nearest revolution kc and an estimate of kc's time. */
+/* The first buffer edge from i0 on where pred(i) holds, pred false then true along the
+ * buffer (the edges' k and t increase), by bisection; f->n if none. */
+#define FIRST_WHERE(f, i0, pred, out)                                                    \
+    do {                                                                                 \
+        size_t a_ = (i0), b_ = (f)->n;                                                   \
+        while (a_ < b_) {                                                                \
+            size_t i = a_ + (b_ - a_) / 2;                                               \
+            if (pred)                                                                    \
+                b_ = i;                                                                  \
+            else                                                                         \
+                a_ = i + 1;                                                              \
+        }                                                                                \
+        (out) = a_;                                                                      \
+    } while (0)
+
+/* Index of the buffer edge nearest revolution kc (the first of two as near) and an
+ * estimate of kc's time. */
 static size_t near_edge(const acq_keyfit *f, long long kc, double *tc)
 {
-    size_t best = 0;
-    for (size_t i = 1; i < f->n; i++)
-        if (llabs(f->k[i] - kc) < llabs(f->k[best] - kc))
-            best = i;
+    size_t best;
+    FIRST_WHERE(f, 0, f->k[i] >= kc, best);
+    if (best == f->n || (best > 0 && llabs(f->k[best - 1] - kc) <= llabs(f->k[best] - kc)))
+        best = best > 0 ? best - 1 : 0;
     *tc = f->t[best] + (double)(kc - f->k[best]) * (f->n > 1 ? period_at(f, best) : 0.0);
     return best;
 }
 
 /* The window of revolution kc over revolutions kc + ka .. kc + kb: buffer edges lo..hi
- * in that range and within LOOK s of tc. 0, or -1 if fewer than two edges are in it. */
+ * in that range and within LOOK s of tc (both conditions hold on one run of the buffer,
+ * whose k and t increase: its ends are found by bisection). 0, or -1 if fewer than two
+ * edges are in it. */
 static int window(const acq_keyfit *f, long long kc, double tc, long long ka, long long kb,
                   size_t *lo, size_t *hi)
 {
-    *lo = f->n;
-    *hi = 0;
-    for (size_t i = 0; i < f->n; i++)
-        if (f->k[i] - kc >= ka && f->k[i] - kc <= kb && fabs(f->t[i] - tc) <= f->look) {
-            *lo = i < *lo ? i : *lo;
-            *hi = i;
-        }
+    size_t a, b;   /* the first edge in range, the first one after it */
+    FIRST_WHERE(f, 0, f->k[i] - kc >= ka && !(f->t[i] - tc < -f->look), a);
+    FIRST_WHERE(f, a, f->k[i] - kc > kb || f->t[i] - tc > f->look, b);
+    if (a >= b) {
+        *lo = f->n;
+        *hi = 0;
+        return -1;
+    }
+    *lo = a;
+    *hi = b - 1;
     return *lo < *hi ? 0 : -1;
 }
 
