@@ -5,9 +5,19 @@ file(GLOB ACQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 if(NOT COMEDI_FOUND)
   list(FILTER ACQ_SOURCES EXCLUDE REGEX "acq_comedi\\.c$")
 endif()
-add_library(amb_acq STATIC ${ACQ_SOURCES})
+# The Eisel-Lemire parser's 128-bit powers of five (acq_num_el.c), computed at build time
+# with exact integer arithmetic by a small C program (nothing pasted).
+add_executable(acq_num_pow5_gen ${CMAKE_CURRENT_SOURCE_DIR}/gen/acq_num_pow5_gen.c)
+set(ACQ_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(OUTPUT ${ACQ_GENERATED}/acq_num_pow5.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ACQ_GENERATED}
+  COMMAND acq_num_pow5_gen > ${ACQ_GENERATED}/acq_num_pow5.h
+  DEPENDS acq_num_pow5_gen VERBATIM)
+add_custom_target(acq_num_pow5 DEPENDS ${ACQ_GENERATED}/acq_num_pow5.h)
+set_property(GLOBAL PROPERTY AMB_ACQ_GENERATED ${ACQ_GENERATED})
+add_library(amb_acq STATIC ${ACQ_SOURCES} ${ACQ_GENERATED}/acq_num_pow5.h)
 target_include_directories(amb_acq PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal ${ACQ_GENERATED})
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)   # crc32 of .amb blocks, folded
 target_link_libraries(amb_acq PUBLIC amb_base PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB

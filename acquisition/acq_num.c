@@ -1,5 +1,7 @@
-/* acq_num.c - eight digits at a time, Clinger's fast path, a strtod fallback (acq_num.h). */
+/* acq_num.c - eight digits at a time, Clinger's fast path, Eisel-Lemire, a strtod fallback
+ * (acq_num.h). */
 #include "acq_num.h"
+#include "acq_num_el.h"
 #include "acq_num_fast.h"
 
 #include <errno.h>
@@ -72,15 +74,20 @@ int acq_num_parse_dec(const char *p, char dec, double *v, const char **end)
     int neg = 0;
     if (*s == '+' || *s == '-')
         neg = *s++ == '-';
-    uint64_t m = 0;   /* exact while there are at most 19 digits (leading zeros too) */
+    uint64_t m = 0;   /* exact while there are at most 19 significant digits */
+    long nsig = 0;    /* digits from the first nonzero one on */
     const char *d0 = s;
-    while (is_digit(*s))
+    while (is_digit(*s)) {
+        nsig += m != 0 || *s != '0';
         m = m * 10 + (uint64_t)(*s++ - '0');
+    }
     long nint = (long)(s - d0), nfrac = 0;
     if (*s == dec) {
         const char *f0 = ++s;
-        while (is_digit(*s))
+        while (is_digit(*s)) {
+            nsig += m != 0 || *s != '0';
             m = m * 10 + (uint64_t)(*s++ - '0');
+        }
         nfrac = (long)(s - f0);
     }
     if (nint + nfrac == 0) {
@@ -106,7 +113,7 @@ int acq_num_parse_dec(const char *p, char dec, double *v, const char **end)
         s = t;
     }
     *end = s;
-    if (nint + nfrac <= 19) {
+    if (nsig <= 19) {
         if (m <= TWO53 && exp10 >= -22 && exp10 <= 22) {
             double x = (double)m;   /* exact; then one correctly rounded operation */
             x = exp10 < 0 ? x / p10[-exp10] : x * p10[exp10];
@@ -117,6 +124,8 @@ int acq_num_parse_dec(const char *p, char dec, double *v, const char **end)
             *v = neg ? -0.0 : 0.0;
             return ACQ_NUM_OK;
         }
+        if (acq_num_el(m, exp10, neg, v))   /* Eisel-Lemire; undecided: strtod */
+            return ACQ_NUM_OK;
     }
     return slow_path(p, s, dec, v);
 }

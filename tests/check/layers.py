@@ -34,7 +34,7 @@ def folder_of(rel):
 
 
 # headers CMake generates into the build tree, with the folder whose .in file makes them
-GENERATED = {"ambkit_version.h": "src"}
+GENERATED = {"ambkit_version.h": "src", "acq_num_pow5.h": "acquisition"}
 
 
 def main(argv):

@@ -18,6 +18,9 @@ add_library(fuzz_acq STATIC ${FUZZ_ACQ_SOURCES})
 target_compile_options(fuzz_acq PRIVATE ${FUZZ_FLAGS})
 target_include_directories(fuzz_acq PUBLIC ${PROJECT_SOURCE_DIR}/acquisition
   ${PROJECT_SOURCE_DIR}/acquisition/internal ${PROJECT_SOURCE_DIR}/acquisition/base)
+get_property(FUZZ_ACQ_GENERATED GLOBAL PROPERTY AMB_ACQ_GENERATED)   # acq_num_pow5.h
+target_include_directories(fuzz_acq PRIVATE ${FUZZ_ACQ_GENERATED})
+add_dependencies(fuzz_acq acq_num_pow5)
 target_link_libraries(fuzz_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::FUZZ_ZLIB
   ${MATH_LIB})
 
