@@ -203,7 +203,7 @@ static int parse_plain(const acq_csv_row *r, const char *ls, const char *le, dou
         double v = 0;
         const char *q = NULL, *e = ls + at[f];
         if (acq_num_fast_field(p, e, r->dec, &v) != ACQ_NUM_OK) {   /* 9+ digits, 1e5 */
-            ok &= acq_num_fast(p, r->dec, &v, &q) == ACQ_NUM_OK;
+            ok &= acq_num_parse_padded(p, r->dec, &v, &q) == ACQ_NUM_OK;
             ok &= q == e;
         }
         v *= r->to_si[f];

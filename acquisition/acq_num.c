@@ -154,8 +154,80 @@ int acq_num_parse(const char *p, const char *e, double *v, const char **end)
     return rc;
 }
 
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+/* Digits from s into *m (its value so far), eight at a time (the pad makes the loads
+ * safe): the count in *nd, the first byte after them returned. *nsig counts the digits
+ * once *m is nonzero (it stops counting sensibly past 19, which the caller refuses). */
+static const char *digits8(const char *s, uint64_t *m, long *nd, long *nsig)
+{
+    static const uint64_t u10[9] = { 1, 10, 100, 1000, 10000, 100000, 1000000, 10000000,
+                                     100000000 };
+    while (*m == 0 && *s == '0') {   /* leading zeros are no significant digits */
+        s++;
+        ++*nd;
+    }
+    for (;;) {
+        uint64_t x;
+        unsigned k = acq_num_lead_digits(acq_num_load8(s), &x);
+        uint64_t val = k == 8 ? acq_num_digits_value(x, 7) * 10 + (x >> 56)
+                              : acq_num_digits_value(x, k);
+        *m = *m * u10[k] + val;
+        *nd += k;
+        *nsig += k;
+        s += k;
+        if (k < 8 || *nsig > 19)
+            return s;
+    }
+}
+
+/* Numbers of up to 19 significant digits with an exponent or more than 7 fraction
+ * digits (what %.17g and repr() print): digits eight at a time, then Clinger's fast path
+ * or Eisel-Lemire. ACQ_NUM_SYNTAX for anything else (acq_num_parse_dec decides it). */
+static int parse_long(const char *p, char dec, double *v, const char **end)
+{
+    const char *s = p;
+    int neg = *s == '-';
+    s += neg | (*s == '+');
+    uint64_t m = 0;
+    long nint = 0, nfrac = 0, nsig = 0;
+    s = digits8(s, &m, &nint, &nsig);
+    if (*s == dec && nsig <= 19)
+        s = digits8(s + 1, &m, &nfrac, &nsig);
+    if (nint + nfrac == 0 || nsig > 19)
+        return ACQ_NUM_SYNTAX;
+    long exp10 = -nfrac;
+    if ((*s | 0x20) == 'e') {
+        const char *t = s + 1;
+        int eneg = *t == '-';
+        t += eneg | (*t == '+');
+        if (!is_digit(*t))
+            return ACQ_NUM_SYNTAX;
+        long x = 0;
+        for (; is_digit(*t); t++)
+            if (x < 100000)
+                x = x * 10 + (*t - '0');
+        exp10 += eneg ? -x : x;
+        s = t;
+    }
+    if (m == 0)
+        *v = neg ? -0.0 : 0.0;
+    else if (m <= TWO53 && exp10 >= -22 && exp10 <= 22) {
+        double x = (double)m;   /* exact; then one correctly rounded operation */
+        x = exp10 < 0 ? x / p10[-exp10] : x * p10[exp10];
+        *v = neg ? -x : x;
+    } else if (!acq_num_el(m, exp10, neg, v))
+        return ACQ_NUM_SYNTAX;
+    *end = s;
+    return ACQ_NUM_OK;
+}
+#endif
+
 int acq_num_parse_padded(const char *p, char dec, double *v, const char **end)
 {
     int rc = acq_num_fast(p, dec, v, end);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (rc != ACQ_NUM_OK)
+        rc = parse_long(p, dec, v, end);
+#endif
     return rc == ACQ_NUM_OK ? rc : acq_num_parse_dec(p, dec, v, end);
 }

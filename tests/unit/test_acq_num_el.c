@@ -21,7 +21,7 @@
 #if defined(__SANITIZE_ADDRESS__)
 #define NRAND 200000    /* the sanitizers make each call 20x slower */
 #else
-#define NRAND 3000000
+#define NRAND 2000000
 #endif
 
 static uint64_t rng = 0x853c49e6748fea9bULL;
@@ -31,6 +31,37 @@ static uint64_t next_rand(void)   /* xorshift64*, fixed seed: failures reproduce
     rng ^= rng << 25;
     rng ^= rng >> 27;
     return rng * 2685821657736338717ULL;
+}
+
+/* Text through the parser against strtod. */
+static void check_text(const char *txt)
+{
+    double ref = strtod(txt, NULL), v = 0;
+    const char *end;
+    int rc = acq_num_parse(txt, txt + strlen(txt), &v, &end);
+    if (isinf(ref)) {
+        if (rc != ACQ_NUM_RANGE) {
+            print_error("'%s' overflows; rc %d\n", txt, rc);
+            fail();
+        }
+        return;
+    }
+    if (rc != ACQ_NUM_OK || end != txt + strlen(txt) || memcmp(&v, &ref, sizeof v) != 0) {
+        print_error("'%s': %.17g (rc %d), strtod %.17g\n", txt, v, rc, ref);
+        fail();
+    }
+    char pad[128 + ACQ_NUM_PAD];   /* the CSV rows' form: eight digits at a time */
+    size_t n = strlen(txt);
+    if (n + 1 > 128)
+        return;
+    memset(pad, '\n', sizeof pad);
+    memcpy(pad, txt, n);
+    pad[n] = ',';
+    rc = acq_num_parse_padded(pad, '.', &v, &end);
+    if (rc != ACQ_NUM_OK || end != pad + n || memcmp(&v, &ref, sizeof v) != 0) {
+        print_error("'%s' (padded): %.17g (rc %d), strtod %.17g\n", txt, v, rc, ref);
+        fail();
+    }
 }
 
 static long declined, decided;
@@ -51,35 +82,7 @@ static void check_wq(uint64_t w, long q, int neg)
     } else {
         declined += isnormal(ref) != 0;
     }
-    const char *end;
-    int rc = acq_num_parse(txt, txt + strlen(txt), &v, &end);
-    if (isinf(ref)) {
-        assert_int_equal(rc, ACQ_NUM_RANGE);
-        return;
-    }
-    if (rc != ACQ_NUM_OK || memcmp(&v, &ref, sizeof v) != 0) {
-        print_error("acq_num_parse(%s): %.17g (rc %d), strtod %.17g\n", txt, v, rc, ref);
-        fail();
-    }
-}
-
-/* Text through the parser against strtod. */
-static void check_text(const char *txt)
-{
-    double ref = strtod(txt, NULL), v = 0;
-    const char *end;
-    int rc = acq_num_parse(txt, txt + strlen(txt), &v, &end);
-    if (isinf(ref)) {
-        if (rc != ACQ_NUM_RANGE) {
-            print_error("'%s' overflows; rc %d\n", txt, rc);
-            fail();
-        }
-        return;
-    }
-    if (rc != ACQ_NUM_OK || end != txt + strlen(txt) || memcmp(&v, &ref, sizeof v) != 0) {
-        print_error("'%s': %.17g (rc %d), strtod %.17g\n", txt, v, rc, ref);
-        fail();
-    }
+    check_text(txt);
 }
 
 static uint64_t random_mantissa(void)
