@@ -6,8 +6,8 @@
  * is passed over up to the next separator and not stored; the others are the channels,
  * stored in order, each multiplied by its factor to SI.
  *
- * A plain row (no blanks, no skipped fields, every field a number of at most 8 bytes or
- * one acq_num_fast takes) is parsed in two passes: the separators 16 bytes at a time,
+ * A plain row (no blanks, no skipped fields, every field a number that ends at its
+ * separator) is parsed in two passes: the separators 16 bytes at a time,
  * then each field on its own; any other row, and every row with an error, the sequential
  * way that names line, column and reason. Both give the same numbers (strtod's).
  */
