@@ -63,11 +63,29 @@ float acq_amb_get_f32(const unsigned char *p)
     return v;
 }
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define AMB_X86_UPPER 1
+/* ISA-L's CRC runs AVX-512 code on the CPUs that have it and returns with the upper
+ * halves of the vector registers dirty; until a vzeroupper, every SSE instruction of the
+ * code that follows (this program is built for plain x86-64) paid for it: measured on
+ * an AMD EPYC (Zen 4), the key fit after an .amb block ran 3.5x slower (`ambkit info`
+ * on 115 MB of .amb: 0.67 s of CPU without the vzeroupper, 0.19 s with it). */
+__attribute__((target("avx"))) static void clear_upper(void)
+{
+    __asm__ volatile("vzeroupper" ::: "memory");
+}
+#endif
+
 /* The CRC-32 of zlib and gzip, by ISA-L's folded (carry-less multiply) form: tens of
  * GB/s, against zlib's 1.5 GB/s; the same numbers (tests/unit/test_acq_amb.c checks). */
 static uint32_t crc_of(const unsigned char *p, size_t n)
 {
-    return crc32_gzip_refl(0, p, (uint64_t)n);
+    uint32_t c = crc32_gzip_refl(0, p, (uint64_t)n);
+#ifdef AMB_X86_UPPER
+    if (__builtin_cpu_supports("avx"))
+        clear_upper();
+#endif
+    return c;
 }
 
 int acq_amb_prefix_decode(const unsigned char *p, size_t *len, amb_diag *d)

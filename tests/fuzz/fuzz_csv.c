@@ -1,9 +1,10 @@
 /* fuzz_csv.c - libFuzzer target: the CSV reader on any bytes, from memory.
  * Must never crash, leak or allocate much (scripts/fuzz.sh sets -malloc_limit_mb), and
  * whatever it delivers must hold: finite values, blocks within their limits, sample
- * numbers in order. Short inputs also go through the number parser, compared bit for
- * bit with strtod whenever the parser takes them whole. Every other input goes through
- * a rig's channel map too (patterns, units for unitless columns, renames). */
+ * numbers in order. Short inputs also go through the number parser (its bounded and its
+ * padded form), compared bit for bit with strtod whenever the parser takes them whole.
+ * Every other input goes through a rig's channel map too (patterns, units for unitless
+ * columns, renames). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -30,6 +31,12 @@ static void check_number(const uint8_t *data, size_t size)
     w = strtod(buf, &send);
     if (send != end || memcmp(&v, &w, sizeof v) != 0)
         abort();   /* the fast path and strtod disagree */
+    char pad[64 + ACQ_NUM_PAD];   /* the CSV rows' padded form (eight digits at a time) */
+    memset(pad, '\n', sizeof pad);
+    memcpy(pad, data, size);
+    if (acq_num_parse_padded(pad, '.', &v, &end) != ACQ_NUM_OK || end != pad + size
+        || memcmp(&v, &w, sizeof v) != 0)
+        abort();   /* the padded form disagrees with strtod */
 }
 
 /* A map with patterns and units, none given (so a missing channel is no error). */
