@@ -19,6 +19,8 @@
 #   QUICK=1: hot cache only (no cold runs) and no pipe case (run-all.sh's sizes).
 # Generated files live in tests/bench/work/ (gitignored) and are deleted at the end.
 #
+# It also prints where info's CPU time goes: the reader, the ranges, the key fit
+# (tests/bench/info_phases.c, linked against the acquisition stage of $AMBKIT's build).
 #   AMBKIT=path/to/ambkit (default build/src/ambkit)   PYTHON=python with numpy
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -33,6 +35,10 @@ W=$here/work
 mkdir -p "$W"
 trap 'rm -rf "$W"' EXIT
 cc -O2 -o "$W/gen_log" "$here/gen_log.c" -lm
+B=$(cd "$(dirname "$AMBKIT")/.." && pwd)   # the build tree of $AMBKIT: info_phases links its stage
+cc -O2 -std=c11 -D_DEFAULT_SOURCE -I"$root/acquisition" -I"$root/acquisition/base" \
+   -o "$W/info_phases" "$here/info_phases.c" "$B/acquisition/libamb_acq.a" \
+   "$B/acquisition/base/libamb_base.a" $(pkg-config --libs libisal zlib matio fftw3) -lm
 
 # run CMD...: one timed run; prints "wall_s cpu_s maxrss_kb"
 run() {
@@ -110,6 +116,18 @@ row "ambkit info log.amb (cold)"     "$ambb" "$cinfo_amb" "$ccat_amb" "$np_amb"
 printf '%-34s %9s %8.0f %9s %8s %9s\n' "numpy fromfile + blocks (.amb)" "" "$np_amb" "" "" ""
 printf '%-34s %9.3f %8s %9.2f %8s %9s %6d MB\n' "ambkit --version (start-up)" "$sw" "" "$(c "$start")" "" "" $(( $(r "$start") / 1024 ))
 
+# where info's time goes (CPU s, medians of 3, no start-up): reader, + ranges, + key fit
+phases() { for i in 1 2 3; do "$W/info_phases" "$1"; done | sort -n -k3 | sed -n 2p; }
+ph_csv=$(phases "$W/log.csv"); ph_amb=$(phases "$W/log.amb")
+phrow() {
+  echo "$2" | awk -v l="$1" '{ printf "%-34s read %.3f s, ranges %.3f s, key fit %.3f s (%d revolutions, %.1f us each)\n",
+    l, $1, $2 - $1, $3 - $2, $4, ($3 - $2) / ($4 > 0 ? $4 : 1) * 1e6 }'
+}
+echo
+echo "where the CPU goes (no start-up; tests/bench/info_phases.c):"
+phrow "  ambkit info log.csv" "$ph_csv"
+phrow "  ambkit info log.amb" "$ph_amb"
+
 # net of start-up: what the reader itself does per byte
 net() { awk -v a="$(w "$1")" -v s="$sw" 'BEGIN { printf "%.3f", a - s }'; }
 csv_mbps=$(mbps "$csvb" "$(w "$info_csv")")
@@ -132,7 +150,9 @@ echo "RESULT csv_mbps=$csv_mbps csv_net_mbps=$csv_net numpy_mbps=$np_csv csv_x_n
      "startup_s=$sw csv_mb=$((csvb / 1000000)) amb_mb=$((ambb / 1000000))" \
      "csv_cpu_mbps=$(mbps "$csvb" "$(c "$info_csv")") numpy_cpu_mbps=$np_csv_cpu" \
      "csv_x_numpy_cpu=$(ratio "$(mbps "$csvb" "$(c "$info_csv")")" "$np_csv_cpu")" \
-     "amb_cpu_s=$(c "$info_amb") cat_amb_cpu_s=$(c "$cat_amb") startup_cpu_s=$(c "$start")"
+     "amb_cpu_s=$(c "$info_amb") cat_amb_cpu_s=$(c "$cat_amb") startup_cpu_s=$(c "$start")" \
+     "csv_read_cpu_s=$(echo "$ph_csv" | cut -d' ' -f1) amb_read_cpu_s=$(echo "$ph_amb" | cut -d' ' -f1)" \
+     "key_fit_cpu_s=$(echo "$ph_amb" | awk '{ printf "%.3f", $3 - $2 }')"
 [ "$QUICK" = 1 ] && exit 0
 
 echo
