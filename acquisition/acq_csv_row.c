@@ -198,20 +198,21 @@ static int parse_plain(const acq_csv_row *r, const char *ls, const char *le, dou
         return 0;
     at[nf - 1] = (unsigned)(le - ls);
     const char *p = ls;
-    int ok = 1;
     for (size_t f = 0; f < nf; f++) {
-        double v = 0;
+        double v = 0, s = r->to_si[f];
         const char *q = NULL, *e = ls + at[f];
-        if (acq_num_fast_field(p, e, r->dec, &v) != ACQ_NUM_OK) {   /* 9+ digits, 1e5 */
-            ok &= acq_num_parse_padded(p, r->dec, &v, &q) == ACQ_NUM_OK;
-            ok &= q == e;
+        /* a field of at most 8 bytes is below 1e8: times a unit's factor (< 1e300) it
+         * stays finite, so only the other numbers are checked (1e308 Hz in rad/s is not
+         * finite: parse_seq then says so); no flag carried from field to field */
+        if (acq_num_fast_field(p, e, r->dec, &v) != ACQ_NUM_OK || !(s < 1e300)) {
+            if (acq_num_parse_padded(p, r->dec, &v, &q) != ACQ_NUM_OK || q != e
+                || !(v * s - v * s == 0))
+                return 0;
         }
-        v *= r->to_si[f];
-        ok &= v - v == 0;   /* finite (1e308 Hz in rad/s is not): else parse_seq says so */
-        dst[f * stride] = v;
+        dst[f * stride] = v * s;
         p = ls + at[f] + 1;
     }
-    return ok;
+    return 1;
 }
 #endif
 
