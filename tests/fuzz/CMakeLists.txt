@@ -10,6 +10,7 @@ endif()
 set(FUZZ_FLAGS -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined
   -fno-sanitize-recover=undefined)
 pkg_check_modules(FUZZ_ZLIB REQUIRED IMPORTED_TARGET zlib)
+pkg_check_modules(FUZZ_ISAL REQUIRED IMPORTED_TARGET libisal)   # the .amb CRC
 
 file(GLOB FUZZ_ACQ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/acquisition/*.c
   ${PROJECT_SOURCE_DIR}/acquisition/base/*.c)
@@ -21,7 +22,7 @@ target_include_directories(fuzz_acq PUBLIC ${PROJECT_SOURCE_DIR}/acquisition
 get_property(FUZZ_ACQ_GENERATED GLOBAL PROPERTY AMB_ACQ_GENERATED)   # acq_num_pow5.h
 target_include_directories(fuzz_acq PRIVATE ${FUZZ_ACQ_GENERATED})
 add_dependencies(fuzz_acq acq_num_pow5)
-target_link_libraries(fuzz_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::FUZZ_ZLIB
+target_link_libraries(fuzz_acq PUBLIC PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::FUZZ_ZLIB PkgConfig::FUZZ_ISAL
   ${MATH_LIB})
 
 add_custom_target(fuzzers)
