@@ -504,14 +504,14 @@ int acq_keyfit_push(acq_keyfit *f, double t)
         f->n = 2;
         return AMB_OK;
     }
-    const double P = predict(f, 1) - tl;
+    const double p1 = predict(f, 1), P = p1 - tl;   /* one fit for the next edge */
     const double tol = fmax(TOLF * P, f->p.fs_hz > 0 ? TOLS / f->p.fs_hz : 0.0);
     long long j = (long long)floor(d / P + 0.5);
-    if (j < 1 || t < predict(f, 1) - fmin(tol, 0.3 * P)) {
+    if (j < 1 || t < p1 - fmin(tol, 0.3 * P)) {
         extra_edge(f, t);
         return AMB_OK;
     }
-    double pj = j <= 1 + MAXMISS ? predict(f, j) : 0.0;
+    double pj = j == 1 ? p1 : j <= 1 + MAXMISS ? predict(f, j) : 0.0;
     int ok = j <= 1 + MAXMISS && fabs(t - pj) <= fmin(tol * (j > 1 ? 1.5 : 1.0), 0.3 * P) &&
              (j == 1 || f->n >= 3);
     if (!ok) {
