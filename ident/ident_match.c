@@ -610,7 +610,10 @@ static int fit_axes(mctx *c, const double ki[2], double *change, double *kirel)
             res->fit[a].separable = 0;
             continue;
         }
-        int fr = kefit_solve(&c->p->fit, res->pairs[a], n, &res->fit[a], res->resid[a],
+        kefit_params fp = c->p->fit;      /* the design values: this axis of the rig */
+        fp.ki_design = pb->desc->amb[0].ki[a];
+        fp.ks_design = pb->desc->amb[0].ks[a];
+        int fr = kefit_solve(&fp, res->pairs[a], n, &res->fit[a], res->resid[a],
                              res->lev[a]);
         if (fr < 0)
             return fr;

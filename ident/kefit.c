@@ -27,8 +27,9 @@ static void result_reset(const kefit_params *p, kefit_result *res)
     res->quantile = res->sigma = res->se_ki_prop = res->se_ks_prop = res->chi2 = NAN;
     res->cond = res->rel_se_ki = res->suggest_rel_se_ki = NAN;
     res->ci_source = KEFIT_CI_NONE;
-    res->ki_design = KEFIT_KI_DESIGN;
-    res->ks_design = KEFIT_KS_DESIGN;
+    res->ki_design = p->ki_design > 0.0 ? p->ki_design : NAN;
+    res->ks_design = p->ks_design > 0.0 ? p->ks_design : NAN;
+    res->suggest_target = p->target_rel_se_ki > 0.0 ? p->target_rel_se_ki : 0.01;
     res->level = p->level > 0.0 && p->level < 1.0 ? p->level : 0.95;
 }
 
@@ -182,25 +183,45 @@ static double ke_uncertainty(const kefit_run *runs, size_t n, const line_sums *L
     return u_ke;
 }
 
-/* stable range and suggestion: ends and middle of [lo, hi] */
+/* relative se of ki of three runs kp_c - d, kp_c, kp_c + d whose ke carry the relative
+ * uncertainty rel (kefit.h): sqrt(u_lo^2 + u_hi^2) / (2 d ki) */
+static double design_rel_se(double kc, double d, double ki, double ks, double rel)
+{
+    double ulo = rel * fabs((kc - d) * ki - ks), uhi = rel * fabs((kc + d) * ki - ks);
+    return sqrt(ulo * ulo + uhi * uhi) / (2.0 * d * ki);
+}
+
+/* stable range and suggestion: the smallest spread about the runs' kp that reaches the
+ * target (kefit.h); ki_guess, ks_guess NaN: unknown (the ends of the range then) */
 static void suggest(const kefit_params *p, const line_sums *L, double ki_guess,
                     double ks_guess, double u_ke, kefit_result *res)
 {
     double lo = p->kp_lo, hi = p->kp_hi, ke_scale = fabs(L->my);
-    double kp_min_stable = 1.5 * ks_guess / ki_guess;   /* ke >= ks/2 */
+    int guess = ki_guess > 0.0 && ks_guess > 0.0;
     if (!(lo > 0.0))
-        lo = fmax(0.6 * L->m, kp_min_stable);
+        lo = guess ? fmax(0.6 * L->m, 1.5 * ks_guess / ki_guess) : 0.6 * L->m; /* ke >= ks/2 */
     if (!(hi > lo))
         hi = fmax(1.4 * L->m, 1.5 * lo);
     res->kp_lo = lo;
     res->kp_hi = hi;
-    res->suggest_kp[0] = lo;
-    res->suggest_kp[1] = 0.5 * (lo + hi);
-    res->suggest_kp[2] = hi;
-    double ms = (lo + hi) / 2.0, s2 = 2.0 * (hi - ms) * (hi - ms);
-    double ke_mid = ms * ki_guess - ks_guess;
-    double u_s = u_ke * (ke_scale > 0.0 ? fabs(ke_mid) / ke_scale : 1.0);
-    res->suggest_rel_se_ki = u_s / (ki_guess * sqrt(s2));
+    double rel = ke_scale > 0.0 ? u_ke / ke_scale : NAN;    /* relative ke uncertainty */
+    double dmax = 0.5 * (hi - lo), d = dmax, kc = 0.5 * (lo + hi);
+    if (guess && rel > 0.0) {
+        enum { NSTEP = 400 };
+        for (int k = 1; k <= NSTEP; k++) {
+            double dk = dmax * k / NSTEP;
+            double ck = fmin(fmax(L->m, lo + dk), hi - dk);
+            if (design_rel_se(ck, dk, ki_guess, ks_guess, rel) <= res->suggest_target) {
+                d = dk;
+                kc = ck;
+                break;
+            }
+        }
+    }
+    res->suggest_kp[0] = kc - d;
+    res->suggest_kp[1] = kc;
+    res->suggest_kp[2] = kc + d;
+    res->suggest_rel_se_ki = guess ? design_rel_se(kc, d, ki_guess, ks_guess, rel) : NAN;
 }
 
 int kefit_solve(const kefit_params *p, const kefit_run *runs, size_t n,
@@ -223,7 +244,7 @@ int kefit_solve(const kefit_params *p, const kefit_run *runs, size_t n,
     res->dof = (int)n - 2;
     line_sums L;
     line_sums_get(runs, n, res, lev, &L);
-    double ki_guess = KEFIT_KI_DESIGN, ks_guess = KEFIT_KS_DESIGN;
+    double ki_guess = res->ki_design, ks_guess = res->ks_design;
     if (res->nkp >= 2) {
         fit_line(runs, n, &L, res, resid);
         if (res->ki > 0.0 && res->ks > 0.0) {
@@ -237,7 +258,13 @@ int kefit_solve(const kefit_params *p, const kefit_run *runs, size_t n,
     const char *u_from;
     double u_ke = ke_uncertainty(runs, n, &L, res, rel_ke, &u_from);
     if (res->nkp >= 2)
-        res->rel_se_ki = u_ke / (ki_guess * sqrt(L.sxx));
+        res->rel_se_ki = u_ke / ((ki_guess > 0.0 ? ki_guess : fabs(res->ki)) * sqrt(L.sxx));
+    /* the suggestion's line: the fit's where it separates, else the design values (a line
+     * through runs too close says nothing about ki), else the fit's if positive */
+    if (!(res->rel_se_ki <= max_rel) && res->ki_design > 0.0 && res->ks_design > 0.0) {
+        ki_guess = res->ki_design;
+        ks_guess = res->ks_design;
+    }
     suggest(p, &L, ki_guess, ks_guess, u_ke, res);
 
     if (res->nkp < 2) {

@@ -26,9 +26,18 @@
  * s or, where larger, the runs' ke uncertainty propagated, se_ki_prop sqrt Sxx: a few
  * runs can scatter little by chance; without scatter the rms of the u_j; else the
  * assumed rel_ke_assumed * ke) is below max_rel_se_ki.
- * Otherwise only ke per run is known; suggest_kp gives three kp values across the stable
- * range [kp_lo, kp_hi] (the ends carry the information about the slope; the middle one
- * gives a residual degree of freedom) and the error of ki they would give.
+ * Otherwise only ke per run is known; suggest_kp gives three runs kp_c - d, kp_c, kp_c + d
+ * inside the stable range [kp_lo, kp_hi] (the ends carry the information about the slope;
+ * the middle one gives a residual degree of freedom) and the error of ki they would give.
+ * The design is computed from the same estimator: each new run is given the relative ke
+ * uncertainty the present runs show (u_ke / |mean ke|, u_ke as in the test above), so
+ * u_j = rel (kp_j ki - ks) with ki, ks the fit's where it has positive ones, else the
+ * design values; then Var ki = sum a_j^2 u_j^2 = (u_lo^2 + u_hi^2) / (4 d^2). d is the
+ * smallest half-spread (on a grid of 400 steps) whose relative se of ki is at most
+ * target_rel_se_ki, kp_c the mean kp of the runs moved inside [kp_lo + d, kp_hi - d];
+ * where even the whole range misses the target, d spans it. The smallest spread keeps the
+ * new runs' peaks near the ones already measured (inside the run-up), where the model was
+ * shown to match.
  * Leverage h_j = 1/n + (kp_j - m)^2 / Sxx: a run with h_j near 1 fixes the line by itself
  * and its residual checks nothing.
  */
@@ -40,9 +49,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-#define KEFIT_KI_DESIGN 97.95     /* N/A, thesis eq. 2.11 (from eq. 2.10) */
-#define KEFIT_KS_DESIGN 0.306e6   /* N/m, thesis eq. 2.11 */
 
 typedef struct kefit_run {
     double kp;          /* A/m, proportional gain of the run's controller on this axis */
@@ -59,6 +65,12 @@ typedef struct kefit_params {
                                0: 0.05 */
     double rel_ke_assumed;  /* relative ke uncertainty assumed when neither scatter nor
                                ke_sd is known; 0: 0.005 */
+    double ki_design;       /* N/A, the axis's ki as the rig describes its bearing (the
+                               start and, where the data do not separate, the guess the
+                               suggestion is made with); 0: not known */
+    double ks_design;       /* N/m, the same for ks; 0: not known */
+    double target_rel_se_ki; /* relative standard error of ki the suggested runs aim at;
+                               0: 0.01 (ki then within 2% about 95% of the time) */
 } kefit_params;
 
 enum {
@@ -90,7 +102,8 @@ typedef struct kefit_result {
     double kp_lo, kp_hi;    /* A/m, stable range used for the suggestion */
     double suggest_kp[3];   /* A/m, suggested kp values (lo, middle, hi) */
     double suggest_rel_se_ki; /* relative se of ki those three runs would give */
-    double ki_design, ks_design; /* N/A, N/m, thesis eq. 2.10 values, for the report */
+    double suggest_target;  /* the target_rel_se_ki used */
+    double ki_design, ks_design; /* N/A, N/m, the params' design values; NaN if not known */
 } kefit_result;
 
 /* Fit one axis. runs: n >= 1 entries with finite kp > 0 and finite ke. resid (NULL or n

@@ -598,6 +598,8 @@ static void ilog_suggest_kp(ilog *L, int a)
         hi = fmin(hi, (kehi + ks[a]) / ki[a]);
     }
     kefit_params kp = L->mp.fit;
+    kp.ki_design = r->rotor.amb[0].ki[a];
+    kp.ks_design = r->rotor.amb[0].ks[a];
     kp.kp_lo = lo;
     kp.kp_hi = hi > lo ? hi : 0;
     kefit_solve(&kp, R->m1.pairs[a], R->m1.npairs[a], &R->m1.fit[a], R->m1.resid[a],

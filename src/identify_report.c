@@ -57,7 +57,7 @@ void identify_report_kefit(FILE *f, const char *label, const kefit_run *runs, si
     if (res->nkp >= 2) {
         int lvl = (int)lround(100 * res->level);
         fprintf(f, "  %-4s %12s %12s   %-29s %s\n", "", "estimate", "std. error",
-                "interval", "design (eq. 2.10)");
+                "interval", "design (rig)");
         char ci[2][64];
         for (int k = 0; k < 2; k++) {
             const double *c = k ? res->ci_ks : res->ci_ki;
@@ -76,12 +76,14 @@ void identify_report_kefit(FILE *f, const char *label, const kefit_run *runs, si
             snprintf(se[0], sizeof se[0], "%12s", "-");
             snprintf(se[1], sizeof se[1], "%12s", "-");
         }
-        fprintf(f, "  ki   %8.5g N/A %s   %-29s %.2f N/A\n", res->ki, se[0], ci[0],
-                res->ki_design);
-        fprintf(f, "  ks   %7.5g MN/m %s   %-29s %.3f MN/m\n", res->ks * 1e-6, se[1], ci[1],
-                res->ks_design * 1e-6);
-        fprintf(f, "  differences from design: ki %+.2f%%, ks %+.2f%%\n",
-                100 * (res->ki / res->ki_design - 1), 100 * (res->ks / res->ks_design - 1));
+        char dk[2][32];
+        cli_text_num(dk[0], sizeof dk[0], "%.2f N/A", res->ki_design, "-");
+        cli_text_num(dk[1], sizeof dk[1], "%.3f MN/m", res->ks_design * 1e-6, "-");
+        fprintf(f, "  ki   %8.5g N/A %s   %-29s %s\n", res->ki, se[0], ci[0], dk[0]);
+        fprintf(f, "  ks   %7.5g MN/m %s   %-29s %s\n", res->ks * 1e-6, se[1], ci[1], dk[1]);
+        if (isfinite(res->ki_design) && isfinite(res->ks_design))
+            fprintf(f, "  differences from design: ki %+.2f%%, ks %+.2f%%\n",
+                    100 * (res->ki / res->ki_design - 1), 100 * (res->ks / res->ks_design - 1));
         if (res->ci_source != KEFIT_CI_NONE)
             fprintf(f, "  %d%% intervals %s (quantile %.4g%s)\n", lvl,
                     ci_words(res->ci_source), res->quantile,
@@ -113,10 +115,15 @@ void identify_report_kefit(FILE *f, const char *label, const kefit_run *runs, si
                          res->nkp < 2 ? "one kp value" : "no scatter"));
     if (!res->separable) {
         fprintf(f, "  THE DATA CANNOT SEPARATE ki FROM ks: %s.\n", res->why);
+        char rs[32];
         fprintf(f, "  What is known is ke per run (above). Runs at kp = %.0f, %.0f and %.0f A/m\n"
-                "  (the usable kp range %.0f..%.0f A/m, see below) would give ki to about %.2g%%.\n",
+                "  (the smallest spread about these runs' kp, inside the usable kp range "
+                "%.0f..%.0f A/m (see below),\n  that gives ki a relative standard error of "
+                "%.2g%% with the ke uncertainty above) would give ki to about %s.\n",
                 res->suggest_kp[0], res->suggest_kp[1], res->suggest_kp[2], res->kp_lo,
-                res->kp_hi, 100 * res->suggest_rel_se_ki);
+                res->kp_hi, 100 * res->suggest_target,
+                cli_text_num(rs, sizeof rs, "%.2g%%", 100 * res->suggest_rel_se_ki,
+                             "an unknown error (no ki to scale it with)"));
     }
 }
 
@@ -163,9 +170,11 @@ json_t *identify_report_kefit_json(const kefit_run *runs, size_t n,
                                   res->suggest_kp[2]));
     json_object_set_new(o, "suggest_rel_se_ki", identify_json_num(res->suggest_rel_se_ki));
     json_object_set_new(o, "stable_kp_range_A_per_m", json_pack("[f,f]", res->kp_lo, res->kp_hi));
-    json_object_set_new(o, "design", json_pack("{s:f,s:f,s:s}", "ki_N_per_A", res->ki_design,
-                                               "ks_N_per_m", res->ks_design, "source",
-                                               "thesis eq. 2.10-2.11"));
+    int rig = isfinite(res->ki_design) && isfinite(res->ks_design);
+    json_object_set_new(o, "design", json_pack("{s:o,s:o,s:s}", "ki_N_per_A",
+                                               identify_json_num(res->ki_design), "ks_N_per_m",
+                                               identify_json_num(res->ks_design), "source",
+                                               rig ? "rig" : "none"));
     return o;
 }
 
@@ -174,24 +183,25 @@ static const char *fit_from(int from)
     return from == IDENT_CI_BLOCK ? "block" : from == IDENT_CI_RUNS ? "runs" : "white";
 }
 
-void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes)
+void identify_report_fit_ci(FILE *f, const ident_fit_result *m, const double ki_design[2],
+                            const double ks_design[2], int axes)
 {
     static const char *const axn[2] = { "r", "s" };
     int lvl = (int)lround(100 * m->level);
     fprintf(f, "  %-4s %12s %12s   %d%% interval %-17s %-6s %s\n", "", "estimate", "std. error",
-            lvl, "", "from", "design (eq. 2.10)");
+            lvl, "", "from", "design (rig)");
     for (int a = 0; a < 2; a++) {
         if (!(axes & (1 << a)))
             continue;
         char ci[64];
         snprintf(ci, sizeof ci, "[%.5g, %.5g] N/A", m->ci_ki[a][0], m->ci_ki[a][1]);
         fprintf(f, "  ki_%s %9.5g N/A %8.3g N/A   %-30s %-6s %.2f N/A (%+.2f%%)\n", axn[a],
-                m->ki[a], m->se_ki[a], ci, fit_from(m->from_ki[a]), KEFIT_KI_DESIGN,
-                100 * (m->ki[a] / KEFIT_KI_DESIGN - 1));
+                m->ki[a], m->se_ki[a], ci, fit_from(m->from_ki[a]), ki_design[a],
+                100 * (m->ki[a] / ki_design[a] - 1));
         snprintf(ci, sizeof ci, "[%.5g, %.5g] MN/m", m->ci_ks[a][0] * 1e-6, m->ci_ks[a][1] * 1e-6);
         fprintf(f, "  ks_%s %8.5g MN/m %7.3g MN/m  %-30s %-6s %.3f MN/m (%+.2f%%)\n", axn[a],
                 m->ks[a] * 1e-6, m->se_ks[a] * 1e-6, ci, fit_from(m->from_ks[a]),
-                KEFIT_KS_DESIGN * 1e-6, 100 * (m->ks[a] / KEFIT_KS_DESIGN - 1));
+                ks_design[a] * 1e-6, 100 * (m->ks[a] / ks_design[a] - 1));
     }
     fprintf(f, "  intervals: the widest of 'white', s^2 (J^T J)^-1 with s the residual (%.3f "
             "times the noise: the Birge ratio%s, t on %ld dof), 'block', a jackknife over %zu "
@@ -299,7 +309,7 @@ void identify_report_fit(FILE *f, const ident_fit_result *m, const ident_problem
             "Levenberg-Marquardt, unbalance by variable projection)\n");
     fprintf(f, "  %d iterations, %d model evaluations, stopped: %s\n", m->iter, m->nfev,
             stop[m->stop]);
-    identify_report_fit_ci(f, m, axes);
+    identify_report_fit_ci(f, m, pb->desc->amb[0].ki, pb->desc->amb[0].ks, axes);
     double c01 = m->cov[1] / sqrt(m->cov[0] * m->cov[5]);
     double c23 = m->cov[11] / sqrt(m->cov[10] * m->cov[15]);
     fprintf(f, "  correlation ki-ks: r %.4f, s %.4f; residual %.4g um vs noise %.4g um per "

@@ -27,7 +27,8 @@ void identify_report_fit(FILE *f, const ident_fit_result *m, const ident_problem
                          const char *const *plane_names, int axes);
 /* Method 2's estimates and intervals (the wider of the Birge-scaled and the block
  * jackknife one, and which) for the axes in the mask (bit 0 r, bit 1 s). */
-void identify_report_fit_ci(FILE *f, const ident_fit_result *m, int axes);
+void identify_report_fit_ci(FILE *f, const ident_fit_result *m, const double ki_design[2],
+                            const double ks_design[2], int axes);
 /* One axis of Method 2 as JSON (new reference); and the interval facts into o. */
 json_t *identify_report_fit_axis_json(const ident_fit_result *m, int axis);
 void identify_report_fit_ci_json(json_t *o, const ident_fit_result *m);

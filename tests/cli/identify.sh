@@ -18,7 +18,7 @@ ok
 # units and suffixes: the same pairs written three ways
 expect_status 0 "$A" identify --pairs 12.4k:908.58k,15900A/m:1.251405MN/m,18400:1496280N/m
 expect_grep 'ki +97.95 N/A' "$TMP/out"
-expect_grep 'design \(eq. 2.10\)' "$TMP/out"
+expect_grep 'design \(rig\)' "$TMP/out"
 # two runs: no interval from scatter, said in words; with sd: propagated
 expect_status 0 "$A" identify --pairs 18400:9.19e5,15900:7.2e5 --axis r
 expect_grep 'cannot be estimated from the scatter' "$TMP/out"
@@ -38,7 +38,26 @@ expect_grep 'CANNOT SEPARATE' "$TMP/out"
 expect_grep 'would give ki to about' "$TMP/out"
 expect_status 0 "$A" identify --pairs 15900:1.25e6,15950:1.255e6 --kp-range 9000:20000
 expect_grep 'too close' "$TMP/out"
-expect_grep 'kp = 9000, 14500 and 20000 A/m' "$TMP/out"
+# the suggestion: three equally spaced kp inside the given range whose ki error, computed
+# here from the runs' line (ki 100 N/A, ks 0.34 MN/m, separable neither by these runs: no
+# rig, so no design values) and the assumed 0.5% ke uncertainty per run, is the reported
+# one and at most the 1% target; the smallest such spread (1% less misses it)
+expect_status 0 "$A" identify --pairs 15900:1.25e6,15950:1.255e6 --kp-range 9000:20000 --json
+python3 - "$TMP/out" <<'PY' || fail "kp suggestion inside the range, at the target"
+import json, sys, math
+d = json.load(open(sys.argv[1]))["kefit"]
+lo, mid, hi = d["suggest_kp_A_per_m"]
+ki, ks = 100.0, 0.34e6
+def rel(kc, dd):
+    u = [0.005 * ((kc + s * dd) * ki - ks) for s in (-1, 1)]
+    return math.hypot(*u) / (2 * dd * ki)
+assert 9000 <= lo < mid < hi <= 20000 and abs((hi - mid) - (mid - lo)) < 1e-6, (lo, mid, hi)
+r = rel(mid, hi - mid)
+assert abs(d["suggest_rel_se_ki"] / r - 1) < 1e-9 and r <= 0.01, (d["suggest_rel_se_ki"], r)
+assert rel(mid, 0.99 * (hi - mid)) > 0.01
+assert d["design"]["source"] == "none" and d["design"]["ki_N_per_A"] is None
+PY
+ok
 # usage errors
 expect_status 1 "$A" identify
 expect_status 1 "$A" identify --pairs 15900

@@ -49,7 +49,7 @@ ok
 expect_status 0 "$A" identify "$R" $RUNS --axis s
 expect_grep 'Method 1: critical-speed matching' "$TMP/out"
 expect_grep 'Method 2: whole-response fit' "$TMP/out"
-expect_grep 'design \(eq. 2.10\)' "$TMP/out"
+expect_grep 'design \(rig\)' "$TMP/out"
 expect_grep 'which method the data support' "$TMP/out"
 expect_grep 'reading and synchronous extraction' "$TMP/out"
 # --update-rig: writes, keeps comments, reads back; refuses to overwrite without --force

@@ -53,7 +53,11 @@ static void test_exact(void **state)
     /* cond = (1 + c)/(1 - c), c = sum kp / sqrt(n sum kp^2), computed by hand: 162.0 */
     double c = 46700.0 / sqrt(3.0 * (12400.0 * 12400 + 15900.0 * 15900 + 18400.0 * 18400));
     assert_true(fabs(res.cond - (1 + c) / (1 - c)) < 1e-9 * res.cond);
-    assert_true(res.ki_design == 97.95 && res.ks_design == 0.306e6);
+    /* no design values given: none reported (kefit knows no rig) */
+    assert_true(isnan(res.ki_design) && isnan(res.ks_design));
+    kefit_params pd = { .ki_design = 100, .ks_design = 0.2e6 };   /* a rig's, passed on */
+    assert_int_equal(kefit_solve(&pd, r, 3, &res, NULL, NULL), AMB_OK);
+    assert_true(res.ki_design == 100 && res.ks_design == 0.2e6);
     double se, ke = kefit_predict(&res, 13500, &se);
     assert_true(fabs(ke - (13500 * KI - KS)) < 1e-9 * KS);
 }
@@ -122,12 +126,26 @@ static void test_not_separable(void **state)
     (void)state;
     kefit_result res;
     kefit_run one = { 15900, 15900 * KI - KS, 0 };
-    assert_int_equal(kefit_solve(NULL, &one, 1, &res, NULL, NULL), AMB_WCOND);
+    const kefit_params design = { .ki_design = KI, .ks_design = KS };   /* the rig's */
+    assert_int_equal(kefit_solve(&design, &one, 1, &res, NULL, NULL), AMB_WCOND);
     assert_false(res.separable);
     assert_true(isnan(res.ki));
     assert_true(res.suggest_kp[0] < res.suggest_kp[1] && res.suggest_kp[1] < res.suggest_kp[2]);
     /* the suggestion keeps ke = kp ki - ks above ks/2 (design values) */
     assert_true(res.suggest_kp[0] * KI - KS >= 0.5 * KS - 1e-6);
+    /* and reaches the default target, 1%: with the assumed 0.5% ke uncertainty the runs
+     * kp_c -+ d give sqrt(u_lo^2 + u_hi^2) / (2 d ki), here computed from the values */
+    {
+        double d = res.suggest_kp[2] - res.suggest_kp[1], kc = res.suggest_kp[1];
+        double ulo = 0.005 * ((kc - d) * KI - KS), uhi = 0.005 * ((kc + d) * KI - KS);
+        double want = sqrt(ulo * ulo + uhi * uhi) / (2 * d * KI);
+        assert_true(fabs(res.suggest_rel_se_ki / want - 1) < 1e-12);
+        assert_true(res.suggest_rel_se_ki <= 0.01 && res.suggest_rel_se_ki > 0.0099);
+        assert_true(kc == 15900);     /* centred on the run: the range allows it */
+    }
+    /* without design values and without a line, no ki to scale the error with */
+    assert_int_equal(kefit_solve(NULL, &one, 1, &res, NULL, NULL), AMB_WCOND);
+    assert_true(isnan(res.suggest_rel_se_ki));
 
     kefit_run same[2] = { { 15900, 15900 * KI - KS, 0 }, { 15900, 15900 * KI - KS + 10, 0 } };
     assert_int_equal(kefit_solve(NULL, same, 2, &res, NULL, NULL), AMB_WCOND);
@@ -135,15 +153,26 @@ static void test_not_separable(void **state)
 
     /* 1% apart with 0.5% assumed ke uncertainty: ki uncertain by far more than 5% */
     kefit_run close[2] = { { 15900, 15900 * KI - KS, 0 }, { 16059, 16059 * KI - KS, 0 } };
-    assert_int_equal(kefit_solve(NULL, close, 2, &res, NULL, NULL), AMB_WCOND);
+    assert_int_equal(kefit_solve(&design, close, 2, &res, NULL, NULL), AMB_WCOND);
     assert_int_equal(res.nkp, 2);
     assert_true(res.rel_se_ki > 0.05);
     assert_true(res.cond > 1e4);
     assert_true(res.suggest_rel_se_ki < res.rel_se_ki / 10);
-    /* with a stable range given, the suggestion spans it */
-    kefit_params p = { .kp_lo = 9000, .kp_hi = 20000 };
+    /* with a stable range given, the suggestion stays inside it; where the target cannot
+     * be reached inside it (a 0.1% target with 0.5% per run), it spans it */
+    kefit_params p = { .kp_lo = 9000, .kp_hi = 20000, .ki_design = KI, .ks_design = KS };
+    kefit_solve(&p, close, 2, &res, NULL, NULL);
+    assert_true(res.suggest_kp[0] >= 9000 && res.suggest_kp[2] <= 20000);
+    assert_true(res.suggest_rel_se_ki <= 0.01);
+    p.target_rel_se_ki = 0.001;
     kefit_solve(&p, close, 2, &res, NULL, NULL);
     assert_true(res.suggest_kp[0] == 9000 && res.suggest_kp[2] == 20000);
+    assert_true(res.suggest_rel_se_ki > 0.001);
+    /* a run near the top of the range: the centre moves down, the spread is kept */
+    p.target_rel_se_ki = 0;
+    p.kp_hi = 16500;
+    kefit_solve(&p, close, 2, &res, NULL, NULL);
+    assert_true(res.suggest_kp[2] <= 16500 + 1e-9 && res.suggest_rel_se_ki <= 0.01);
 
     /* three runs that lie on the line by chance (residuals +10, -20, +10 N/m) but carry
      * 5000 N/m of ke uncertainty each, kp 10500/11000/11500 A/m: the scatter alone gives
