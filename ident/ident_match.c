@@ -242,7 +242,8 @@ static int run_residual(mctx *c, size_t j, const double ki[2], const double ke[2
              * with little phase change: not resonances, and matched to the wrong
              * model peak they stop the solver (docs/identify.md) */
             pk->used = !isnan(w) && !((pk->flags & IDENT_PEAK_PHASE) &&
-                                      ident_sweep_cache_runup(c->sweep, j));
+                                      ident_sweep_cache_runup(c->sweep, j)) &&
+                       !(pk->flags & IDENT_PEAK_OUTLIER);
             if (!pk->used)
                 pk->flags |= IDENT_PEAK_NOMODEL;
             else
@@ -580,7 +581,14 @@ static int pass_run(mctx *c, size_t j, void *arg)
         for (int a = 0; a < 2; a++)
             if (isnan(mr->ke[a]))
                 mr->ke[a] = prev[a] = c->pb->run[j].pid[a].kp * pa->ki[a] - pa->ks0[a];
-    return solve_run(c, j, pa->ki, mr->ke, c->res->unb + j * c->nplane, mr);
+    int rc = solve_run(c, j, pa->ki, mr->ke, c->res->unb + j * c->nplane, mr);
+    /* a peak the run's others contradict: solved again without it, from where the
+     * others point (ident_match_outlier.c) */
+    if (rc == AMB_OK && ident_match_outliers(c->res, j, mr->ke) > 0) {
+        c->jn[j] = 0;
+        rc = solve_run(c, j, pa->ki, mr->ke, c->res->unb + j * c->nplane, mr);
+    }
+    return rc;
 }
 
 /* (3) ke = kp ki - ks per axis over the runs that solved it, summed in the canonical

@@ -17,7 +17,9 @@
  *     interference than one resonance; used, warned), RS_CLOSE (the r and s peaks of
  *     a station lie within 2 sqrt(u_r^2 + u_s^2) of each other: where the peaks are does
  *     not tell the two axes apart, only the model's cross-coupling does; used, the
- *     solve's condition says how much that costs).
+ *     solve's condition says how much that costs), OUTLIER (set by the solve: with three
+ *     or more peaks on an axis, one whose own ke is far from their median, not used;
+ *     ident_match_outlier.c).
  * (2) Invert per run. Unknowns ke_r, ke_s. The bearing of axis a is ki_a (the current
  *     estimate) and ks_a = kp_a ki_a - ke_a, with the run's whole PID (kp, kint, kd, fb)
  *     in the model (ident_resp.h), so the dynamic stiffness and the damping ki kd count.
@@ -66,7 +68,9 @@ enum {
     IDENT_PEAK_EDGE = 1u << 0,      /* at the edge of the run's speed range: not used */
     IDENT_PEAK_PHASE = 1u << 1,     /* phase change < 60 deg across the peak */
     IDENT_PEAK_RS_CLOSE = 1u << 2,  /* an r and an s peak cannot be told apart */
-    IDENT_PEAK_NOMODEL = 1u << 3    /* the model has no peak near it: not used */
+    IDENT_PEAK_NOMODEL = 1u << 3,   /* the model has no peak near it: not used */
+    IDENT_PEAK_OUTLIER = 1u << 4    /* the run's other peaks of the axis contradict it
+                                       (ident_match_outlier.c): not used */
 };
 
 typedef struct ident_peak {

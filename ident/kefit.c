@@ -29,7 +29,7 @@ static void result_reset(const kefit_params *p, kefit_result *res)
     res->ci_source = KEFIT_CI_NONE;
     res->ki_design = p->ki_design > 0.0 ? p->ki_design : NAN;
     res->ks_design = p->ks_design > 0.0 ? p->ks_design : NAN;
-    res->suggest_target = p->target_rel_se_ki > 0.0 ? p->target_rel_se_ki : 0.01;
+    res->suggest_target = p->target_rel_se_ki > 0.0 ? p->target_rel_se_ki : 0.005;
     res->level = p->level > 0.0 && p->level < 1.0 ? p->level : 0.95;
 }
 

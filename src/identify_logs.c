@@ -67,7 +67,11 @@ static const char *flag_words(unsigned f, char *buf, size_t n)
     if ((f & IDENT_PEAK_RS_CLOSE) && u < n)
         u += (size_t)snprintf(buf + u, n - u, "%sr and s peaks not apart", u ? "; " : "");
     if ((f & IDENT_PEAK_NOMODEL) && u < n)
-        snprintf(buf + u, n - u, "%sno model peak near it (not used)", u ? "; " : "");
+        u += (size_t)snprintf(buf + u, n - u, "%sno model peak near it (not used)",
+                              u ? "; " : "");
+    if ((f & IDENT_PEAK_OUTLIER) && u < n)
+        snprintf(buf + u, n - u, "%sthe run's other peaks of the axis contradict it (not used)",
+                 u ? "; " : "");
     return buf;
 }
 
@@ -251,6 +255,8 @@ static json_t *report_json(const report *R)
             json_array_append_new(fl, json_string("r_s_not_apart"));
         if (pk->flags & IDENT_PEAK_NOMODEL)
             json_array_append_new(fl, json_string("no_model_peak"));
+        if (pk->flags & IDENT_PEAK_OUTLIER)
+            json_array_append_new(fl, json_string("contradicted"));
         json_array_append_new(a, json_pack(
             "{s:I,s:s,s:s,s:f,s:f,s:f,s:f,s:f,s:o,s:o,s:o,s:o,s:b,s:o}", "run",
             (json_int_t)(pk->run + 1), "station", pb->station_name[pk->station], "axis",

@@ -50,6 +50,11 @@ typedef struct mctx {
 /* (1) the measured peaks of every run into c->res (c->cp set). AMB_OK, AMB_ENOMEM. */
 int ident_match_peaks_measure(mctx *c, amb_diag *diag);
 
+/* Mark (IDENT_PEAK_OUTLIER, not used) the used peaks of run j that its other peaks of
+ * the same axis contradict at the run's solution ke (ident_match_outlier.c; the model
+ * peaks set). Returns how many. */
+int ident_match_outliers(ident_match_result *res, size_t j, const double ke[2]);
+
 /* FNV-1a over the bytes of a series: a seed (or a sort key) that follows the data. */
 uint64_t ident_match_peaks_seed(const double complex *x, size_t n);
 
