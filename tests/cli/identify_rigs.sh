@@ -6,10 +6,8 @@
 #   through peaks with amplification factors 13-20): Method 2 ki within 0.5 %, ks within
 #   2 %, residual at most 1.1 x the noise, 95 % intervals holding the truth, every run
 #   modelled by the run-up itself (sweep_model "run-up");
-# - Method 1 on kp 9000/11000/13000: ki within 2 %; on kp 10800/11000/11200 it must say
-#   that it cannot separate ki from ks and suggest kp values; run-ups at the suggested
-#   values must then give Method 2 ki within 0.5 %, ks within 2 % (Method 1's own result
-#   on them is printed: see below);
+# - Method 1 on kp 9000/11000/13000: ki within 2 % (its verdict on close kp and its
+#   suggestion followed: tests/cli/identify_suggest.sh);
 # - the overhung rotor: Method 2 ki within 1 %, ks within 3 %, intervals holding the
 #   truth.
 # The new run-ups here use the ideal keyphasor (--key ideal): at these sample rates the
@@ -77,37 +75,8 @@ for ax, ki in (("r", 95.0), ("s", 105.0)):
     print(f"  Method 1 {ax}: separable {v['separable']}, ki {100 * (v['ki_N_per_A'] / ki - 1):+.2f} %")
     assert v["separable"] and abs(v["ki_N_per_A"] / ki - 1) < 0.02, (ax, v["ki_N_per_A"])
 PY
-# kp 10800-11200 A/m: too close; Method 1 must say so and suggest kp values. (10500-11500
-# sits on the verdict's edge: the relative standard error of ki came out 4.3-7.6 % against
-# the 5 % limit depending on the noise replicas' seeds, measured; 10800-11200 is about
-# 2.5 times further inside.)
-for kp in 10800 11200; do sim_heavy "$TMP/h$kp.amb" $seed --kp $kp; seed=$((seed + 1)); done
-expect_status 0 "$A" identify "$HRIG" "$TMP"/h10800.amb "$TMP"/h11000.amb "$TMP"/h11200.amb \
-  --method match --json
-cp "$TMP/out" "$TMP/m1.json"
-for ax in r s; do
-  jq -e ".match.$ax.separable == false and (.match.$ax.suggest_kp_A_per_m | length) == 3" \
-    "$TMP/m1.json" >/dev/null && ok || fail "heavy, Method 1 axis $ax: no 'cannot separate' with kp suggestions"
-done
-i=0
-for k in 0 1 2; do
-  kr=$(jq ".match.r.suggest_kp_A_per_m[$k] | round" "$TMP/m1.json")
-  ks=$(jq ".match.s.suggest_kp_A_per_m[$k] | round" "$TMP/m1.json")
-  echo "  suggested run $((k + 1)): kp_r $kr, kp_s $ks A/m"
-  sim_heavy "$TMP/hs$k.amb" $((61 + k)) --kp-r "$kr" --kp-s "$ks"
-done
-expect_status 0 "$A" identify "$HRIG" "$TMP"/hs0.amb "$TMP"/hs1.amb "$TMP"/hs2.amb --json
-cp "$TMP/out" "$TMP/sug.json"
-# What the suggested kp values give: Method 2 separates ki from ks to the acceptance
-# (asserted; its intervals are not: at kp_r 4600 A/m the first mode sits at the start of
-# the sweep, where the model's start on the steady state leaves a bias of ~2 standard
-# errors, docs/identify.md). Method 1's verdict and values are printed, not asserted: its
-# model peaks follow the run-up (they match the measured ones at the true values), but
-# its per-run Gauss-Newton, started from the rig's design values, stops short on the
-# extreme suggested kp (a peak near the start of the sweep, or r and s peaks with the
-# ringing after them close together: docs/identify.md).
-jq -r '.match | "  Method 1 on the suggested runs: r separable \(.r.separable) ki \(.r.ki_N_per_A), s separable \(.s.separable) ki \(.s.ki_N_per_A) (true 95, 105)"' "$TMP/sug.json"
-check_fit "$TMP/sug.json" 95 0.22e6 105 0.18e6 0.005 0.02 noci || fail "heavy, suggested kp: Method 2"
+# kp 10800-11200 A/m (too close): Method 1's verdict, its kp suggestion, and the
+# suggestion followed in new run-ups: tests/cli/identify_suggest.sh (step key).
 
 # --- overhung rotor
 ORIG=$S/overhung-rig.yaml
