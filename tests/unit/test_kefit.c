@@ -126,14 +126,15 @@ static void test_not_separable(void **state)
     (void)state;
     kefit_result res;
     kefit_run one = { 15900, 15900 * KI - KS, 0 };
-    const kefit_params design = { .ki_design = KI, .ks_design = KS };   /* the rig's */
+    /* the rig's design values; a 1% target (the default, 0.5%, checked below) */
+    const kefit_params design = { .ki_design = KI, .ks_design = KS, .target_rel_se_ki = 0.01 };
     assert_int_equal(kefit_solve(&design, &one, 1, &res, NULL, NULL), AMB_WCOND);
     assert_false(res.separable);
     assert_true(isnan(res.ki));
     assert_true(res.suggest_kp[0] < res.suggest_kp[1] && res.suggest_kp[1] < res.suggest_kp[2]);
     /* the suggestion keeps ke = kp ki - ks above ks/2 (design values) */
     assert_true(res.suggest_kp[0] * KI - KS >= 0.5 * KS - 1e-6);
-    /* and reaches the default target, 1%: with the assumed 0.5% ke uncertainty the runs
+    /* and reaches the target, 1%: with the assumed 0.5% ke uncertainty the runs
      * kp_c -+ d give sqrt(u_lo^2 + u_hi^2) / (2 d ki), here computed from the values */
     {
         double d = res.suggest_kp[2] - res.suggest_kp[1], kc = res.suggest_kp[1];
@@ -146,6 +147,7 @@ static void test_not_separable(void **state)
     /* without design values and without a line, no ki to scale the error with */
     assert_int_equal(kefit_solve(NULL, &one, 1, &res, NULL, NULL), AMB_WCOND);
     assert_true(isnan(res.suggest_rel_se_ki));
+    assert_true(res.suggest_target == 0.005);         /* the default target */
 
     kefit_run same[2] = { { 15900, 15900 * KI - KS, 0 }, { 15900, 15900 * KI - KS + 10, 0 } };
     assert_int_equal(kefit_solve(NULL, same, 2, &res, NULL, NULL), AMB_WCOND);
@@ -160,7 +162,8 @@ static void test_not_separable(void **state)
     assert_true(res.suggest_rel_se_ki < res.rel_se_ki / 10);
     /* with a stable range given, the suggestion stays inside it; where the target cannot
      * be reached inside it (a 0.1% target with 0.5% per run), it spans it */
-    kefit_params p = { .kp_lo = 9000, .kp_hi = 20000, .ki_design = KI, .ks_design = KS };
+    kefit_params p = { .kp_lo = 9000, .kp_hi = 20000, .ki_design = KI, .ks_design = KS,
+                       .target_rel_se_ki = 0.01 };
     kefit_solve(&p, close, 2, &res, NULL, NULL);
     assert_true(res.suggest_kp[0] >= 9000 && res.suggest_kp[2] <= 20000);
     assert_true(res.suggest_rel_se_ki <= 0.01);
@@ -169,7 +172,7 @@ static void test_not_separable(void **state)
     assert_true(res.suggest_kp[0] == 9000 && res.suggest_kp[2] == 20000);
     assert_true(res.suggest_rel_se_ki > 0.001);
     /* a run near the top of the range: the centre moves down, the spread is kept */
-    p.target_rel_se_ki = 0;
+    p.target_rel_se_ki = 0.01;
     p.kp_hi = 16500;
     kefit_solve(&p, close, 2, &res, NULL, NULL);
     assert_true(res.suggest_kp[2] <= 16500 + 1e-9 && res.suggest_rel_se_ki <= 0.01);
