@@ -38,23 +38,27 @@ expect_grep 'CANNOT SEPARATE' "$TMP/out"
 expect_grep 'would give ki to about' "$TMP/out"
 expect_status 0 "$A" identify --pairs 15900:1.25e6,15950:1.255e6 --kp-range 9000:20000
 expect_grep 'too close' "$TMP/out"
+expect_grep 'kp = 9000, 14500 and 20000 A/m' "$TMP/out"   # see below
 # the suggestion: three equally spaced kp inside the given range whose ki error, computed
-# here from the runs' line (ki 100 N/A, ks 0.34 MN/m, separable neither by these runs: no
-# rig, so no design values) and the assumed 0.5% ke uncertainty per run, is the reported
-# one and at most the 1% target; the smallest such spread (1% less misses it)
-expect_status 0 "$A" identify --pairs 15900:1.25e6,15950:1.255e6 --kp-range 9000:20000 --json
+# here from the runs' line (ki 100 N/A, ks 0.34 MN/m; no rig, so no design values) and
+# the runs' ke uncertainty (0.5% assumed per run; or 1000 N/m given), is the reported one:
+# with 0.5% per run the 0.5% target cannot be reached inside 9000..20000 A/m, so the
+# suggestion spans the range (above); with 1000 N/m (0.08%) it is the smallest spread
+# about the runs' mean kp that reaches it (1% less misses it)
+expect_status 0 "$A" identify --pairs 15900:1.25e6:1000,15950:1.255e6:1000 --kp-range 9000:20000 --json
 python3 - "$TMP/out" <<'PY' || fail "kp suggestion inside the range, at the target"
 import json, sys, math
 d = json.load(open(sys.argv[1]))["kefit"]
 lo, mid, hi = d["suggest_kp_A_per_m"]
-ki, ks = 100.0, 0.34e6
-def rel(kc, dd):
-    u = [0.005 * ((kc + s * dd) * ki - ks) for s in (-1, 1)]
+ki, ks, rel = 100.0, 0.34e6, 1000 / 1.2525e6
+def err(kc, dd):
+    u = [rel * ((kc + s * dd) * ki - ks) for s in (-1, 1)]
     return math.hypot(*u) / (2 * dd * ki)
 assert 9000 <= lo < mid < hi <= 20000 and abs((hi - mid) - (mid - lo)) < 1e-6, (lo, mid, hi)
-r = rel(mid, hi - mid)
-assert abs(d["suggest_rel_se_ki"] / r - 1) < 1e-9 and r <= 0.01, (d["suggest_rel_se_ki"], r)
-assert rel(mid, 0.99 * (hi - mid)) > 0.01
+assert abs(mid - 15925) < 1e-6, mid          # the runs' mean kp: the range allows it
+r = err(mid, hi - mid)
+assert abs(d["suggest_rel_se_ki"] / r - 1) < 1e-9 and r <= 0.005, (d["suggest_rel_se_ki"], r)
+assert err(mid, 0.99 * (hi - mid)) > 0.005
 assert d["design"]["source"] == "none" and d["design"]["ki_N_per_A"] is None
 PY
 ok
