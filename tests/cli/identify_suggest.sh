@@ -11,8 +11,8 @@
 #   suggests kp values derived from the runs (the smallest spread about their kp that
 #   gives ki a relative standard error of 0.5 %, inside the model's stable range: not
 #   its ends); new run-ups at the suggested kp then give Method 1 ki within 2 % on both
-#   axes (the issue's acceptance), with 95 % intervals holding the truth, and Method 2's
-#   table prints the rig's design values too.
+#   axes (the issue's acceptance), with 95 % intervals holding the truth; Method 2 on
+#   them ki within 0.5 %, ks within 2 %, and its table prints the rig's design values.
 # Under AddressSanitizer this is left out: the same code runs in the other identify tests.
 set -u
 . "$(dirname "$0")/lib.bash"
@@ -85,13 +85,20 @@ done
 expect_status 0 "$A" identify "$HRIG" "$TMP"/hs0.amb "$TMP"/hs1.amb "$TMP"/hs2.amb --json
 cp "$TMP/out" "$TMP/sug.json"
 m1_within "$TMP/sug.json" 0.02 && ok || fail "heavy, suggested kp: Method 1 not within 2 %"
-python3 - "$TMP/sug.json" <<'PY' && ok || fail "heavy, suggested kp: Method 1 intervals"
+python3 - "$TMP/sug.json" <<'PY' && ok || fail "heavy, suggested kp: Method 1 intervals or Method 2"
 import json, sys
 m = json.load(open(sys.argv[1]))["match"]
 for ax, ki, ks in (("r", 95.0, 0.22e6), ("s", 105.0, 0.18e6)):
     v = m[ax]
     assert v["ci_ki_N_per_A"][0] <= ki <= v["ci_ki_N_per_A"][1], (ax, v["ci_ki_N_per_A"])
     assert v["ci_ks_N_per_m"][0] <= ks <= v["ci_ks_N_per_m"][1], (ax, v["ci_ks_N_per_m"])
+# Method 2 on the same runs (as before the suggestion was derived: ki 0.5 %, ks 2 %)
+f = json.load(open(sys.argv[1]))["fit"]
+for ax, ki, ks in (("r", 95.0, 0.22e6), ("s", 105.0, 0.18e6)):
+    v = f[ax]
+    print(f"  Method 2 {ax}: ki {100 * (v['ki_N_per_A'] / ki - 1):+.3f} %, "
+          f"ks {100 * (v['ks_N_per_m'] / ks - 1):+.3f} %")
+    assert abs(v["ki_N_per_A"] / ki - 1) < 0.005 and abs(v["ks_N_per_m"] / ks - 1) < 0.02, ax
 PY
 # Method 2's table: the design column holds the heavy rig's values
 expect_status 0 "$A" identify "$HRIG" "$TMP"/hs0.amb "$TMP"/hs1.amb "$TMP"/hs2.amb --method fit
