@@ -9,6 +9,9 @@
 
 #define NSPD 3          /* speeds of the eigen-decompositions, evenly over the run */
 #define MAXMODE 32      /* swept modes kept at most */
+#ifndef NSUB
+#define NSUB 4          /* Simpson steps on either half of a vector's span (even or 1) */
+#endif
 
 /* The run's speed range. AMB_EINPUT if a speed is not > 0. */
 static int range_of(const double *w, size_t n, double *lo, double *hi)
@@ -226,8 +229,10 @@ static void integrate(const swept *s, size_t k, const double *w, const double *t
     }
 }
 
-/* The spans of the vectors: nodes tt[2 i], tt[2 i + 2] (its ends) and tt[2 i + 1] = t_i (its
- * middle), speeds ww and accelerations aa at them (2 n + 1 nodes).
+/* The spans of the vectors, each sampled at 2 NSUB + 1 nodes: span i's nodes are
+ * tt[2 NSUB i + q], q = 0..2 NSUB, its start (q = 0, shared with the end of span i - 1),
+ * its middle t_i (q = NSUB) and its end, NSUB equal steps on either side of the middle;
+ * speeds ww and accelerations aa at them (2 NSUB n + 1 nodes).
  * A span is nrev revolutions, nrev = the median of w_i (t_i+1 - t_i) / 2 pi rounded; its
  * ends t_i -+ pi nrev / w_i, shared ends averaged. */
 static void spans(const double *w, const double *t, const double *acc, size_t n, double *tt,
@@ -245,19 +250,61 @@ static void spans(const double *w, const double *t, const double *acc, size_t n,
             if (cnt[k] > cnt[(size_t)nrev])
                 nrev = (double)k;
     }
-    for (size_t i = 0; i < n; i++) {
-        double half = M_PI * nrev / w[i], a = acc ? acc[i] : 0;
-        double lo = t[i] - half, hi = t[i] + half;
-        if (i > 0)
-            lo = fmax(0.5 * (lo + tt[2 * i]), 0.5 * (t[i - 1] + t[i]) - 0.5 * half);
-        lo = fmin(fmax(lo, i > 0 ? t[i - 1] : lo), t[i]);
-        tt[2 * i] = lo;
-        ww[2 * i] = w[i] - a * (t[i] - lo);
-        tt[2 * i + 1] = t[i];
-        ww[2 * i + 1] = w[i];
-        tt[2 * i + 2] = hi;
-        ww[2 * i + 2] = w[i] + a * half;
-        aa[2 * i] = aa[2 * i + 1] = aa[2 * i + 2] = a;
+    double hprev = 0, lo = 0;
+    for (size_t i = 0; i <= n; i++) {
+        /* span i's start (i < n), then span i - 1's nodes from its start to that */
+        double nlo = 0;
+        if (i < n) {
+            double half = M_PI * nrev / w[i];
+            nlo = t[i] - half;
+            if (i > 0)
+                nlo = fmax(0.5 * (nlo + hprev), 0.5 * (t[i - 1] + t[i]) - 0.5 * half);
+            nlo = fmin(fmax(nlo, i > 0 ? t[i - 1] : nlo), t[i]);
+            hprev = t[i] + half;
+        } else
+            nlo = hprev;
+        if (i > 0) {
+            size_t j = i - 1, base = 2 * NSUB * j;
+            double a = acc ? acc[j] : 0;
+            for (size_t q = 0; q <= 2 * NSUB; q++) {
+                double f = q <= NSUB ? (double)q / NSUB : (double)(q - NSUB) / NSUB;
+                double tq = q <= NSUB ? lo + f * (t[j] - lo) : t[j] + f * (nlo - t[j]);
+                tt[base + q] = tq;
+                ww[base + q] = w[j] + a * (tq - t[j]);
+                aa[base + q] = a;
+            }
+        }
+        lo = nlo;
+    }
+}
+
+/* The 1X of span i of the nodes' responses X (npo per node): the mean over its angle,
+ * composite Simpson on either half (d theta = w dt). */
+static void span_mean(const double *tt, const double *ww, const double complex *X, size_t i,
+                      size_t npo, double complex *out)
+{
+    size_t base = 2 * NSUB * i;
+    double wt[2 * NSUB + 1] = { 0 }, sum = 0;
+    if (NSUB == 1) {   /* Simpson on the ends and the middle */
+        wt[0] = ww[base] * (tt[base + 1] - tt[base]) * 2;
+        wt[2] = ww[base + 2] * (tt[base + 2] - tt[base + 1]) * 2;
+        wt[1] = 2 * ww[base + 1] * (tt[base + 2] - tt[base]);
+    }
+    for (int h = 0; h < 2 && NSUB > 1; h++) {
+        size_t q0 = (size_t)h * NSUB;
+        double step = (tt[base + q0 + NSUB] - tt[base + q0]) / NSUB;
+        for (size_t q = 0; q <= NSUB; q++) {
+            double c = q == 0 || q == NSUB ? 1 : q % 2 ? 4 : 2;
+            wt[q0 + q] += c * step / 3 * ww[base + q0 + q];
+        }
+    }
+    for (size_t q = 0; q <= 2 * NSUB; q++)
+        sum += wt[q];
+    for (size_t j = 0; j < npo; j++) {
+        double complex v = 0;
+        for (size_t q = 0; q <= 2 * NSUB; q++)
+            v += wt[q] * X[(base + q) * npo + j];
+        out[i * npo + j] = v / sum;
     }
 }
 
@@ -273,7 +320,7 @@ int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, co
     for (size_t i = 0; i + 1 < n; i++)
         if (!(t[i + 1] > t[i]))
             return AMB_EINPUT;
-    size_t no = ident_resp_nout(r), np = ident_resp_nplane(r), npo = no * np, m = 2 * n + 1;
+    size_t no = ident_resp_nout(r), np = ident_resp_nplane(r), npo = no * np, m = 2 * NSUB * n + 1;
     swept s;
     memset(&s, 0, sizeof s);
     double *tt = amb_alloc(3 * m, sizeof *tt), *ww = tt + m, *aa = tt + 2 * m;
@@ -310,16 +357,8 @@ int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, co
             }
         }
     }
-    /* the 1X of a span: the mean over its angle, Simpson on its ends and middle */
-    for (size_t i = 0; i < n; i++) {
-        double w0 = ww[2 * i] * (tt[2 * i + 1] - tt[2 * i]) * 2;
-        double w2 = ww[2 * i + 2] * (tt[2 * i + 2] - tt[2 * i + 1]) * 2;
-        double w1 = 2 * ww[2 * i + 1] * (tt[2 * i + 2] - tt[2 * i]);
-        double sum = w0 + w1 + w2;
-        const double complex *x0 = Xn + 2 * i * npo, *x1 = x0 + npo, *x2 = x1 + npo;
-        for (size_t j = 0; j < npo; j++)
-            out[i * npo + j] = (w0 * x0[j] + w1 * x1[j] + w2 * x2[j]) / sum;
-    }
+    for (size_t i = 0; i < n; i++)
+        span_mean(tt, ww, Xn, i, npo, out);
     rc = AMB_OK;
 done:
     ident_resp_grid_free(g);
