@@ -9,9 +9,7 @@
 
 #define NSPD 3          /* speeds of the eigen-decompositions, evenly over the run */
 #define MAXMODE 32      /* swept modes kept at most */
-#ifndef NSUB
-#define NSUB 4          /* Simpson steps on either half of a vector's span (even or 1) */
-#endif
+#define NSUB 4          /* Simpson steps on either half of a vector's span (even) */
 
 /* The run's speed range. AMB_EINPUT if a speed is not > 0. */
 static int range_of(const double *w, size_t n, double *lo, double *hi)
@@ -285,12 +283,7 @@ static void span_mean(const double *tt, const double *ww, const double complex *
 {
     size_t base = 2 * NSUB * i;
     double wt[2 * NSUB + 1] = { 0 }, sum = 0;
-    if (NSUB == 1) {   /* Simpson on the ends and the middle */
-        wt[0] = ww[base] * (tt[base + 1] - tt[base]) * 2;
-        wt[2] = ww[base + 2] * (tt[base + 2] - tt[base + 1]) * 2;
-        wt[1] = 2 * ww[base + 1] * (tt[base + 2] - tt[base]);
-    }
-    for (int h = 0; h < 2 && NSUB > 1; h++) {
+    for (int h = 0; h < 2; h++) {
         size_t q0 = (size_t)h * NSUB;
         double step = (tt[base + q0 + NSUB] - tt[base + q0]) / NSUB;
         for (size_t q = 0; q <= NSUB; q++) {

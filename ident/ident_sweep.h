@@ -27,8 +27,10 @@
  * the heavy sample rotor). The cost per run: three eigen-decompositions of the closed
  * loop and a few thousand scalar steps per mode.
  *
- * The 1X of a vector is the mean over its span's angle (Simpson on the span's ends and
- * middle, the span nrev revolutions centred on t_i, nrev from the vectors' spacing).
+ * The 1X of a vector is the mean over its span's angle (composite Simpson, 4 steps on
+ * either half: at AF 30 and 20 rad/s^2 the speed moves by a peak width per revolution,
+ * and Simpson on the span's ends and middle alone left ks 3.5 % off, docs/identify.md;
+ * the span nrev revolutions centred on t_i, nrev from the vectors' spacing).
  */
 #ifndef IDENT_SWEEP_H
 #define IDENT_SWEEP_H
