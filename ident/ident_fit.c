@@ -18,9 +18,11 @@ typedef struct ctx {
     int *group;               /* nrun */
     double **acc;             /* nrun accelerations (NULL entries: steady) */
     int *treat;               /* nrun: IDENT_SWEEP_* (ident_sweep.h), fixed at the start */
-    double complex **Q;       /* nrun, n_j * nplane * nout */
+    double complex **Q;       /* nrun, n_j * nplane * nout: the model Q U + Qc conj(U) */
+    double complex **Qc;      /* nrun, as Q (ident_sweep_model_deleaked); NULL entries:
+                                 zero (runs not modelled as run-ups) */
     size_t nrow;              /* complex rows over all runs */
-    double complex *A;        /* column work: rows of the largest group x nplane */
+    double complex *A;        /* column work: rows of the largest group x 2 nplane */
     double complex *d;        /* rows of the largest group */
     size_t gmax;              /* rows of the largest group */
     amb_axis *ax;             /* 2 namb */
@@ -70,8 +72,12 @@ static void ctx_release(ctx *c)
     if (c->Q)
         for (size_t j = 0; j < c->pb->nrun; j++)
             amb_free(c->Q[j]);
+    if (c->Qc)
+        for (size_t j = 0; j < c->pb->nrun; j++)
+            amb_free(c->Qc[j]);
     amb_free(c->acc);
     amb_free(c->Q);
+    amb_free(c->Qc);
     amb_free(c->group);
     amb_free(c->treat);
     amb_free(c->A);
@@ -105,8 +111,9 @@ static int ctx_init(ctx *c, const ident_fit_params *p, const ident_problem *pb,
     c->treat = amb_calloc(nr, sizeof *c->treat);
     c->acc = amb_calloc(nr, sizeof *c->acc);
     c->Q = amb_calloc(nr, sizeof *c->Q);
+    c->Qc = amb_calloc(nr, sizeof *c->Qc);
     c->ax = amb_alloc(2 * pb->desc->namb, sizeof *c->ax);
-    if (!c->group || !c->treat || !c->acc || !c->Q || !c->ax)
+    if (!c->group || !c->treat || !c->acc || !c->Q || !c->Qc || !c->ax)
         return AMB_ENOMEM;
     /* builds: distinct unbalance_group values, in order of appearance */
     int ids[256];
@@ -143,7 +150,7 @@ static int ctx_init(ctx *c, const ident_fit_params *p, const ident_problem *pb,
             ident_resp_accel(r->speed, r->t, r->n, 10, c->acc[j]);
         }
     }
-    c->A = amb_alloc(c->gmax * c->nplane, sizeof *c->A);
+    c->A = amb_alloc(c->gmax * 2 * c->nplane, sizeof *c->A);
     c->d = amb_alloc(c->gmax, sizeof *c->d);
     if (!c->A || !c->d)
         return AMB_ENOMEM;
@@ -154,11 +161,65 @@ static int ctx_init(ctx *c, const ident_fit_params *p, const ident_problem *pb,
         if (!(c->theta0[2 * a] > 0) || !(c->theta0[2 * a + 1] > 0))
             return AMB_EINPUT;
     }
-    return ctx_treat(c);
+    int rc = ctx_treat(c);
+    for (size_t j = 0; j < nr && rc == AMB_OK; j++)
+        if (c->treat[j] == IDENT_SWEEP_RUNUP &&
+            !(c->Qc[j] = amb_alloc(pb->run[j].n * c->nplane * c->nout, sizeof *c->Qc[j])))
+            rc = AMB_ENOMEM;
+    return rc;
+}
+
+/* Real inner product Re sum conj(a) b of two complex columns */
+static double rdot(const double complex *a, const double complex *b, size_t n)
+{
+    double s = 0;
+    for (size_t k = 0; k < n; k++)
+        s += creal(a[k]) * creal(b[k]) + cimag(a[k]) * cimag(b[k]);
+    return s;
+}
+
+/* The least squares of the group's rows over REAL coefficients of the ncol columns of
+ * c->A (the model is real-linear in U: Q U + Qc conj(U)): QR by modified Gram-Schmidt,
+ * twice; d left as the residual, x the coefficients. AMB_ESINGULAR if a column is 0. */
+static int project(ctx *c, size_t rows, size_t ncol, double *x)
+{
+    double R[256] = { 0 }, z[16];
+    double complex *A = c->A;
+    for (size_t p = 0; p < ncol; p++) {
+        double complex *a = A + p * c->gmax;
+        for (int pass = 0; pass < 2; pass++)
+            for (size_t q = 0; q < p; q++) {
+                const double complex *b = A + q * c->gmax;
+                double sc = rdot(b, a, rows);
+                for (size_t k = 0; k < rows; k++)
+                    a[k] -= sc * b[k];
+                R[q * ncol + p] += sc;
+            }
+        double nn = sqrt(rdot(a, a, rows));
+        if (!(nn > 0))
+            return AMB_ESINGULAR;
+        for (size_t k = 0; k < rows; k++)
+            a[k] /= nn;
+        R[p * ncol + p] = nn;
+    }
+    for (size_t p = 0; p < ncol; p++) {   /* z = Q^T d, residual d - Q z */
+        const double complex *b = A + p * c->gmax;
+        z[p] = rdot(b, c->d, rows);
+        for (size_t k = 0; k < rows; k++)
+            c->d[k] -= z[p] * b[k];
+    }
+    for (size_t p = ncol; p-- > 0;) {     /* R x = z */
+        double sc = z[p];
+        for (size_t q = p + 1; q < ncol; q++)
+            sc -= R[p * ncol + q] * x[q];
+        x[p] = sc / R[p * ncol + p];
+    }
+    return AMB_OK;
 }
 
 /* Residual at scaled parameters x (theta = x .* theta0): r (2 nrow reals, run order,
- * rows i, c; re, im), U (ngroup x nplane) if not NULL. */
+ * rows i, c; re, im), U (ngroup x nplane) if not NULL. U enters real-linearly
+ * (Q U + Qc conj(U)): per plane the columns of Re U, Q + Qc, and of Im U, i (Q - Qc). */
 static int residual(ctx *c, const double *x, double *r, double complex *U)
 {
     const ident_problem *pb = c->pb;
@@ -170,13 +231,14 @@ static int residual(ctx *c, const double *x, double *r, double complex *U)
     for (size_t j = 0; j < pb->nrun; j++) {
         const ident_run *run = &pb->run[j];
         ident_run_axes(pb->desc, run, ki, ks, c->ax);
-        if ((rc = ident_sweep_model(c->resp, c->ax, run, c->acc[j], c->treat[j], c->Q[j])) !=
-            AMB_OK)
+        rc = c->Qc[j] ? ident_sweep_model_deleaked(c->resp, c->ax, run, c->acc[j], c->treat[j],
+                                                   c->Q[j], c->Qc[j])
+                      : ident_sweep_model(c->resp, c->ax, run, c->acc[j], c->treat[j], c->Q[j]);
+        if (rc != AMB_OK)
             return rc;
     }
     c->nfev++;
     size_t np = c->nplane, no = c->nout;
-    /* offsets of each run's rows in r */
     for (size_t g = 0; g < c->ngroup; g++) {
         size_t rows = 0;
         for (size_t j = 0; j < pb->nrun; j++) {
@@ -186,53 +248,20 @@ static int residual(ctx *c, const double *x, double *r, double complex *U)
             for (size_t i = 0; i < run->n; i++)
                 for (size_t o = 0; o < no; o++, rows++) {
                     c->d[rows] = run->X[i * no + o];
-                    for (size_t p = 0; p < np; p++)
-                        c->A[p * c->gmax + rows] = c->Q[j][(i * np + p) * no + o];
+                    for (size_t p = 0; p < np; p++) {
+                        size_t k = (i * np + p) * no + o;
+                        double complex q = c->Q[j][k], qc = c->Qc[j] ? c->Qc[j][k] : 0;
+                        c->A[2 * p * c->gmax + rows] = q + qc;
+                        c->A[(2 * p + 1) * c->gmax + rows] = I * (q - qc);
+                    }
                 }
         }
-        /* QR of A by modified Gram-Schmidt, twice; R upper np x np */
-        double complex R[64] = { 0 };
-        double complex *A = c->A;
-        for (size_t p = 0; p < np; p++) {
-            double complex *a = A + p * c->gmax;
-            for (int pass = 0; pass < 2; pass++)
-                for (size_t q = 0; q < p; q++) {
-                    const double complex *b = A + q * c->gmax;
-                    double complex s = 0;
-                    for (size_t k = 0; k < rows; k++)
-                        s += conj(b[k]) * a[k];
-                    for (size_t k = 0; k < rows; k++)
-                        a[k] -= s * b[k];
-                    R[q * np + p] += s;
-                }
-            double nn = 0;
-            for (size_t k = 0; k < rows; k++)
-                nn += creal(a[k]) * creal(a[k]) + cimag(a[k]) * cimag(a[k]);
-            nn = sqrt(nn);
-            if (!(nn > 0))
-                return AMB_ESINGULAR;
-            for (size_t k = 0; k < rows; k++)
-                a[k] /= nn;
-            R[p * np + p] = nn;
-        }
-        /* coefficients z = Q^H d, residual d - Q z, unbalance R u = z */
-        double complex z[8];
-        for (size_t p = 0; p < np; p++) {
-            const double complex *b = A + p * c->gmax;
-            double complex s = 0;
-            for (size_t k = 0; k < rows; k++)
-                s += conj(b[k]) * c->d[k];
-            z[p] = s;
-            for (size_t k = 0; k < rows; k++)
-                c->d[k] -= s * b[k];
-        }
+        double xu[16];
+        if ((rc = project(c, rows, 2 * np, xu)) != AMB_OK)
+            return rc;
         if (U)
-            for (size_t p = np; p-- > 0;) {
-                double complex s = z[p];
-                for (size_t q = p + 1; q < np; q++)
-                    s -= R[p * np + q] * U[g * np + q];
-                U[g * np + p] = s / R[p * np + p];
-            }
+            for (size_t p = 0; p < np; p++)
+                U[g * np + p] = xu[2 * p] + I * xu[2 * p + 1];
         /* scatter back in run order */
         size_t k = 0, off = 0;
         for (size_t j = 0; j < pb->nrun; j++) {
@@ -368,12 +397,14 @@ static void predict(const ctx *c, const double complex *U, double *out)
 {
     size_t np = c->nplane, no = c->nout, off = 0;
     for (size_t j = 0; j < c->pb->nrun; j++) {
-        const double complex *Q = c->Q[j], *u = U + (size_t)c->group[j] * np;
+        const double complex *Q = c->Q[j], *Qc = c->Qc[j], *u = U + (size_t)c->group[j] * np;
         for (size_t i = 0; i < c->pb->run[j].n; i++)
             for (size_t o = 0; o < no; o++, off++) {
                 double complex s = 0;
-                for (size_t p = 0; p < np; p++)
-                    s += Q[(i * np + p) * no + o] * u[p];
+                for (size_t p = 0; p < np; p++) {
+                    size_t k = (i * np + p) * no + o;
+                    s += Q[k] * u[p] + (Qc ? Qc[k] * conj(u[p]) : 0);
+                }
                 out[2 * off] = creal(s);
                 out[2 * off + 1] = cimag(s);
             }
@@ -414,17 +445,19 @@ static void unb_columns(const ctx *c, double *Jf, size_t N)
     memset(Jf + NPAR * N, 0, 2 * nu * N * sizeof *Jf);
     size_t off = 0;
     for (size_t j = 0; j < c->pb->nrun; j++) {
-        const double complex *Q = c->Q[j];
+        const double complex *Q = c->Q[j], *Qc = c->Qc[j];
         for (size_t i = 0; i < c->pb->run[j].n; i++)
             for (size_t o = 0; o < no; o++, off++)
                 for (size_t p = 0; p < np; p++) {
-                    double complex a = Q[(i * np + p) * no + o];
+                    size_t e = (i * np + p) * no + o;
+                    double complex q = Q[e], qc = Qc ? Qc[e] : 0;
+                    double complex a = q + qc, b = I * (q - qc);   /* d/d Re U, d/d Im U */
                     size_t k = (size_t)c->group[j] * np + p;
                     double *re = Jf + (NPAR + 2 * k) * N, *im = re + N;
                     re[2 * off] = -creal(a);
                     re[2 * off + 1] = -cimag(a);
-                    im[2 * off] = cimag(a);
-                    im[2 * off + 1] = -creal(a);
+                    im[2 * off] = -creal(b);
+                    im[2 * off + 1] = -cimag(b);
                 }
     }
 }

@@ -61,11 +61,12 @@ static void slope_at(const double *th, const double complex *X, size_t a, size_t
     }
 }
 
-void ident_run_deleak(const double *speed, const double *t, double complex *X, size_t n,
-                      size_t nout, size_t half)
+int ident_run_deleak(const double *speed, const double *t, double complex *X, size_t n,
+                     size_t nout, size_t half)
 {
+    int rc = AMB_ENOMEM;
     if (n < 3)
-        return;
+        return AMB_OK;
     double *th = amb_alloc(n, sizeof *th), *dt = amb_alloc(n, sizeof *dt);
     double complex *slope = amb_alloc(n * nout, sizeof *slope);
     if (!th || !dt || !slope)
@@ -101,8 +102,10 @@ void ident_run_deleak(const double *speed, const double *t, double complex *X, s
     }
     for (size_t i = 0; i < n * nout; i++)
         X[i] -= 0.5 * I * conj(slope[i]);
+    rc = AMB_OK;
 done:
     amb_free(th);
     amb_free(dt);
     amb_free(slope);
+    return rc;
 }

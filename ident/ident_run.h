@@ -63,8 +63,11 @@ void ident_run_axes(const rotor_desc *d, const ident_run *run, const double ki[2
  * times), and X0 = X - (i/2) conj(X1) replaces X (in place; n sets x nout channels,
  * X[i * nout + c]). Sets further apart than 1.5 times the median step (a gap) are not
  * used across. */
-void ident_run_deleak(const double *speed, const double *t, double complex *X, size_t n,
-                      size_t nout, size_t half);
+int ident_run_deleak(const double *speed, const double *t, double complex *X, size_t n,
+                     size_t nout, size_t half);
+/* AMB_OK, AMB_ENOMEM (X unchanged). The half window `identify` uses (ident_sweep.h's
+ * model applies the same): */
+#define IDENT_RUN_DELEAK_HALF 5
 
 #ifdef __cplusplus
 }

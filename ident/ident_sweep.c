@@ -9,7 +9,9 @@
 
 #define NSPD 3          /* speeds of the eigen-decompositions, evenly over the run */
 #define MAXMODE 32      /* swept modes kept at most */
-#define NSUB 4          /* Simpson steps on either half of a vector's span (even) */
+#define NSUB 4          /* Simpson steps on either half of a vector's span, per revolution
+                           (even: the leak's e^{-2 i v} then has 4 steps per period) */
+#define NSMAX (2 * NSUB * 8) /* nodes of a span of 8 revolutions, less one */
 
 /* The run's speed range. AMB_EINPUT if a speed is not > 0. */
 static int range_of(const double *w, size_t n, double *lo, double *hi)
@@ -227,33 +229,37 @@ static void integrate(const swept *s, size_t k, const double *w, const double *t
     }
 }
 
-/* The spans of the vectors, each sampled at 2 NSUB + 1 nodes: span i's nodes are
- * tt[2 NSUB i + q], q = 0..2 NSUB, its start (q = 0, shared with the end of span i - 1),
- * its middle t_i (q = NSUB) and its end, NSUB equal steps on either side of the middle;
- * speeds ww and accelerations aa at them (2 NSUB n + 1 nodes).
- * A span is nrev revolutions, nrev = the median of w_i (t_i+1 - t_i) / 2 pi rounded; its
- * ends t_i -+ pi nrev / w_i, shared ends averaged. */
-static void spans(const double *w, const double *t, const double *acc, size_t n, double *tt,
-                  double *ww, double *aa)
+/* Revolutions per vector span: the most frequent of w_i (t_i+1 - t_i) / 2 pi rounded
+ * (1..8) */
+static size_t span_revs(const double *w, const double *t, size_t n)
 {
-    double nrev = 1;
-    {
-        size_t cnt[9] = { 0 };
-        for (size_t i = 0; i + 1 < n; i++) {
-            long k = lround(w[i] * (t[i + 1] - t[i]) / (2 * M_PI));
-            if (k >= 1 && k <= 8)
-                cnt[k]++;
-        }
-        for (size_t k = 1; k <= 8; k++)
-            if (cnt[k] > cnt[(size_t)nrev])
-                nrev = (double)k;
+    size_t cnt[9] = { 0 }, nrev = 1;
+    for (size_t i = 0; i + 1 < n; i++) {
+        long k = lround(w[i] * (t[i + 1] - t[i]) / (2 * M_PI));
+        if (k >= 1 && k <= 8)
+            cnt[k]++;
     }
+    for (size_t k = 1; k <= 8; k++)
+        if (cnt[k] > cnt[nrev])
+            nrev = k;
+    return nrev;
+}
+
+/* The spans of the vectors, each sampled at 2 ns + 1 nodes (ns = NSUB nrev, nrev =
+ * span_revs): span i's nodes are tt[2 ns i + q], q = 0..2 ns, its start (q = 0, shared
+ * with the end of span i - 1), its middle t_i (q = ns) and its end, ns equal steps on
+ * either side of the middle; speeds ww and accelerations aa at them (2 ns n + 1 nodes).
+ * A span is nrev revolutions, its ends t_i -+ pi nrev / w_i, shared ends averaged. */
+static void spans(const double *w, const double *t, const double *acc, size_t n, size_t nrev,
+                  double *tt, double *ww, double *aa)
+{
+    const size_t ns = NSUB * nrev;
     double hprev = 0, lo = 0;
     for (size_t i = 0; i <= n; i++) {
         /* span i's start (i < n), then span i - 1's nodes from its start to that */
         double nlo = 0;
         if (i < n) {
-            double half = M_PI * nrev / w[i];
+            double half = M_PI * (double)nrev / w[i];
             nlo = t[i] - half;
             if (i > 0)
                 nlo = fmax(0.5 * (nlo + hprev), 0.5 * (t[i - 1] + t[i]) - 0.5 * half);
@@ -262,11 +268,11 @@ static void spans(const double *w, const double *t, const double *acc, size_t n,
         } else
             nlo = hprev;
         if (i > 0) {
-            size_t j = i - 1, base = 2 * NSUB * j;
+            size_t j = i - 1, base = 2 * ns * j;
             double a = acc ? acc[j] : 0;
-            for (size_t q = 0; q <= 2 * NSUB; q++) {
-                double f = q <= NSUB ? (double)q / NSUB : (double)(q - NSUB) / NSUB;
-                double tq = q <= NSUB ? lo + f * (t[j] - lo) : t[j] + f * (nlo - t[j]);
+            for (size_t q = 0; q <= 2 * ns; q++) {
+                double f = q <= ns ? (double)q / (double)ns : (double)(q - ns) / (double)ns;
+                double tq = q <= ns ? lo + f * (t[j] - lo) : t[j] + f * (nlo - t[j]);
                 tt[base + q] = tq;
                 ww[base + q] = w[j] + a * (tq - t[j]);
                 aa[base + q] = a;
@@ -277,32 +283,52 @@ static void spans(const double *w, const double *t, const double *acc, size_t n,
 }
 
 /* The 1X of span i of the nodes' responses X (npo per node): the mean over its angle,
- * composite Simpson on either half (d theta = w dt). */
+ * composite Simpson on either half (d theta = w dt); and, leak not NULL, the leak of the
+ * real signal's conjugate half per unit unbalance, (1 / Theta) int conj(X) e^{-2 i v}
+ * d theta, v the angle from the span's middle, Theta the span's angle (ident_run.h). */
 static void span_mean(const double *tt, const double *ww, const double complex *X, size_t i,
-                      size_t npo, double complex *out)
+                      size_t ns, size_t npo, double complex *out, double complex *leak)
 {
-    size_t base = 2 * NSUB * i;
-    double wt[2 * NSUB + 1] = { 0 }, sum = 0;
+    size_t base = 2 * ns * i;
+    double wt[NSMAX + 1] = { 0 }, sum = 0;
     for (int h = 0; h < 2; h++) {
-        size_t q0 = (size_t)h * NSUB;
-        double step = (tt[base + q0 + NSUB] - tt[base + q0]) / NSUB;
-        for (size_t q = 0; q <= NSUB; q++) {
-            double c = q == 0 || q == NSUB ? 1 : q % 2 ? 4 : 2;
+        size_t q0 = (size_t)h * ns;
+        double step = (tt[base + q0 + ns] - tt[base + q0]) / (double)ns;
+        for (size_t q = 0; q <= ns; q++) {
+            double c = q == 0 || q == ns ? 1 : q % 2 ? 4 : 2;
             wt[q0 + q] += c * step / 3 * ww[base + q0 + q];
         }
     }
-    for (size_t q = 0; q <= 2 * NSUB; q++)
+    for (size_t q = 0; q <= 2 * ns; q++)
         sum += wt[q];
     for (size_t j = 0; j < npo; j++) {
         double complex v = 0;
-        for (size_t q = 0; q <= 2 * NSUB; q++)
+        for (size_t q = 0; q <= 2 * ns; q++)
             v += wt[q] * X[(base + q) * npo + j];
         out[i * npo + j] = v / sum;
     }
+    if (!leak)
+        return;
+    /* the angle from the span's middle at the nodes (w linear in t: trapezoids exact) */
+    double complex e[NSMAX + 1];
+    double th = 0, v[NSMAX + 1];
+    v[0] = 0;
+    for (size_t q = 1; q <= 2 * ns; q++) {
+        th += 0.5 * (ww[base + q - 1] + ww[base + q]) * (tt[base + q] - tt[base + q - 1]);
+        v[q] = th;
+    }
+    for (size_t q = 0; q <= 2 * ns; q++)
+        e[q] = wt[q] * cexp(-2 * I * (v[q] - 0.5 * th));
+    for (size_t j = 0; j < npo; j++) {
+        double complex l = 0;
+        for (size_t q = 0; q <= 2 * ns; q++)
+            l += e[q] * conj(X[(base + q) * npo + j]);
+        leak[i * npo + j] = l / sum;
+    }
 }
 
-int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, const double *t,
-                    const double *acc, size_t n, double complex *out)
+static int sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, const double *t,
+                     const double *acc, size_t n, double complex *out, double complex *leak)
 {
     double lo, hi;
     if (n < 2)
@@ -313,7 +339,8 @@ int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, co
     for (size_t i = 0; i + 1 < n; i++)
         if (!(t[i + 1] > t[i]))
             return AMB_EINPUT;
-    size_t no = ident_resp_nout(r), np = ident_resp_nplane(r), npo = no * np, m = 2 * NSUB * n + 1;
+    size_t no = ident_resp_nout(r), np = ident_resp_nplane(r), npo = no * np;
+    size_t nrev = n >= 2 ? span_revs(w, t, n) : 1, ns = NSUB * nrev, m = 2 * ns * n + 1;
     swept s;
     memset(&s, 0, sizeof s);
     double *tt = amb_alloc(3 * m, sizeof *tt), *ww = tt + m, *aa = tt + 2 * m;
@@ -322,7 +349,7 @@ int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, co
     rc = AMB_ENOMEM;
     if (!tt || !dy || !Xn)
         goto done;
-    spans(w, t, acc, n, tt, ww, aa);
+    spans(w, t, acc, n, nrev, tt, ww, aa);
     for (size_t k = 0; k < m; k++) {
         lo = fmin(lo, ww[k]);
         hi = fmax(hi, ww[k]);
@@ -351,7 +378,7 @@ int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, co
         }
     }
     for (size_t i = 0; i < n; i++)
-        span_mean(tt, ww, Xn, i, npo, out);
+        span_mean(tt, ww, Xn, i, ns, npo, out, leak);
     rc = AMB_OK;
 done:
     ident_resp_grid_free(g);
@@ -360,6 +387,12 @@ done:
     amb_free(Xn);
     amb_free(s.rho);
     return rc;
+}
+
+int ident_sweep_run(const ident_resp *r, const amb_axis *ax, const double *w, const double *t,
+                    const double *acc, size_t n, double complex *out)
+{
+    return sweep_run(r, ax, w, t, acc, n, out, NULL);
 }
 
 int ident_sweep_choose(const ident_resp *r, const amb_axis *ax, const ident_run *run,
@@ -383,6 +416,39 @@ int ident_sweep_model(const ident_resp *r, const amb_axis *ax, const ident_run *
         return ident_sweep_run(r, ax, run->speed, run->t, acc, run->n, out);
     return ident_resp_run(r, ax, run->speed, treat == IDENT_SWEEP_STEADY ? NULL : acc, run->n,
                           out);
+}
+
+int ident_sweep_model_deleaked(const ident_resp *r, const amb_axis *ax, const ident_run *run,
+                               const double *acc, int treat, double complex *out,
+                               double complex *outc)
+{
+    size_t npo = ident_resp_nout(r) * ident_resp_nplane(r), m = run->n * npo;
+    if (treat != IDENT_SWEEP_RUNUP) {
+        memset(outc, 0, m * sizeof *outc);
+        return ident_sweep_model(r, ax, run, acc, treat, out);
+    }
+    int rc = sweep_run(r, ax, run->speed, run->t, acc, run->n, out, outc);
+    if (rc != AMB_OK)
+        return rc;
+    /* the raw 1X of a unit unbalance (U = 1) and of U = i: mean + leak and
+     * i (mean - leak); both de-leaked as the data are (real-linear), then split back into
+     * the parts linear in U and in conj(U) */
+    for (size_t k = 0; k < m; k++) {
+        double complex a = out[k] + outc[k], b = I * (out[k] - outc[k]);
+        out[k] = a;
+        outc[k] = b;
+    }
+    if ((rc = ident_run_deleak(run->speed, run->t, out, run->n, npo, IDENT_RUN_DELEAK_HALF)) !=
+            AMB_OK ||
+        (rc = ident_run_deleak(run->speed, run->t, outc, run->n, npo, IDENT_RUN_DELEAK_HALF)) !=
+            AMB_OK)
+        return rc;
+    for (size_t k = 0; k < m; k++) {
+        double complex a = out[k], b = outc[k];
+        out[k] = 0.5 * (a - I * b);
+        outc[k] = 0.5 * (a + I * b);
+    }
+    return AMB_OK;
 }
 
 struct ident_sweep_cache {

@@ -74,6 +74,18 @@ int ident_sweep_choose(const ident_resp *r, const amb_axis *ax, const ident_run 
 /* The run's 1X vectors per unit unbalance (out as ident_resp_run) with that treatment. */
 int ident_sweep_model(const ident_resp *r, const amb_axis *ax, const ident_run *run,
                       const double *acc, int treat, double complex *out);
+/* The model of the run's de-leaked 1X vectors (the data's, ident_run_deleak with
+ * IDENT_RUN_DELEAK_HALF): Q U + Qc conj(U) per unbalance U, Q into out and Qc into outc
+ * (both as ident_resp_run's out). A RUNUP run's vector of one revolution is the mean of
+ * the envelope over its angle plus the leak of the real signal's conjugate half,
+ * (1 / Theta) int conj(X) e^{-2 i v} d theta (v the angle from the span's middle), which
+ * is linear in conj(U); both go through the same de-leak as the data, so its error on a
+ * sharp peak swept fast (its local cubic cannot follow a peak passed in 2 revolutions)
+ * is in the model too. Other treatments: out as ident_sweep_model, outc zero.
+ * AMB_OK, AMB_ENOMEM, AMB_ESINGULAR, AMB_EINPUT (as ident_sweep_run). */
+int ident_sweep_model_deleaked(const ident_resp *r, const amb_axis *ax, const ident_run *run,
+                               const double *acc, int treat, double complex *out,
+                               double complex *outc);
 /* For Method 1 (ident_match.h), which evaluates a run's model at its vectors and between
  * them: per run the treatment (chosen at the first update for that run) and, for a
  * RUNUP run, the correction delta = run-up model - (w^2 - i a) R at its vectors, linear

@@ -164,7 +164,7 @@ int identify_log_read(const identify_opts *o, size_t i, const rig *r, identify_l
     }
     /* the per-revolution vectors of a run-up carry a leak of the negative-frequency half
      * (ident_run.h); taken out here, before either method sees them */
-    ident_run_deleak(lg->speed, lg->t, lg->X, n, nc, 5);
+    ident_run_deleak(lg->speed, lg->t, lg->X, n, nc, IDENT_RUN_DELEAK_HALF);
     lg->no_key = l.zero_arbitrary;
     lg->run.unbalance_group = l.zero_arbitrary ? (int)i + 1 : 0;
     lg->run.n = n;

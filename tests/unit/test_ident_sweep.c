@@ -12,6 +12,7 @@
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "bath_fixture.h"
 #include "ident_sweep.h"
@@ -22,8 +23,8 @@ typedef struct runup {
     double w[NV], t[NV], a[NV];
 } runup;
 
-/* 200 rad/s up at a rad/s^2, a vector every 2.5 revolutions at the middle of its one */
-static void make_runup(runup *u, double a)
+/* 200 rad/s up at a rad/s^2, a vector every `revs` revolutions at the middle of its one */
+static void make_runup_every(runup *u, double a, double revs)
 {
     double w0 = 200, th = M_PI;           /* the middle of revolution 0 */
     for (size_t i = 0; i < NV; i++) {
@@ -31,9 +32,12 @@ static void make_runup(runup *u, double a)
         u->t[i] = t;
         u->w[i] = w0 + a * t;
         u->a[i] = a;
-        th += 2 * M_PI * 2.5;             /* every 2.5 revolutions (a sparser run) */
+        th += 2 * M_PI * revs;
     }
 }
+
+/* every 2.5 revolutions (a sparser run) */
+static void make_runup(runup *u, double a) { make_runup_every(u, a, 2.5); }
 
 /* The thesis rig's model (stations A, B; the three disks as planes) with a table over
  * 150..whi rad/s, and its design bearings */
@@ -171,9 +175,79 @@ static void test_cache(void **state)
     ident_resp_free(r);
 }
 
+/* The model of the de-leaked vectors (ident_sweep_model_deleaked) on a run-up with broad
+ * peaks (the thesis rig at 400 rad/s^2, a run-up run): there the envelope is close to
+ * linear over a span, so the de-leak removes the leak of the real signal to first order
+ * and the part in conj(U) must nearly vanish, while the leak the de-leak takes out of
+ * the mean-only model (computed here independently: the mean-only vectors minus their
+ * de-leaked copy) is not small (one vector per revolution, as identify's). A leak of the wrong sign or phase would leave twice that
+ * in conj(U). On a series run the part in conj(U) is zero and the rest is
+ * ident_sweep_model. Every allocation may fail. */
+static void test_deleaked(void **state)
+{
+    (void)state;
+    bath_fixture f;
+    amb_axis ax[4];
+    ident_resp *r = thesis_model(&f, 1000, ax);
+    static runup u;
+    make_runup_every(&u, 400, 1);        /* one revolution per vector, as identify's */
+    size_t npo = 12, n = 150;            /* 200 -> 680 rad/s in 1.2 s */
+    ident_run run = { .n = n, .speed = u.w, .t = u.t };
+    double complex *q = malloc(n * npo * sizeof *q), *qc = malloc(n * npo * sizeof *qc);
+    double complex *xr = malloc(n * npo * sizeof *xr), *xd = malloc(n * npo * sizeof *xd);
+    assert_true(q && qc && xr && xd);
+    int ok = 0;
+    for (long k = 0; k < 200 && !ok; k++) {
+        amb_alloc_fail_after(k);
+        int rc = ident_sweep_model_deleaked(r, ax, &run, u.a, IDENT_SWEEP_RUNUP, q, qc);
+        amb_alloc_fail_after(-1);
+        if (rc == AMB_OK)
+            ok = 1;
+        else
+            assert_int_equal(rc, AMB_ENOMEM);
+    }
+    assert_true(ok);
+    assert_int_equal(ident_sweep_run(r, ax, u.w, u.t, u.a, n, xr), AMB_OK);
+    memcpy(xd, xr, n * npo * sizeof *xd);
+    assert_int_equal(ident_run_deleak(u.w, u.t, xd, n, npo, IDENT_RUN_DELEAK_HALF), AMB_OK);
+    double big = 0, lk = 0, cj = 0, dq = 0;
+    for (size_t k = 0; k < n * npo; k++) {
+        big = fmax(big, cabs(xr[k]));
+        lk = fmax(lk, cabs(xr[k] - xd[k]));
+        cj = fmax(cj, cabs(qc[k]));
+        dq = fmax(dq, cabs(q[k] - xr[k]));
+    }
+    print_message("leak taken out %.3g, left in conj(U) %.3g, change of the part in U %.3g "
+                  "(of the largest vector)\n", lk / big, cj / big, dq / big);
+    /* measured: leak 1.0e-2, left in conj(U) 1.0e-3 (a third of it the Simpson steps'
+     * on e^{-2 i v}: 6.6e-4 with twice as many; the rest the de-leak's neglected
+     * curvature), part in U moved 3.2e-4. A missing leak leaves 1.0e-2 in conj(U), one
+     * of the wrong sign 2.1e-2. */
+    assert_true(lk > 1e-3 * big);
+    assert_true(cj < 0.25 * lk);
+    assert_true(dq < 0.1 * lk);
+    /* a series run */
+    static runup v;
+    make_runup(&v, 20);
+    ident_run run2 = { .n = n, .speed = v.w, .t = v.t };
+    assert_int_equal(ident_sweep_model_deleaked(r, ax, &run2, v.a, IDENT_SWEEP_SERIES, q, qc),
+                     AMB_OK);
+    assert_int_equal(ident_sweep_model(r, ax, &run2, v.a, IDENT_SWEEP_SERIES, xr), AMB_OK);
+    for (size_t k = 0; k < n * npo; k++) {
+        assert_true(qc[k] == 0);
+        assert_true(q[k] == xr[k]);
+    }
+    free(q);
+    free(qc);
+    free(xr);
+    free(xd);
+    ident_resp_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = { cmocka_unit_test(test_agrees_with_series),
-                                        cmocka_unit_test(test_cache) };
+                                        cmocka_unit_test(test_cache),
+                                        cmocka_unit_test(test_deleaked) };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
