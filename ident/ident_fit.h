@@ -10,9 +10,11 @@
  * build share it). ki, ks of an axis are the same on every bearing.
  *
  * Least squares over amplitude and phase (real and imaginary parts, m), all runs, all
- * outputs, all speeds. U enters linearly and is eliminated by variable projection (Golub
- * & Pereyra 1973): for fixed theta, U = A^+ d per build (QR by twice-iterated modified
- * Gram-Schmidt), and the residual r(theta) = (I - A A^+) d is minimised over theta alone
+ * outputs, all speeds. U enters real-linearly (Q U + Qc conj(U): Qc the leak of a run-up
+ * run's real signal through the data's de-leak, ident_sweep_model_deleaked; 0 on other
+ * runs) and is eliminated by variable projection (Golub & Pereyra 1973): for fixed
+ * theta, Re U and Im U = A^+ d per build over real coefficients (QR by twice-iterated
+ * modified Gram-Schmidt in the real inner product), and the residual r(theta) = (I - A A^+) d is minimised over theta alone
  * by Levenberg-Marquardt (Marquardt's diagonal scaling, Nielsen's damping update) with a
  * forward-difference Jacobian in relative parameters theta_k / theta0_k.
  * Stopping: relative step |dp| <= xtol (|p| + xtol), or scaled gradient
