@@ -1,6 +1,7 @@
 /* critspeed.c - critical speeds, half-power amplification factors and separation
  * margins from 1X vectors against speed (method in critspeed.h). */
 #include "critspeed.h"
+#include "critspeed_smooth.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -31,50 +32,44 @@ static int peaks_push(peaks *pk, const critspeed_peak *p)
     return AMB_OK;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* Median of v[0..n-1] (v is reordered). */
+/* Median of v[0..n-1] (n >= 1; v is reordered): the sorted order's middle value(s) by
+ * selection (Hoare's, median-of-three pivots), the same value as a full sort gives. */
 static double median(double *v, size_t n)
 {
-    qsort(v, n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-/* Least-squares quadratic y = c0 + c1 d + c2 d^2 through (d_k, y_k); returns 0 if the
- * normal equations are singular. */
-static int quad_fit(const double *d, const double *y, size_t n, double c[3])
-{
-    double S[5] = { 0 }, T[3] = { 0 };
-    for (size_t k = 0; k < n; k++) {
-        double p = 1;
-        for (int e = 0; e < 5; e++, p *= d[k])
-            S[e] += p;
-        T[0] += y[k];
-        T[1] += y[k] * d[k];
-        T[2] += y[k] * d[k] * d[k];
+    size_t k = n / 2, lo = 0, hi = n - 1;
+    while (lo < hi) {                     /* v[k] into place: v[<k] <= v[k] <= v[>k] */
+        size_t mid = lo + (hi - lo) / 2;
+        double a = v[lo], b = v[mid], c = v[hi];
+        double piv = a < b ? (b < c ? b : a < c ? c : a) : (a < c ? a : b < c ? c : b);
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < piv)
+                i++;
+            while (v[j] > piv)
+                j--;
+            if (i <= j) {
+                double t = v[i];
+                v[i] = v[j];
+                v[j] = t;
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break;
     }
-    /* [S0 S1 S2; S1 S2 S3; S2 S3 S4] c = T, by Cramer's rule (3x3, well scaled) */
-    double A[3][3] = { { S[0], S[1], S[2] }, { S[1], S[2], S[3] }, { S[2], S[3], S[4] } };
-    double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
-                 A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
-                 A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-    double scale = fabs(S[0] * S[2] * S[4]) + 1e-300;
-    if (!(fabs(det) > 1e-12 * scale))
-        return 0;
-    for (int j = 0; j < 3; j++) {
-        double B[3][3];
-        memcpy(B, A, sizeof B);
-        for (int i = 0; i < 3; i++)
-            B[i][j] = T[i];
-        c[j] = (B[0][0] * (B[1][1] * B[2][2] - B[1][2] * B[2][1]) -
-                B[0][1] * (B[1][0] * B[2][2] - B[1][2] * B[2][0]) +
-                B[0][2] * (B[1][0] * B[2][1] - B[1][1] * B[2][0])) / det;
-    }
-    return 1;
+    if (n % 2)
+        return v[k];
+    double below = v[0];                  /* the largest of v[0..k-1] */
+    for (size_t i = 1; i < k; i++)
+        below = v[i] > below ? v[i] : below;
+    return 0.5 * (below + v[k]);
 }
 
 /* Linear interpolation of y at speed v within the sorted segment. */
@@ -152,31 +147,10 @@ static int segment_peaks(const critspeed_params *p, seg *s, int dir, double *tmp
     if (!(step > 0))
         step = (s->w[m - 1] - s->w[0]) / (double)(m - 1);
     double hw = p->smooth > 0 ? p->smooth : 2.0 * step;
-    /* local quadratic fit at each point (a Savitzky-Golay filter for uneven steps) */
+    /* local quadratic fit at each point (a Savitzky-Golay filter for uneven steps; in
+     * O(m) by running sums, critspeed_smooth.h) */
     double *d = tmp, *y = tmp + m, cnt = 0;
-    for (size_t j = 0; j < m; j++) {
-        size_t lo = j, hi = j;
-        while (lo > 0 && s->w[j] - s->w[lo - 1] <= hw)
-            lo--;
-        while (hi + 1 < m && s->w[hi + 1] - s->w[j] <= hw)
-            hi++;
-        while (hi - lo + 1 < 5) {          /* at least 5 points */
-            if (lo > 0 && (hi + 1 >= m || s->w[j] - s->w[lo - 1] <= s->w[hi + 1] - s->w[j]))
-                lo--;
-            else if (hi + 1 < m)
-                hi++;
-            else
-                break;
-        }
-        size_t nk = hi - lo + 1;
-        for (size_t k = 0; k < nk; k++) {
-            d[k] = (s->w[lo + k] - s->w[j]) / hw;
-            y[k] = s->a[lo + k];
-        }
-        double c[3];
-        s->as[j] = quad_fit(d, y, nk, c) ? c[0] : s->a[j];
-        cnt += (double)nk;
-    }
+    critspeed_smooth(s->w, s->a, m, hw, tmp, s->as, &cnt);
     /* noise: MAD of the residual, corrected for the fit's leverage (~3 / points) */
     for (size_t j = 0; j < m; j++)
         tmp[j] = fabs(s->a[j] - s->as[j]);
@@ -217,7 +191,7 @@ static int segment_peaks(const critspeed_params *p, seg *s, int dir, double *tmp
             y[k] = s->a[lo + k];
         }
         double c[3], Nc = s->w[j], amp = aj;
-        if (quad_fit(d, y, nk, c) && c[2] < 0) {
+        if (critspeed_smooth_quad(d, y, nk, c) && c[2] < 0) {
             double dv = -c[1] / (2 * c[2]);
             if (s->w[j] + dv * sc >= s->w[lo] && s->w[j] + dv * sc <= s->w[hi]) {
                 Nc = s->w[j] + dv * sc;
@@ -256,6 +230,15 @@ static int cmp_keyed(const void *a, const void *b)
     if (x->w != y->w)
         return (x->w > y->w) - (x->w < y->w);
     return (x->i > y->i) - (x->i < y->i);   /* stable */
+}
+
+/* 1 if ks[0..m-1] is in cmp_keyed's order already (a model's speeds usually are). */
+static int keyed_sorted(const keyed *ks, size_t m)
+{
+    for (size_t j = 1; j < m; j++)
+        if (cmp_keyed(&ks[j - 1], &ks[j]) > 0)
+            return 0;
+    return 1;
 }
 
 static int cmp_peak_t(const void *a, const void *b)
@@ -335,7 +318,8 @@ int critspeed_find(const critspeed_params *p, const double *speed, const double 
         }
         double span_min = p->min_span > 0 ? p->min_span : 0.05 * wsum / (double)m;
         if (whi - wlo >= span_min && m >= 5) {
-            qsort(ks, m, sizeof *ks, cmp_keyed);
+            if (!keyed_sorted(ks, m))
+                qsort(ks, m, sizeof *ks, cmp_keyed);
             s.m = m;
             for (size_t j = 0; j < m; j++) {
                 double complex x = X[ks[j].i * xstride];

@@ -440,6 +440,20 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
     size_t ng = gr->ng, npo = gr->npo;
     double h = gr->h, C[6][6];
     lagrange6(C);
+    /* D[a][d][kk]: k!/(k-d)! C[a][k] of the d-th derivative's Horner form, hd[d] = h^d:
+     * made once here rather than at every point (the same products: the same bits) */
+    double D[6][5][6], hd[5];
+    for (int a = 0; a < 6; a++)
+        for (int d = 0; d < 5; d++)
+            for (int kk = 5; kk >= d; kk--) {
+                double f = 1;
+                for (int q = 0; q < d; q++)
+                    f *= kk - q;
+                D[a][d][kk] = f * C[a][kk];
+            }
+    hd[0] = 1;
+    for (int d = 1; d < 5; d++)
+        hd[d] = hd[d - 1] * h;
     for (size_t i = 0; i < n; i++) {
         double u = (w[i] - gr->g0) / h;
         long k = (long)floor(u) - 2;          /* nodes k..k+5 */
@@ -450,20 +464,13 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
         double x = u - k;                     /* in [2, 3] inside the grid */
         /* W[d][a]: weight of node a in the d-th derivative (per (rad/s)^d), d = 0..4 */
         double W[5][6];
-        for (int a = 0; a < 6; a++) {
-            double hp = 1;
+        for (int a = 0; a < 6; a++)
             for (int d = 0; d < 5; d++) {
                 double v = 0;                 /* Horner: sum_k k!/(k-d)! C x^(k-d) */
-                for (int kk = 5; kk >= d; kk--) {
-                    double f = 1;
-                    for (int q = 0; q < d; q++)
-                        f *= kk - q;
-                    v = v * x + f * C[a][kk];
-                }
-                W[d][a] = v / hp;
-                hp *= h;
+                for (int kk = 5; kk >= d; kk--)
+                    v = v * x + D[a][d][kk];
+                W[d][a] = v / hd[d];
             }
-        }
         double wi = w[i], ai = acc ? acc[i] : 0.0;
         const double complex *G = gr->G + (size_t)k * npo;
         for (size_t jj = 0; jj < ncols; jj++) {
