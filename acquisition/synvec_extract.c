@@ -12,6 +12,7 @@
 #include "synvec_extract.h"
 
 #include <fftw3.h>
+#include <pthread.h>
 #include <limits.h>
 #include <math.h>
 #include <string.h>
@@ -25,6 +26,11 @@
 #define SCALE_Q 1.005     /* kernel scales are powers of this */
 #define CHUNK 65536       /* samples per channel appended at a time, at most */
 #define TWO_PI (2.0 * M_PI)
+
+/* FFTW's planner is one state of the process, not safe to call from two threads at
+ * once (its execute is): plans are made and destroyed under this lock, so that runs can
+ * be extracted on worker threads (src/identify_read_par.c). */
+static pthread_mutex_t fftw_planner = PTHREAD_MUTEX_INITIALIZER;
 
 struct synvec_extract {
     synvec_params p;
@@ -161,8 +167,10 @@ int synvec_extract_create(const synvec_params *p, size_t nchan, double fs_hz,
     }
     /* plan once, before the arrays are used (docs/develop.md, Style) */
     int n = (int)q.npts;
+    pthread_mutex_lock(&fftw_planner);
     e->plan = fftw_plan_many_dft_r2c(1, &n, (int)nchan, e->y, NULL, 1, n, e->F, NULL, 1,
                                      (int)nb, FFTW_ESTIMATE);
+    pthread_mutex_unlock(&fftw_planner);
     if (!e->plan)
         goto fail;
     *out = e;
@@ -176,8 +184,11 @@ synvec_extract *synvec_extract_free(synvec_extract *e)
 {
     if (!e)
         return NULL;
-    if (e->plan)
+    if (e->plan) {
+        pthread_mutex_lock(&fftw_planner);
         fftw_destroy_plan(e->plan);
+        pthread_mutex_unlock(&fftw_planner);
+    }
     amb_free(e->kt);
     amb_free(e->kd);
     amb_free(e->hresp);

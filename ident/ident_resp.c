@@ -451,6 +451,7 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
                     f *= kk - q;
                 D[a][d][kk] = f * C[a][kk];
             }
+    const int nd = series ? 5 : 1;            /* derivatives wanted: R only when steady */
     hd[0] = 1;
     for (int d = 1; d < 5; d++)
         hd[d] = hd[d - 1] * h;
@@ -465,7 +466,7 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
         /* W[d][a]: weight of node a in the d-th derivative (per (rad/s)^d), d = 0..4 */
         double W[5][6];
         for (int a = 0; a < 6; a++)
-            for (int d = 0; d < 5; d++) {
+            for (int d = 0; d < nd; d++) {
                 double v = 0;                 /* Horner: sum_k k!/(k-d)! C x^(k-d) */
                 for (int kk = 5; kk >= d; kk--)
                     v = v * x + D[a][d][kk];
@@ -478,7 +479,7 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
             double complex v[5] = { 0, 0, 0, 0, 0 };
             for (int a = 0; a < 6; a++) {
                 double complex gv = G[(size_t)a * npo + j];
-                for (int d = 0; d < 5; d++)
+                for (int d = 0; d < nd; d++)
                     v[d] += W[d][a] * gv;
             }
             /* X = (w^2 - i a) R - 2 i a w R1 - (i a/2) w^2 R2

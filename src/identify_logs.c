@@ -9,6 +9,7 @@
 
 #include "cli_text.h"
 #include "identify_cli.h"
+#include "identify_read_par.h"
 #include "identify_report.h"
 #include "identify_unb.h"
 #include "identify_rigout.h"
@@ -422,9 +423,10 @@ static int ilog_read(ilog *L)
     if (!L->R.lg || !L->runs)
         return EXIT_INTERNAL;
     double t0 = now_s();
+    size_t nw = identify_read_par_count(getenv("AMBKIT_THREADS"), o->nrun);
+    if ((rc = identify_read_par(o, r, L->R.lg, nw, &L->d)) != AMB_OK)
+        return amb_env_fail(L->env, rc, &L->d);
     for (size_t j = 0; j < o->nrun; j++) {
-        if ((rc = identify_log_read(o, j, r, &L->R.lg[j], &L->d)) != AMB_OK)
-            return amb_env_fail(L->env, rc, &L->d);
         L->runs[j] = L->R.lg[j].run;
         L->R.lg[j].noise = ident_fit_noise(&L->runs[j], 2 * r->map.nstation);
     }

@@ -1,0 +1,93 @@
+/* identify_read_par.c - `identify`'s runs read on worker threads (identify_read_par.h). */
+#include "identify_read_par.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+size_t identify_read_par_count(const char *env, size_t nrun)
+{
+    size_t want = 0;
+    if (env) {
+        char *end;
+        unsigned long v = strtoul(env, &end, 10);
+        if (end != env && *end == 0 && v > 0)
+            want = (size_t)v;
+    }
+    if (!want) {
+        long np = sysconf(_SC_NPROCESSORS_ONLN);
+        want = np > 0 ? (size_t)np : 1;
+    }
+    if (want > nrun)
+        want = nrun;
+    if (want > 8)
+        want = 8;
+    return want ? want : 1;
+}
+
+typedef struct job {
+    const identify_opts *o;     /* a copy without the progress line (one writer: main) */
+    const rig *r;
+    identify_log *lg;
+    amb_diag *diag;             /* per run */
+    int *rc;                    /* per run */
+    size_t t, nworker;
+} job;
+
+static void *work(void *p)
+{
+    job *b = p;
+    for (size_t j = b->t; j < b->o->nrun; j += b->nworker)
+        b->rc[j] = identify_log_read(b->o, j, b->r, &b->lg[j], &b->diag[j]);
+    return NULL;
+}
+
+int identify_read_par(const identify_opts *o, const rig *r, identify_log *lg, size_t nworker,
+                      amb_diag *diag)
+{
+    size_t n = o->nrun, nw = nworker < 1 ? 1 : nworker > 8 ? 8 : nworker;
+    if (nw == 1 || n < 2) {                       /* one by one: stop at the first error */
+        for (size_t j = 0; j < n; j++) {
+            int rc = identify_log_read(o, j, r, &lg[j], diag);
+            if (rc != AMB_OK)
+                return rc;
+        }
+        return AMB_OK;
+    }
+    int *rc = calloc(n, sizeof *rc);
+    amb_diag *dg = calloc(n, sizeof *dg);
+    if (!rc || !dg) {
+        free(rc);
+        free(dg);
+        return AMB_ENOMEM;
+    }
+    identify_opts quiet = *o;
+    quiet.progress = NULL;
+    cli_progress_note(o->progress, "identify: reading %zu runs on %zu threads", n, nw);
+    job b[8];
+    pthread_t th[8];
+    int started[8] = { 0 };
+    for (size_t t = 0; t < nw; t++)
+        b[t] = (job){ &quiet, r, lg, dg, rc, t, nw };
+    for (size_t t = 1; t < nw; t++)
+        started[t] = pthread_create(&th[t], NULL, work, &b[t]) == 0;
+    work(&b[0]);
+    for (size_t t = 1; t < nw; t++) {
+        if (started[t])
+            pthread_join(th[t], NULL);
+        else
+            work(&b[t]);                          /* no thread: this one does its share */
+    }
+    int status = AMB_OK;
+    for (size_t j = 0; j < n && status == AMB_OK; j++)
+        if (rc[j] != AMB_OK) {
+            status = rc[j];
+            *diag = dg[j];
+        }
+    if (status == AMB_OK)
+        cli_progress_note(o->progress, "identify: %zu runs read; fitting ki and ks", n);
+    free(rc);
+    free(dg);
+    return status;
+}
