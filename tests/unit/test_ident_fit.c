@@ -13,78 +13,18 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bath_fixture.h"
 #include "ident_fit.h"
 #include "ident_match.h"
-#include "ident_resp.h"
+#include "ident_modelrun.h"
 
-static const size_t st[2] = { 3, 11 }, pl[3] = { 1, 7, 13 };
-static const double KI[2] = { 95.0, 99.0 }, KS[2] = { 2.9e5, 3.2e5 };
-
-typedef struct data {
-    bath_fixture f;
-    ident_run run[3];
-    double w[3][1500], t[3][1500];
-    double complex X[3][1500 * 4];
-    ident_problem pb;
-    ident_resp *r;
-} data;
-
-static uint64_t rng(uint64_t *s)
-{
-    *s ^= *s << 13;
-    *s ^= *s >> 7;
-    *s ^= *s << 17;
-    return *s;
-}
-
-static double gauss(uint64_t *s)
-{
-    double u1 = ((rng(s) >> 11) + 0.5) / 9007199254740992.0;
-    double u2 = ((rng(s) >> 11) + 0.5) / 9007199254740992.0;
-    return sqrt(-2 * log(u1)) * cos(2 * M_PI * u2);
-}
+#define KI modelrun_ki
+#define KS modelrun_ks
+typedef modelrun data;
 
 /* nrun run-ups 250 -> 650 rad/s at 40 rad/s^2, n vectors each, from the model itself */
 static void make(data *d, size_t nrun, size_t n, double noise, uint64_t seed)
 {
-    memset(d, 0, sizeof *d);
-    bath_fixture_init(&d->f, BATH_OUTBOARD);
-    ident_resp_params p = { .wlo = 175, .whi = 845 };
-    assert_int_equal(ident_resp_create(&d->f.d, &p, st, 2, pl, 3, &d->r, NULL), AMB_OK);
-    const double kp[3] = { 12400, 15900, 18400 };
-    const double complex U[3] = { 1.0e-5, 7e-6 * cexp(1.2 * I), 8.7e-6 * cexp(2.4 * I) };
-    double complex *Q = malloc(n * 12 * sizeof *Q);
-    double acc[1500];
-    for (size_t j = 0; j < nrun; j++) {
-        for (size_t i = 0; i < n; i++) {
-            d->t[j][i] = 10.0 * i / n;
-            d->w[j][i] = 250 + 40 * d->t[j][i];
-            acc[i] = 40;
-        }
-        ident_run *r = &d->run[j];
-        r->name = "model";
-        for (int a = 0; a < 2; a++) {
-            r->pid[a] = d->f.amb[0].pid[a];
-            r->pid[a].kp = kp[j];
-        }
-        r->n = n;
-        r->speed = d->w[j];
-        r->t = d->t[j];
-        r->X = d->X[j];
-        amb_axis ax[4];
-        ident_run_axes(&d->f.d, r, KI, KS, ax);
-        assert_int_equal(ident_resp_run(d->r, ax, d->w[j], acc, n, Q), AMB_OK);
-        for (size_t i = 0; i < n; i++)
-            for (int c = 0; c < 4; c++) {
-                double complex s = 0;
-                for (int q = 0; q < 3; q++)
-                    s += Q[(i * 3 + q) * 4 + c] * U[q];
-                d->X[j][i * 4 + c] = s + noise * (gauss(&seed) + I * gauss(&seed));
-            }
-    }
-    free(Q);
-    d->pb = (ident_problem){ &d->f.d, 2, st, NULL, 3, pl, nrun, d->run };
+    modelrun_make(d, nrun, n, noise, seed);
 }
 
 static void test_fit_exact(void **state)
@@ -186,7 +126,7 @@ static void test_faults(void **state)
         ident_resp *r = NULL;
         ident_resp_params p = { .wlo = 200, .whi = 300 };
         amb_alloc_fail_after(k);
-        rc = ident_resp_create(&d->f.d, &p, st, 2, pl, 3, &r, NULL);
+        rc = ident_resp_create(&d->f.d, &p, modelrun_st, 2, modelrun_pl, 3, &r, NULL);
         amb_alloc_fail_after(-1);
         ident_resp_free(r);
     }

@@ -1,7 +1,7 @@
 /* test_ident_match_par.c - Method 1 with its runs on 1, 2 and 3 worker threads gives the
  * same result to the bit (ident_match_par.h), and every allocation failure with two
  * workers unwinds (fault injection; the sanitizer build proves nothing leaks). The data:
- * three noisy run-ups made by the identification's own model (as test_ident_fit.c), not
+ * three noisy run-ups made by the identification's own model (ident_modelrun.h), not
  * the time simulator, because the test is about the threads, not the method. */
 #include <complex.h>
 #include <math.h>
@@ -13,67 +13,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bath_fixture.h"
 #include "ident_match.h"
-#include "ident_resp.h"
-#include "rng.h"
+#include "ident_modelrun.h"
 
 enum { NRUN = 3, NV = 600 };
-static const size_t st[2] = { 3, 11 }, pl[3] = { 1, 7, 13 };
-static const double KI[2] = { 95.0, 99.0 }, KS[2] = { 2.9e5, 3.2e5 };
+#define KI modelrun_ki
+typedef modelrun data;
 
-typedef struct data {
-    bath_fixture f;
-    ident_run run[NRUN];
-    double w[NRUN][NV], t[NRUN][NV];
-    double complex X[NRUN][NV * 4];
-    ident_problem pb;
-    ident_resp *r;
-} data;
-
-/* three run-ups 250 -> 650 rad/s in 10 s, 0.05 um noise per component */
+/* three run-ups, 600 vector sets each, 0.05 um noise per component */
 static void make(data *d)
 {
-    memset(d, 0, sizeof *d);
-    bath_fixture_init(&d->f, BATH_OUTBOARD);
-    ident_resp_params p = { .wlo = 175, .whi = 845 };
-    assert_int_equal(ident_resp_create(&d->f.d, &p, st, 2, pl, 3, &d->r, NULL), AMB_OK);
-    const double kp[NRUN] = { 12400, 15900, 18400 };
-    const double complex U[3] = { 1.0e-5, 7e-6 * cexp(1.2 * I), 8.7e-6 * cexp(2.4 * I) };
-    double complex *Q = malloc(NV * 12 * sizeof *Q);
-    double acc[NV];
-    rng g;
-    rng_seed(&g, 17);
-    for (size_t j = 0; j < NRUN; j++) {
-        for (size_t i = 0; i < NV; i++) {
-            d->t[j][i] = 10.0 * (double)i / NV;
-            d->w[j][i] = 250 + 40 * d->t[j][i];
-            acc[i] = 40;
-        }
-        ident_run *r = &d->run[j];
-        r->name = "model";
-        for (int a = 0; a < 2; a++) {
-            r->pid[a] = d->f.amb[0].pid[a];
-            r->pid[a].kp = kp[j];
-        }
-        r->n = NV;
-        r->speed = d->w[j];
-        r->t = d->t[j];
-        r->X = d->X[j];
-        amb_axis ax[4];
-        ident_run_axes(&d->f.d, r, KI, KS, ax);
-        assert_int_equal(ident_resp_run(d->r, ax, d->w[j], acc, NV, Q), AMB_OK);
-        for (size_t i = 0; i < NV; i++)
-            for (int c = 0; c < 4; c++) {
-                double complex s = 0;
-                for (int q = 0; q < 3; q++)
-                    s += Q[(i * 3 + q) * 4 + c] * U[q];
-                double re = rng_gauss(&g);
-                d->X[j][i * 4 + c] = s + 5e-8 * CMPLX(re, rng_gauss(&g));
-            }
-    }
-    free(Q);
-    d->pb = (ident_problem){ &d->f.d, 2, st, NULL, 3, pl, NRUN, d->run };
+    modelrun_make(d, NRUN, NV, 5e-8, 17);
 }
 
 static void same(const ident_match_result *a, const ident_match_result *b)
