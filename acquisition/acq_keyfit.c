@@ -108,17 +108,19 @@ static int polyfit(const double *u, const double *y, size_t m, int deg, double c
                    double *h00)
 {
     const int nc = deg + 1;
-    double A[4][4] = { { 0 } }, b[4] = { 0 }, L[4][4] = { { 0 } };
-    for (size_t i = 0; i < m; i++) {
+    double A[4][4] = { { 0 } }, b[4] = { 0 }, L[4][4] = { { 0 } }, S[7] = { 0 };
+    for (size_t i = 0; i < m; i++) {   /* A[r][s] = S[r + s]: each power summed once */
         double pw[7] = { 1 };
         for (int j = 1; j < 2 * nc - 1; j++)
             pw[j] = pw[j - 1] * u[i];
-        for (int r = 0; r < nc; r++) {
+        for (int r = 0; r < nc; r++)
             b[r] += pw[r] * y[i];
-            for (int s = 0; s < nc; s++)
-                A[r][s] += pw[r + s];
-        }
+        for (int j = 0; j < 2 * nc - 1; j++)
+            S[j] += pw[j];
     }
+    for (int r = 0; r < nc; r++)
+        for (int s = 0; s < nc; s++)
+            A[r][s] = S[r + s];
     for (int r = 0; r < nc; r++)                   /* Cholesky A = L L' */
         for (int s = 0; s <= r; s++) {
             double v = A[r][s];

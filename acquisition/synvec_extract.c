@@ -86,12 +86,13 @@ static double bessel_i0(double x)
     return sum;
 }
 
-static double kernel_exact(double u)
+/* h(u); i0b = bessel_i0(KBETA), the window's norm (made once per table) */
+static double kernel_exact(double u, double i0b)
 {
     if (u >= KW)
         return 0.0;
     double s = u == 0.0 ? 1.0 : sin(M_PI * u) / (M_PI * u), x = u / KW;
-    return s * bessel_i0(KBETA * sqrt(1.0 - x * x)) / bessel_i0(KBETA);
+    return s * bessel_i0(KBETA * sqrt(1.0 - x * x)) / i0b;
 }
 
 static int is_pow2(size_t n)
@@ -146,8 +147,9 @@ int synvec_extract_create(const synvec_params *p, size_t nchan, double fs_hz,
         goto fail;
     if (nchan > (size_t)-1 / e->cap)
         goto fail;
+    const double i0b = bessel_i0(KBETA);
     for (size_t j = 0; j < nk; j++)
-        e->kt[j] = kernel_exact((double)j / KRESM);
+        e->kt[j] = kernel_exact((double)j / KRESM, i0b);
     for (size_t j = 0; j + 1 < nk; j++)
         e->kd[j] = e->kt[j + 1] - e->kt[j];
     e->kd[nk - 1] = 0.0;

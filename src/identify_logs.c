@@ -32,6 +32,14 @@ static double now_s(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* s, CPU time of the process so far (every thread's) */
+static double cpu_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 /* P(chi2 with 4 dof > x) = exp(-x/2)(1 + x/2) */
 static double chi2_4_sf(double x)
 {
@@ -51,7 +59,8 @@ typedef struct report {
     ident_fit_result m1_whole;    /* whole-response residual at Method 1's values */
     int have_m1_whole;
     double p_m1;                  /* F-type test of Method 1's values in the whole model */
-    double t_read, t_model;
+    double t_read, t_model;       /* s, wall time of each stage */
+    double c_read, c_model;       /* s, CPU time of each stage (all threads) */
     int update_from;              /* 1 or 2: the method whose values were written */
     int kp_range_from_model[2];   /* 1: the suggested kp lie in the model's stable range */
 } report;
@@ -217,8 +226,8 @@ notes_done:
     }
     if (o->update_rig)
         fprintf(f, "\nwrote %s with the ki, ks of Method %d\n", o->update_rig, R->update_from);
-    fprintf(f, "\ntime: reading and synchronous extraction %.3f s, model solves %.3f s\n",
-            R->t_read, R->t_model);
+    fprintf(f, "\ntime: reading and synchronous extraction %.3f s, model solves %.3f s (CPU "
+            "%.3f s and %.3f s)\n", R->t_read, R->t_model, R->c_read, R->c_model);
 }
 
 static json_t *report_json(const report *R)
@@ -319,6 +328,8 @@ static json_t *report_json(const report *R)
                                                              : json_null());
     json_object_set_new(doc, "time_read_s", json_real(R->t_read));
     json_object_set_new(doc, "time_model_s", json_real(R->t_model));
+    json_object_set_new(doc, "cpu_read_s", json_real(R->c_read));
+    json_object_set_new(doc, "cpu_model_s", json_real(R->c_model));
     return doc;
 }
 
@@ -422,7 +433,7 @@ static int ilog_read(ilog *L)
     L->runs = calloc(o->nrun, sizeof *L->runs);
     if (!L->R.lg || !L->runs)
         return EXIT_INTERNAL;
-    double t0 = now_s();
+    double t0 = now_s(), c0 = cpu_s();
     size_t nw = identify_read_par_count(getenv("AMBKIT_THREADS"), o->nrun);
     if ((rc = identify_read_par(o, r, L->R.lg, nw, &L->d)) != AMB_OK)
         return amb_env_fail(L->env, rc, &L->d);
@@ -431,6 +442,7 @@ static int ilog_read(ilog *L)
         L->R.lg[j].noise = ident_fit_noise(&L->runs[j], 2 * r->map.nstation);
     }
     L->R.t_read = now_s() - t0;
+    L->R.c_read = cpu_s() - c0;
     return EXIT_DONE;
 }
 
@@ -691,7 +703,7 @@ int identify_logs(const identify_opts *o, const amb_env *env)
     int status = ilog_read(&L);
     if (status == EXIT_DONE)
         status = ilog_problem(&L);
-    double t0 = now_s();
+    double t0 = now_s(), c0 = cpu_s();
     if (status == EXIT_DONE)
         status = ilog_method1(&L);
     if (status == EXIT_DONE && (o->method & IDENTIFY_FIT))
@@ -703,6 +715,7 @@ int identify_logs(const identify_opts *o, const amb_env *env)
             if (L.R.m1.npairs[a] > 0 && !L.R.m1.fit[a].separable)
                 ilog_suggest_kp(&L, a);
     L.R.t_model = now_s() - t0;
+    L.R.c_model = cpu_s() - c0;
     if (status == EXIT_DONE && o->update_rig)
         status = ilog_update_rig(&L);
     if (status == EXIT_DONE)
