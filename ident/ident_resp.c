@@ -433,6 +433,8 @@ void ident_resp_grid_eval_steady_cols(const ident_resp_grid *gr, const double *w
     grid_eval(gr, w, acc, n, cols, ncols, 0, out);
 }
 
+typedef double v2d __attribute__((vector_size(16)));   /* GCC and Clang vectors */
+
 /* series 1: the second-order run-up series; 0: (w^2 - i a) R only */
 static void grid_eval(const ident_resp_grid *gr, const double *w, const double *acc, size_t n,
                       const size_t *cols, size_t ncols, int series, double complex *out)
@@ -463,25 +465,31 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
         if (k > (long)ng - 6)
             k = (long)ng - 6;
         double x = u - k;                     /* in [2, 3] inside the grid */
-        /* W[d][a]: weight of node a in the d-th derivative (per (rad/s)^d), d = 0..4 */
-        double W[5][6];
-        for (int a = 0; a < 6; a++)
+        /* W[d][a]: weight of node a in the d-th derivative (per (rad/s)^d), d = 0..4;
+         * two nodes at a time (packed: the same operations, the same bits) */
+        v2d W[5][6];
+        for (int a = 0; a < 6; a += 2)
             for (int d = 0; d < nd; d++) {
-                double v = 0;                 /* Horner: sum_k k!/(k-d)! C x^(k-d) */
+                v2d v = { 0, 0 };             /* Horner: sum_k k!/(k-d)! C x^(k-d) */
                 for (int kk = 5; kk >= d; kk--)
-                    v = v * x + D[a][d][kk];
-                W[d][a] = v / hd[d];
+                    v = v * x + (v2d){ D[a][d][kk], D[a + 1][d][kk] };
+                v /= hd[d];
+                W[d][a] = (v2d){ v[0], v[0] };
+                W[d][a + 1] = (v2d){ v[1], v[1] };
             }
         double wi = w[i], ai = acc ? acc[i] : 0.0;
         const double complex *G = gr->G + (size_t)k * npo;
         for (size_t jj = 0; jj < ncols; jj++) {
             size_t j = cols ? cols[jj] : jj;
-            double complex v[5] = { 0, 0, 0, 0, 0 };
-            for (int a = 0; a < 6; a++) {
-                double complex gv = G[(size_t)a * npo + j];
+            v2d vp[5] = { { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 } };
+            for (int a = 0; a < 6; a++) {     /* real x complex: both parts scaled */
+                v2d gv;
+                memcpy(&gv, &G[(size_t)a * npo + j], sizeof gv);
                 for (int d = 0; d < nd; d++)
-                    v[d] += W[d][a] * gv;
+                    vp[d] += W[d][a] * gv;
             }
+            double complex v[5];
+            memcpy(v, vp, sizeof v);
             /* X = (w^2 - i a) R - 2 i a w R1 - (i a/2) w^2 R2
              *     + a^2 (-3/2 R2 - w R3 - w^2/8 R4)   (Rd: d-th derivative; 2nd order in a) */
             if (!series) {
