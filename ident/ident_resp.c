@@ -482,11 +482,24 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
         for (size_t jj = 0; jj < ncols; jj++) {
             size_t j = cols ? cols[jj] : jj;
             v2d vp[5] = { { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 } };
-            for (int a = 0; a < 6; a++) {     /* real x complex: both parts scaled */
-                v2d gv;
-                memcpy(&gv, &G[(size_t)a * npo + j], sizeof gv);
-                for (int d = 0; d < nd; d++)
-                    vp[d] += W[d][a] * gv;
+            if (series) {                     /* five sums, written out: in registers */
+                v2d v0 = vp[0], v1 = v0, v2 = v0, v3 = v0, v4 = v0;
+                for (int a = 0; a < 6; a++) { /* real x complex: both parts scaled */
+                    v2d gv;
+                    memcpy(&gv, &G[(size_t)a * npo + j], sizeof gv);
+                    v0 += W[0][a] * gv;
+                    v1 += W[1][a] * gv;
+                    v2 += W[2][a] * gv;
+                    v3 += W[3][a] * gv;
+                    v4 += W[4][a] * gv;
+                }
+                vp[0] = v0, vp[1] = v1, vp[2] = v2, vp[3] = v3, vp[4] = v4;
+            } else {
+                for (int a = 0; a < 6; a++) {
+                    v2d gv;
+                    memcpy(&gv, &G[(size_t)a * npo + j], sizeof gv);
+                    vp[0] += W[0][a] * gv;
+                }
             }
             double complex v[5];
             memcpy(v, vp, sizeof v);
