@@ -479,39 +479,28 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
             }
         double wi = w[i], ai = acc ? acc[i] : 0.0;
         const double complex *G = gr->G + (size_t)k * npo;
+        /* X = (w^2 - i a) R - 2 i a w R1 - (i a/2) w^2 R2
+         *     + a^2 (-3/2 R2 - w R3 - w^2/8 R4)   (Rd: d-th derivative; 2nd order in a):
+         * X = sum over nodes of K_a G_a, K_a = sum_d c_d W[d][a] with the c_d above */
+        double kr[6], ki[6];
+        const double a2 = ai * ai, w2 = wi * wi;
+        for (int a = 0; a < 6; a++) {
+            kr[a] = w2 * W[0][a][0];
+            ki[a] = -ai * W[0][a][0];
+            if (series) {
+                kr[a] += a2 * (-1.5 * W[2][a][0] - wi * W[3][a][0] - 0.125 * w2 * W[4][a][0]);
+                ki[a] += -2.0 * ai * wi * W[1][a][0] - 0.5 * ai * w2 * W[2][a][0];
+            }
+        }
         for (size_t jj = 0; jj < ncols; jj++) {
             size_t j = cols ? cols[jj] : jj;
-            v2d vp[5] = { { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 } };
-            if (series) {                     /* five sums, written out: in registers */
-                v2d v0 = vp[0], v1 = v0, v2 = v0, v3 = v0, v4 = v0;
-                for (int a = 0; a < 6; a++) { /* real x complex: both parts scaled */
-                    v2d gv;
-                    memcpy(&gv, &G[(size_t)a * npo + j], sizeof gv);
-                    v0 += W[0][a] * gv;
-                    v1 += W[1][a] * gv;
-                    v2 += W[2][a] * gv;
-                    v3 += W[3][a] * gv;
-                    v4 += W[4][a] * gv;
-                }
-                vp[0] = v0, vp[1] = v1, vp[2] = v2, vp[3] = v3, vp[4] = v4;
-            } else {
-                for (int a = 0; a < 6; a++) {
-                    v2d gv;
-                    memcpy(&gv, &G[(size_t)a * npo + j], sizeof gv);
-                    vp[0] += W[0][a] * gv;
-                }
+            double sr = 0, si = 0;
+            for (int a = 0; a < 6; a++) {
+                double gr_ = creal(G[(size_t)a * npo + j]), gi = cimag(G[(size_t)a * npo + j]);
+                sr += kr[a] * gr_ - ki[a] * gi;
+                si += kr[a] * gi + ki[a] * gr_;
             }
-            double complex v[5];
-            memcpy(v, vp, sizeof v);
-            /* X = (w^2 - i a) R - 2 i a w R1 - (i a/2) w^2 R2
-             *     + a^2 (-3/2 R2 - w R3 - w^2/8 R4)   (Rd: d-th derivative; 2nd order in a) */
-            if (!series) {
-                out[i * ncols + jj] = (wi * wi - I * ai) * v[0];
-                continue;
-            }
-            out[i * ncols + jj] = (wi * wi - I * ai) * v[0] - 2.0 * I * ai * wi * v[1] -
-                               0.5 * I * ai * wi * wi * v[2] +
-                               ai * ai * (-1.5 * v[2] - wi * v[3] - 0.125 * wi * wi * v[4]);
+            out[i * ncols + jj] = CMPLX(sr, si);
         }
     }
 }

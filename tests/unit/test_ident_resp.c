@@ -121,6 +121,68 @@ static void test_table_and_grid(void **state)
     ident_resp_free(r1);
 }
 
+/* The run-up series (ident_resp.h: grid_eval with the acceleration): against the same
+ * expression made here from the direct solves (ident_resp_eval) and their derivatives by
+ * central differences (4th-order stencils, 1 rad/s steps), at +40 and -25 rad/s^2. The
+ * series must differ from the steady response by far more than the tolerance (else
+ * the test would prove nothing). Measured 7e-7 of the largest output, the same with the
+ * derivatives in 0.25 to 2 rad/s steps (so it is the grid's, not the differences'), and
+ * the same with the series evaluated term by term as before issue 17 folded its
+ * weights. */
+static void test_series(void **state)
+{
+    (void)state;
+    bath_fixture f;
+    bath_fixture_init(&f, BATH_OUTBOARD);
+    amb_axis ax[4];
+    axes(&f, ax);
+    ident_resp_params p0 = { 0 };
+    ident_resp *r0 = NULL;
+    assert_int_equal(ident_resp_create(&f.d, &p0, st, 2, pl, 3, &r0, NULL), AMB_OK);
+    enum { N = 120 };
+    double w[N], acc[N];
+    double complex *o = malloc(N * 12 * sizeof *o), *os = malloc(N * 12 * sizeof *os);
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < N; i++) {
+            w[i] = 260 + 380.0 * i / N + 0.37;
+            acc[i] = pass ? -25.0 : 40.0;
+        }
+        assert_int_equal(ident_resp_run(r0, ax, w, acc, N, o), AMB_OK);
+        assert_int_equal(ident_resp_run(r0, ax, w, NULL, N, os), AMB_OK);
+        double e = 0, dmax = 0, xmax = 0;
+        for (int i = 0; i < N; i++) {
+            const double h = 1.0, a = acc[i], wi = w[i];
+            double complex R[7][12];
+            for (int k = -3; k <= 3; k++)
+                assert_int_equal(ident_resp_eval(r0, ax, wi + k * h, R[k + 3]), AMB_OK);
+            for (int j = 0; j < 12; j++) {
+#define Rk(k) R[(k) + 3][j]
+                double complex d1 = (-Rk(2) + 8.0 * Rk(1) - 8.0 * Rk(-1) + Rk(-2)) / (12 * h);
+                double complex d2 = (-Rk(2) + 16.0 * Rk(1) - 30.0 * Rk(0) + 16.0 * Rk(-1) -
+                                     Rk(-2)) / (12 * h * h);
+                double complex d3 = (-Rk(3) + 8.0 * Rk(2) - 13.0 * Rk(1) + 13.0 * Rk(-1) -
+                                     8.0 * Rk(-2) + Rk(-3)) / (8 * h * h * h);
+                double complex d4 = (-Rk(3) + 12.0 * Rk(2) - 39.0 * Rk(1) + 56.0 * Rk(0) -
+                                     39.0 * Rk(-1) + 12.0 * Rk(-2) - Rk(-3)) / (6 * h * h * h * h);
+                double complex x = (wi * wi - I * a) * Rk(0) - 2.0 * I * a * wi * d1 -
+                                   0.5 * I * a * wi * wi * d2 +
+                                   a * a * (-1.5 * d2 - wi * d3 - 0.125 * wi * wi * d4);
+#undef Rk
+                e = fmax(e, cabs(o[i * 12 + j] - x));
+                dmax = fmax(dmax, cabs(o[i * 12 + j] - os[i * 12 + j]));
+                xmax = fmax(xmax, cabs(x));
+            }
+        }
+        print_message("series at %+.0f rad/s^2: %.2e of the largest output (the sweep terms "
+                      "%.2e)\n", acc[0], e / xmax, dmax / xmax);
+        assert_true(e < 2e-6 * xmax);
+        assert_true(dmax > 1e-4 * xmax);
+    }
+    free(o);
+    free(os);
+    ident_resp_free(r0);
+}
+
 /* De-leaking: the 1X coefficient over a revolution of x = Re{X(theta) e^{i theta}} with
  * X linear in theta is X(mid) + (i/2) conj(dX/dtheta) (closed form, ident_run.h); made
  * here by numerical integration, then ident_run_deleak must return X(mid). */
@@ -159,6 +221,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_vs_unbalance_resp),
         cmocka_unit_test(test_table_and_grid),
+        cmocka_unit_test(test_series),
         cmocka_unit_test(test_deleak),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
