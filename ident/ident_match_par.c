@@ -1,21 +1,13 @@
 /* ident_match_par.c - Method 1's runs on worker threads (ident_match_par.h). */
 #include "ident_match_par.h"
+#include "workers.h"
 
 #include <pthread.h>
 #include <string.h>
-#include <unistd.h>
 
 size_t ident_match_par_count(size_t want, size_t nrun)
 {
-    if (!want) {
-        long np = sysconf(_SC_NPROCESSORS_ONLN);
-        want = np > 0 ? (size_t)np : 1;
-    }
-    if (want > nrun)
-        want = nrun;
-    if (want > 8)
-        want = 8;
-    return want ? want : 1;
+    return workers_count(want, nrun);
 }
 
 int ident_match_par_create(mctx *c, size_t nworker)

@@ -10,6 +10,7 @@
 #include "cli_text.h"
 #include "identify_cli.h"
 #include "identify_read_par.h"
+#include "workers.h"
 #include "identify_report.h"
 #include "identify_unb.h"
 #include "identify_rigout.h"
@@ -434,7 +435,7 @@ static int ilog_read(ilog *L)
     if (!L->R.lg || !L->runs)
         return EXIT_INTERNAL;
     double t0 = now_s(), c0 = cpu_s();
-    size_t nw = identify_read_par_count(getenv("AMBKIT_THREADS"), o->nrun);
+    size_t nw = workers_count(workers_parse(getenv("AMBKIT_THREADS")), o->nrun);
     if ((rc = identify_read_par(o, r, L->R.lg, nw, &L->d)) != AMB_OK)
         return amb_env_fail(L->env, rc, &L->d);
     for (size_t j = 0; j < o->nrun; j++) {
@@ -515,7 +516,7 @@ static int ilog_method1(ilog *L)
     L->mp.fit.kp_lo = o->kp_lo;
     L->mp.fit.kp_hi = o->kp_hi;
     const char *th = getenv("AMBKIT_THREADS");   /* Method 1's workers (docs/performance.md) */
-    L->mp.threads = th ? strtoul(th, NULL, 10) : 0;
+    L->mp.threads = workers_parse(th);
     if (o->method & IDENTIFY_MATCH) {
         R->rc_m1 = ident_match_solve(&L->mp, &L->pb, L->resp, &R->m1, &L->d);
         R->have_m1 = R->rc_m1 >= 0;

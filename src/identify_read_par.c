@@ -4,27 +4,7 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
-
-size_t identify_read_par_count(const char *env, size_t nrun)
-{
-    size_t want = 0;
-    if (env) {
-        char *end;
-        unsigned long v = strtoul(env, &end, 10);
-        if (end != env && *end == 0 && v > 0)
-            want = (size_t)v;
-    }
-    if (!want) {
-        long np = sysconf(_SC_NPROCESSORS_ONLN);
-        want = np > 0 ? (size_t)np : 1;
-    }
-    if (want > nrun)
-        want = nrun;
-    if (want > 8)
-        want = 8;
-    return want ? want : 1;
-}
+#include <strings.h>
 
 typedef struct job {
     const identify_opts *o;     /* a copy without the progress line (one writer: main) */
@@ -43,10 +23,24 @@ static void *work(void *p)
     return NULL;
 }
 
+/* 1 if a run is a MATLAB file: matio (and HDF5 under it, for v7.3 files) keeps state of
+ * its own and is not known to be thread-safe, so such runs are read one at a time */
+static int any_mat(const identify_opts *o)
+{
+    for (size_t j = 0; j < o->nrun; j++) {
+        const char *dot = strrchr(o->run_paths[j], '.');
+        if (dot && strcasecmp(dot, ".mat") == 0)
+            return 1;
+    }
+    return 0;
+}
+
 int identify_read_par(const identify_opts *o, const rig *r, identify_log *lg, size_t nworker,
                       amb_diag *diag)
 {
     size_t n = o->nrun, nw = nworker < 1 ? 1 : nworker > 8 ? 8 : nworker;
+    if (any_mat(o))
+        nw = 1;
     if (nw == 1 || n < 2) {                       /* one by one: stop at the first error */
         for (size_t j = 0; j < n; j++) {
             int rc = identify_log_read(o, j, r, &lg[j], diag);

@@ -2,9 +2,9 @@
 # identify's results do not depend on its number of threads (docs/performance.md): the
 # runs are read on worker threads and Method 1's passes solve them on workers, each run
 # in a context of its own; with AMBKIT_THREADS=1, 2 and 3 every number of the JSON report
-# but the wall times must be the same (the report prints 10 digits). On the shipped run-ups
-# of the thesis rig, both methods (under the sanitizers: Method 1 and two runs, to stay
-# within seconds).
+# but the wall and CPU times must be the same (the report prints 10 digits). On the
+# shipped run-ups of the thesis rig, both methods (under the sanitizers: Method 1 and two
+# runs, to stay within seconds).
 set -u
 . "$(dirname "$0")/lib.bash"
 A="$AMBKIT"
@@ -25,7 +25,7 @@ def walk(x, y, p):
     if isinstance(x, dict):
         assert isinstance(y, dict) and set(x) == set(y), p
         for k in x:
-            if not k.startswith("time_"):
+            if not k.startswith(("time_", "cpu_")):
                 walk(x[k], y[k], p + "/" + k)
     elif isinstance(x, list):
         assert isinstance(y, list) and len(x) == len(y), p

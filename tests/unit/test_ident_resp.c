@@ -20,8 +20,10 @@
 
 static const size_t st[2] = { 3, 11 }, pl[3] = { 1, 7, 13 };
 
-static void axes(const bath_fixture *f, amb_axis ax[4])
+/* the thesis rig with its outboard sensors and the axes below */
+static void axes(bath_fixture *f, amb_axis ax[4])
 {
+    bath_fixture_init(f, BATH_OUTBOARD);
     amb_model_axes(&f->d, ax);
     for (int j = 0; j < 4; j++) {   /* different on every axis, as identification tries */
         ax[j].ki = 94 + j;
@@ -38,7 +40,6 @@ static void test_vs_unbalance_resp(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     amb_axis ax[4];
     axes(&f, ax);
     fe_model *m = NULL;
@@ -89,7 +90,6 @@ static void test_table_and_grid(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     amb_axis ax[4];
     axes(&f, ax);
     ident_resp_params p0 = { 0 }, p1 = { .wlo = 200, .whi = 700 };
@@ -133,7 +133,6 @@ static void test_series(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     amb_axis ax[4];
     axes(&f, ax);
     ident_resp_params p0 = { 0 };

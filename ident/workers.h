@@ -1,0 +1,17 @@
+/* workers.h - how many worker threads a stage uses for njobs independent jobs (the runs
+ * of an identification): the number asked for, else one per online processor; at most
+ * njobs and 8, at least 1. AMBKIT_THREADS, read by src/ (docs/performance.md), is the
+ * number asked for. */
+#ifndef WORKERS_H
+#define WORKERS_H
+
+#include <stddef.h>
+
+/* want: the number asked for, 0 for one per processor. */
+size_t workers_count(size_t want, size_t njobs);
+
+/* The number asked for in text (AMBKIT_THREADS' value): a positive decimal integer,
+ * else (NULL, empty, 0, anything else) 0, one per processor. */
+size_t workers_parse(const char *text);
+
+#endif
