@@ -2,7 +2,6 @@
 #include "ident_match_par.h"
 #include "workers.h"
 
-#include <pthread.h>
 #include <string.h>
 
 size_t ident_match_par_count(size_t want, size_t nrun)
@@ -67,20 +66,17 @@ mctx *ident_match_par_ctx(mctx *c, size_t j)
     return c->nworker > 1 ? c->worker[j % c->nworker] : c;
 }
 
-typedef struct job {
+typedef struct runs_job {
     mctx *c;
-    size_t t;
     ident_match_par_fn fn;
     void *arg;
     int *rc;
-} job;
+} runs_job;
 
-static void *work(void *p)
+static void run_one(void *ctx, size_t t, size_t j)
 {
-    job *b = p;
-    for (size_t j = b->t; j < b->c->pb->nrun; j += b->c->nworker)
-        b->rc[j] = b->fn(b->c->worker[b->t], j, b->arg);
-    return NULL;
+    runs_job *b = ctx;
+    b->rc[j] = b->fn(b->c->worker[t], j, b->arg);
 }
 
 void ident_match_par_runs(mctx *c, ident_match_par_fn fn, void *arg, int *rc)
@@ -91,18 +87,6 @@ void ident_match_par_runs(mctx *c, ident_match_par_fn fn, void *arg, int *rc)
             rc[j] = fn(c, j, arg);
         return;
     }
-    job b[8];
-    pthread_t th[8];
-    int started[8] = { 0 };
-    for (size_t t = 0; t < nw; t++)
-        b[t] = (job){ c, t, fn, arg, rc };
-    for (size_t t = 1; t < nw; t++)
-        started[t] = pthread_create(&th[t], NULL, work, &b[t]) == 0;
-    work(&b[0]);
-    for (size_t t = 1; t < nw; t++) {
-        if (started[t])
-            pthread_join(th[t], NULL);
-        else
-            work(&b[t]);                      /* no thread: this one does its share */
-    }
+    runs_job b = { c, fn, arg, rc };
+    workers_run(nw, c->pb->nrun, run_one, &b);
 }

@@ -14,4 +14,10 @@ size_t workers_count(size_t want, size_t njobs);
  * else (NULL, empty, 0, anything else) 0, one per processor. */
 size_t workers_parse(const char *text);
 
+/* fn(ctx, t, j) for every job j < njobs, worker t = j mod nworker taking jobs t,
+ * t + nworker, ... in that order, the workers (at most 8) on threads of their own; the
+ * caller's thread is worker 0 and does the share of a thread that cannot be started. */
+typedef void (*workers_fn)(void *ctx, size_t t, size_t j);
+void workers_run(size_t nworker, size_t njobs, workers_fn fn, void *ctx);
+
 #endif

@@ -1,7 +1,7 @@
 /* identify_read_par.c - `identify`'s runs read on worker threads (identify_read_par.h). */
 #include "identify_read_par.h"
+#include "workers.h"
 
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -12,15 +12,13 @@ typedef struct job {
     identify_log *lg;
     amb_diag *diag;             /* per run */
     int *rc;                    /* per run */
-    size_t t, nworker;
 } job;
 
-static void *work(void *p)
+static void read_one(void *ctx, size_t t, size_t j)
 {
-    job *b = p;
-    for (size_t j = b->t; j < b->o->nrun; j += b->nworker)
-        b->rc[j] = identify_log_read(b->o, j, b->r, &b->lg[j], &b->diag[j]);
-    return NULL;
+    (void)t;
+    job *b = ctx;
+    b->rc[j] = identify_log_read(b->o, j, b->r, &b->lg[j], &b->diag[j]);
 }
 
 /* 1 if a run is a MATLAB file: matio (and HDF5 under it, for v7.3 files) keeps state of
@@ -59,20 +57,8 @@ int identify_read_par(const identify_opts *o, const rig *r, identify_log *lg, si
     identify_opts quiet = *o;
     quiet.progress = NULL;
     cli_progress_note(o->progress, "identify: reading %zu runs on %zu threads", n, nw);
-    job b[8];
-    pthread_t th[8];
-    int started[8] = { 0 };
-    for (size_t t = 0; t < nw; t++)
-        b[t] = (job){ &quiet, r, lg, dg, rc, t, nw };
-    for (size_t t = 1; t < nw; t++)
-        started[t] = pthread_create(&th[t], NULL, work, &b[t]) == 0;
-    work(&b[0]);
-    for (size_t t = 1; t < nw; t++) {
-        if (started[t])
-            pthread_join(th[t], NULL);
-        else
-            work(&b[t]);                          /* no thread: this one does its share */
-    }
+    job b = { &quiet, r, lg, dg, rc };
+    workers_run(nw, n, read_one, &b);
     int status = AMB_OK;
     for (size_t j = 0; j < n && status == AMB_OK; j++)
         if (rc[j] != AMB_OK) {
