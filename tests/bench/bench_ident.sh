@@ -39,7 +39,7 @@ if [ -n "${BASE:-}" ]; then
       echo "== baseline: ambkit of $BASE ($rev) built in $bd"
       rm -rf "$bd" && mkdir -p "$bd"
       git archive "$rev" | tar -x -C "$bd"
-      export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+      export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
       cmake -S "$bd" -B "$bd/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache > /dev/null
       cmake --build "$bd/build" -j2 --target ambkit > /dev/null
