@@ -40,9 +40,10 @@ if [ -n "${BASE:-}" ]; then
       rm -rf "$bd" && mkdir -p "$bd"
       git archive "$rev" | tar -x -C "$bd"
       export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
-      cmake -S "$bd" -B "$bd/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache > /dev/null
-      cmake --build "$bd/build" -j2 --target ambkit > /dev/null
+      { cmake -S "$bd" -B "$bd/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+          -DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache &&
+        cmake --build "$bd/build" -j2 --target ambkit; } > "$bd/build.log" 2>&1 ||
+        { tail -20 "$bd/build.log"; echo "baseline build failed ($bd/build.log)"; exit 1; }
     fi
     B=$bd/build/src/ambkit
   fi
