@@ -10,8 +10,8 @@
 
 /* Reads runs 0..o->nrun-1 into lg[] (zeroed by the caller) on nworker threads (how many:
  * workers.h). AMB_OK, or the status and diag of the first run (in argument order) that
- * failed: the same error a one-by-one read stops at. The runs read stay in lg[] either way (the caller releases
- * them with identify_log_release). */
+ * failed: the same error a one-by-one read stops at. The runs read stay in lg[] either
+ * way (the caller releases them with identify_log_release). */
 int identify_read_par(const identify_opts *o, const rig *r, identify_log *lg, size_t nworker,
                       amb_diag *diag);
 

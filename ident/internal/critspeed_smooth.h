@@ -11,8 +11,8 @@
  * |v| <= 2 and |d - v| <= 1 and the shift loses at most about two digits. Windows of
  * fewer than 5 points within hw, and windows whose normal equations the running sums
  * find near-singular, are fitted directly. The two agree within 1e-12 of the segment's
- * largest |y|, measured 1e-14 (tests/unit/test_critspeed_smooth.c measures it on the identification
- * bench's kind of data and on uneven, flat and duplicate speeds). */
+ * largest |y|, measured 1e-14 (tests/unit/test_critspeed_smooth.c: the identification
+ * bench's kind of data, uneven and duplicate speeds, gaps, high speeds). */
 #ifndef CRITSPEED_SMOOTH_H
 #define CRITSPEED_SMOOTH_H
 
