@@ -433,6 +433,8 @@ void ident_resp_grid_eval_steady_cols(const ident_resp_grid *gr, const double *w
     grid_eval(gr, w, acc, n, cols, ncols, 0, out);
 }
 
+typedef double v2d __attribute__((vector_size(16)));   /* GCC and Clang vectors */
+
 /* series 1: the second-order run-up series; 0: (w^2 - i a) R only */
 static void grid_eval(const ident_resp_grid *gr, const double *w, const double *acc, size_t n,
                       const size_t *cols, size_t ncols, int series, double complex *out)
@@ -440,6 +442,21 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
     size_t ng = gr->ng, npo = gr->npo;
     double h = gr->h, C[6][6];
     lagrange6(C);
+    /* D[a][d][kk]: k!/(k-d)! C[a][k] of the d-th derivative's Horner form, hd[d] = h^d:
+     * made once here rather than at every point (the same products: the same bits) */
+    double D[6][5][6], hd[5];
+    for (int a = 0; a < 6; a++)
+        for (int d = 0; d < 5; d++)
+            for (int kk = 5; kk >= d; kk--) {
+                double f = 1;
+                for (int q = 0; q < d; q++)
+                    f *= kk - q;
+                D[a][d][kk] = f * C[a][kk];
+            }
+    const int nd = series ? 5 : 1;            /* derivatives wanted: R only when steady */
+    hd[0] = 1;
+    for (int d = 1; d < 5; d++)
+        hd[d] = hd[d - 1] * h;
     for (size_t i = 0; i < n; i++) {
         double u = (w[i] - gr->g0) / h;
         long k = (long)floor(u) - 2;          /* nodes k..k+5 */
@@ -448,41 +465,42 @@ static void grid_eval(const ident_resp_grid *gr, const double *w, const double *
         if (k > (long)ng - 6)
             k = (long)ng - 6;
         double x = u - k;                     /* in [2, 3] inside the grid */
-        /* W[d][a]: weight of node a in the d-th derivative (per (rad/s)^d), d = 0..4 */
-        double W[5][6];
-        for (int a = 0; a < 6; a++) {
-            double hp = 1;
-            for (int d = 0; d < 5; d++) {
-                double v = 0;                 /* Horner: sum_k k!/(k-d)! C x^(k-d) */
-                for (int kk = 5; kk >= d; kk--) {
-                    double f = 1;
-                    for (int q = 0; q < d; q++)
-                        f *= kk - q;
-                    v = v * x + f * C[a][kk];
-                }
-                W[d][a] = v / hp;
-                hp *= h;
+        /* W[d][a]: weight of node a in the d-th derivative (per (rad/s)^d), d = 0..4;
+         * two nodes at a time (packed: the same operations, the same bits) */
+        v2d W[5][6];
+        for (int a = 0; a < 6; a += 2)
+            for (int d = 0; d < nd; d++) {
+                v2d v = { 0, 0 };             /* Horner: sum_k k!/(k-d)! C x^(k-d) */
+                for (int kk = 5; kk >= d; kk--)
+                    v = v * x + (v2d){ D[a][d][kk], D[a + 1][d][kk] };
+                v /= hd[d];
+                W[d][a] = (v2d){ v[0], v[0] };
+                W[d][a + 1] = (v2d){ v[1], v[1] };
             }
-        }
         double wi = w[i], ai = acc ? acc[i] : 0.0;
         const double complex *G = gr->G + (size_t)k * npo;
+        /* X = (w^2 - i a) R - 2 i a w R1 - (i a/2) w^2 R2
+         *     + a^2 (-3/2 R2 - w R3 - w^2/8 R4)   (Rd: d-th derivative; 2nd order in a):
+         * X = sum over nodes of K_a G_a, K_a = sum_d c_d W[d][a] with the c_d above */
+        double kr[6], ki[6];
+        const double a2 = ai * ai, w2 = wi * wi;
+        for (int a = 0; a < 6; a++) {
+            kr[a] = w2 * W[0][a][0];
+            ki[a] = -ai * W[0][a][0];
+            if (series) {
+                kr[a] += a2 * (-1.5 * W[2][a][0] - wi * W[3][a][0] - 0.125 * w2 * W[4][a][0]);
+                ki[a] += -2.0 * ai * wi * W[1][a][0] - 0.5 * ai * w2 * W[2][a][0];
+            }
+        }
         for (size_t jj = 0; jj < ncols; jj++) {
             size_t j = cols ? cols[jj] : jj;
-            double complex v[5] = { 0, 0, 0, 0, 0 };
+            double sr = 0, si = 0;
             for (int a = 0; a < 6; a++) {
-                double complex gv = G[(size_t)a * npo + j];
-                for (int d = 0; d < 5; d++)
-                    v[d] += W[d][a] * gv;
+                double gr_ = creal(G[(size_t)a * npo + j]), gi = cimag(G[(size_t)a * npo + j]);
+                sr += kr[a] * gr_ - ki[a] * gi;
+                si += kr[a] * gi + ki[a] * gr_;
             }
-            /* X = (w^2 - i a) R - 2 i a w R1 - (i a/2) w^2 R2
-             *     + a^2 (-3/2 R2 - w R3 - w^2/8 R4)   (Rd: d-th derivative; 2nd order in a) */
-            if (!series) {
-                out[i * ncols + jj] = (wi * wi - I * ai) * v[0];
-                continue;
-            }
-            out[i * ncols + jj] = (wi * wi - I * ai) * v[0] - 2.0 * I * ai * wi * v[1] -
-                               0.5 * I * ai * wi * wi * v[2] +
-                               ai * ai * (-1.5 * v[2] - wi * v[3] - 0.125 * wi * wi * v[4]);
+            out[i * ncols + jj] = CMPLX(sr, si);
         }
     }
 }
