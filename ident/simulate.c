@@ -14,6 +14,7 @@
 #include "fe_reduce.h"
 #include "ctrl_tustin.h"
 #include "rng.h"
+#include "sim_gravity.h"
 #include "zdense.h"
 
 /* Discretisation at one speed of the grid. */
@@ -55,6 +56,9 @@ struct simulate {
     double complex *bup;    /* np, rotating-force input of the plant */
     amb_ctrl_ss *dc;        /* per axis: the PID discretised by Tustin's rule */
     long *ic, *iq;          /* per axis: first controller state, first queue state */
+    sim_record rec;         /* the logged channels' static values, offsets, glitches */
+    sim_gravity *grav;      /* the weight (NULL: none) */
+    double *sag, *icur;     /* 2 nsta m, naxis A: static values under the weight */
 };
 
 /* ---------------------------------------------------------------- speed profile */
@@ -293,17 +297,11 @@ static void deriv(const simulate *s, double t, const double *x, double *xd)
         for (size_t r = 0; r < nq; r++)
             xd[nq + r] -= g[r] * vc;
     }
+    for (size_t r = 0; s->grav && r < nx; r++)
+        xd[r] += s->grav->bg[r];            /* the weight */
     for (size_t j = 0; j < s->naxis; j++) {
-        const double *sr = cl->sens + j * nq, *br = cl->brg + j * nq;
-        double y = 0, d = 0;
-        for (size_t q = 0; q < nq; q++) {
-            y += sr[q] * x[q];
-            d += br[q] * x[q];
-        }
-        const amb_ctrl_ss *ss = &cl->ctrl[j];
-        double i = ss->D * y;
-        for (int q = 0; q < ss->n; q++)
-            i += ss->C[q] * x[cl->cofs[j] + (size_t)q];
+        double d, i;
+        sim_gravity_axis_state(cl, j, x, NULL, &d, &i);
         double df = amb_model_nl_force(&s->nl[j], d, i, NULL, NULL) -
                     (s->ax[j].ki * i + s->ax[j].ks * d);
         const double *bf = s->bf + j * nx;
@@ -469,6 +467,43 @@ static int check_opts(const fe_model *m, const simulate_opts *o, amb_diag *diag)
                                 "mass and radius >= 0", k + 1, o->unb[k].node + 1, m->nnode);
     if (m->desc->nsensor == 0)
         return amb_diag_set(diag, 0, 0, "the rotor has no sensor station to log");
+    char err[160];
+    if (!isfinite(o->gravity[0]) || !isfinite(o->gravity[1]) ||
+        hypot(o->gravity[0], o->gravity[1]) > 1e3)
+        return amb_diag_set(diag, 0, 0, "gravity (%g, %g) m/s^2; expected at most 1e3",
+                            o->gravity[0], o->gravity[1]);
+    if (sim_record_check(&o->rec, 2 * m->desc->nsensor, err, sizeof err) != 0)
+        return amb_diag_set(diag, 0, 0, "%s", err);
+    return AMB_OK;
+}
+
+/* The recording chain, and the weight (sim_gravity.h): the linear loops log its static
+ * equilibrium on top of the dynamic response (superposition); the nonlinear one carries
+ * it as an input and starts on it (create_start). */
+static int create_gravity(simulate *s, const fe_model *m, amb_diag *diag)
+{
+    const simulate_opts *o = &s->o;
+    size_t nch = 2 * s->nsta;
+    int rc = sim_record_init(&s->rec, &o->rec, nch, o->fs_hz, o->seed);
+    if (rc != AMB_OK)
+        return rc;
+    s->sag = amb_calloc(nch, sizeof *s->sag);
+    s->icur = amb_calloc(s->naxis, sizeof *s->icur);
+    if (!s->sag || !s->icur)
+        return AMB_ENOMEM;
+    if (o->gravity[0] == 0 && o->gravity[1] == 0)
+        return AMB_OK;
+    rc = sim_gravity_create(m, s->d, o->digital ? NULL : s->cl, s->ax, o->gravity,
+                            o->nonlinear ? s->nl : NULL, s->bf, &s->grav, diag);
+    if (rc != AMB_OK)
+        return rc;
+    for (size_t c = 0; c < nch; c++) {
+        for (size_t r = 0; r < s->nq; r++)
+            s->sag[c] += s->R[c * s->nx + r] * s->grav->xs[r];
+        s->rec.stat[c] = o->nonlinear ? 0.0 : s->sag[c];
+    }
+    memcpy(s->icur, s->grav->current, s->naxis * sizeof *s->icur);
+    s->info.weight = s->grav->weight;
     return AMB_OK;
 }
 
@@ -682,7 +717,7 @@ static int create_start(simulate *s)
         goto done;
     double complex c0 = (o->w0 * o->w0 - I * speed_rate(o, 0.0)) * cexp(I * o->theta0);
     for (size_t r = 0; r < nx; r++)
-        s->x[r] = creal(c0 * F[r]);
+        s->x[r] = creal(c0 * F[r]) + (o->nonlinear && s->grav ? s->grav->xs[r] : 0.0);
 done:
     amb_free(Z);
     amb_free(F);
@@ -715,7 +750,7 @@ int simulate_create(const fe_model *m, const fe_damping *dmp, const simulate_opt
     double wtop = o->w0 > o->w1 ? o->w0 : o->w1;
     sim_key_init(&s->key, o->key_model, o->key_level, o->key_threshold, o->key_duty,
                  o->key_jitter, o->seed ^ 0x6B65796A69747472ull, o->fs_hz, wtop);
-    if ((rc = create_start(s)) != AMB_OK)
+    if ((rc = create_gravity(s, m, diag)) != AMB_OK || (rc = create_start(s)) != AMB_OK)
         goto done;
     rng_seed(&s->noise, o->seed);
     s->info.nchan = 2 * s->nsta + 3;
@@ -723,6 +758,10 @@ int simulate_create(const fe_model *m, const fe_damping *dmp, const simulate_opt
     s->info.nmode = s->nq;
     s->info.nstate = s->nx;
     s->info.wmode_max = s->d->w ? s->d->w[s->nq - 1] : 0.0;
+    s->info.sag = s->sag;
+    s->info.offset = s->rec.offset;
+    s->info.gain = s->rec.gain;
+    s->info.current = s->icur;
 done:
     if (rc != AMB_OK)
         s = simulate_free(s);
@@ -759,6 +798,10 @@ simulate *simulate_free(simulate *s)
         amb_free(s->dc);
         amb_free(s->ic);
         amb_free(s->iq);
+        sim_record_release(&s->rec);
+        sim_gravity_free(s->grav);
+        amb_free(s->sag);
+        amb_free(s->icur);
         amb_free(s);
     }
     return NULL;
@@ -794,9 +837,8 @@ int simulate_next(simulate *s, size_t nmax, acq_block *b)
             double y = 0;
             for (size_t r = 0; r < s->nq; r++)
                 y += row[r] * s->x[r];
-            if (s->o.noise > 0)
-                y += s->o.noise * rng_gauss(&s->noise);
-            b->x[(1 + c) * st + q] = y;
+            double e = s->o.noise > 0 ? s->o.noise * rng_gauss(&s->noise) : 0.0;
+            b->x[(1 + c) * st + q] = sim_record_value(&s->rec, c, s->k, y, e);
         }
         b->x[(nch - 2) * st + q] = w;
         b->x[(nch - 1) * st + q] = sim_key_volts(&s->key, th, w, speed_rate(&s->o, t));

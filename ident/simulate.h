@@ -43,9 +43,15 @@
  * hold adds half a sample): set amb_axis.delay so to compare with unbalance_resp.h.
  *
  * The run starts on the synchronous steady state of the first speed (no start-up
- * transient).  Gravity is left out (the integral action cancels it in the mean).  Sensor
- * noise (Gaussian, rms `noise`) is added to the logged displacements only; it does not
- * enter the controller.
+ * transient).  Gravity (`gravity`, the acceleration in the sensor x-y frame; {0, 0} for
+ * none, a vertical rotor): the rotor's weight on every node (sim_gravity.h).  The linear
+ * loops are linear, so the weight adds the static equilibrium to every sample
+ * (superposition): with integral action the sensors read zero mean and the controller
+ * currents carry the weight; without it the rotor sags by load / ke.  The nonlinear
+ * bearings carry the weight as a constant input, starting on their static equilibrium
+ * (the operating point moves).  Sensor noise (Gaussian, rms `noise`) and the recording
+ * chain's offsets, gain errors and glitches (`rec`, sim_record.h) are in the logged
+ * displacements only; they do not enter the controller.
  *
  * Keyphasor (sim_key.h): by default the sampled 0/key_level step of a probe over a notch
  * key_duty of a revolution wide, rising at theta = 2 pi k, each edge with a timing jitter
@@ -66,6 +72,7 @@
 #include "fe_assemble.h"
 #include "fe_damping.h"
 #include "sim_key.h"
+#include "sim_record.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -92,6 +99,8 @@ typedef struct simulate_opts {
     sim_key_model key_model;    /* SIM_KEY_STEP (sampled step, the default) or SIM_KEY_IDEAL */
     double key_jitter;          /* s rms, jitter of each key edge (step model; 0: none) */
     int digital;                /* 1: the controller runs at fs_hz (see above) */
+    double gravity[2];          /* m/s^2, gravity in the sensor x-y frame ({0, 0}: none) */
+    sim_record_opts rec;        /* offsets, gain errors, glitches of the logged channels */
 } simulate_opts;
 
 /* What was built, for reports and tests. */
@@ -104,6 +113,13 @@ typedef struct simulate_info {
     double wmode_max;           /* rad/s, highest free-free mode kept (full model: 0) */
     double max_real;            /* 1/s, largest real part of the closed-loop eigenvalues at
                                    the first and the last speed (> 0: unstable) */
+    const double *sag;          /* 2 nstation, m: static displacement of each logged
+                                   channel under the weight (x, y of each station) */
+    const double *offset;       /* 2 nstation, m: DC offset of each logged channel */
+    const double *gain;         /* 2 nstation, ratio: gain error of each logged channel */
+    const double *current;      /* 2 namb, A: static control current of each axis under
+                                   the weight (all 0 without gravity) */
+    double weight;              /* N, the rotor's weight (0 without gravity) */
 } simulate_info;
 
 typedef struct simulate simulate;   /* opaque */

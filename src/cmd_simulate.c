@@ -13,6 +13,7 @@
 #include "qty.h"
 #include "commands.h"
 #include "model_cli.h"
+#include "sim_cli.h"
 #include "simulate.h"
 
 const char cmd_simulate_help[] =
@@ -22,7 +23,7 @@ const char cmd_simulate_help[] =
     "                       [--nonlinear | --digital] [--wmax W] [--undamped] [--force]\n"
     "                       [--json]\n"
     "                       [--serve ADDR]\n"
-    "                       [bearing parameters]\n"
+    "                       [bearing parameters] [recording options]\n"
     "\n"
     "Simulate the rig and write a rig log, as the rig would record it: x and y at every\n"
     "sensor station (mm), the encoder speed (rad/s), the keyphasor pulse (V; its rising\n"
@@ -77,12 +78,15 @@ const char cmd_simulate_help[] =
     "  --json             print the run's summary as one JSON document\n"
     "  -h, --help         this text\n"
     MODEL_CLI_AXIS_HELP
+    SIM_CLI_HELP
     "\n"
     "examples:\n"
     "  ambkit simulate samples/bath-rig.yaml --runup 200:600 --duration 20 --kp 15900 \\\n"
     "      --unbalance disk1:7g@0 --noise-um 1.5 -o run.amb\n"
     "  ambkit simulate samples/bath-rig.yaml --speed 2400rpm --duration 4 \\\n"
-    "      --unbalance disk2:7g@90 -o trial.csv\n";
+    "      --unbalance disk2:7g@90 -o trial.csv\n"
+    "  ambkit simulate samples/heavy-rig.yaml --speed 100 --duration 2 --gravity -90deg \\\n"
+    "      --offset-um 20,-35,10,15 --noise-um 2 -o sag.amb\n";
 
 #define MAX_UNB 32
 
@@ -97,6 +101,7 @@ typedef struct run_args {
     double key_jitter;          /* s rms */
     const char *out;
     const char *serve;          /* --serve ADDR, NULL if not */
+    sim_cli_rec rec;            /* gravity, offsets, gain errors, glitches */
     size_t nunb;
     char unb_spec[MAX_UNB][96];
 } run_args;
@@ -190,7 +195,7 @@ static double clearance_of(const rig *r, const rotor_sensor *s)
 static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
                       model_cli_axes *ov)
 {
-    struct option opts[48] = {
+    struct option opts[56] = {
         { "runup", required_argument, NULL, 'u' }, { "speed", required_argument, NULL, 'w' },
         { "output", required_argument, NULL, 'o' }, { "duration", required_argument, NULL, 'd' },
         { "fs", required_argument, NULL, 'f' }, { "unbalance", required_argument, NULL, 'U' },
@@ -203,6 +208,7 @@ static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
         { "key-jitter", required_argument, NULL, 'J' },
     };
     memcpy(opts + 18, model_cli_axis_options, sizeof model_cli_axis_options);
+    memcpy(opts + 18 + MODEL_CLI_NAXISOPT, sim_cli_options, sizeof sim_cli_options);
     char err[256], *end;
     int c, nr, have_speed = 0;
     double v[3];
@@ -294,6 +300,11 @@ static int parse_args(int argc, char **argv, const amb_env *env, run_args *a,
         case 'j': a->json = 1; break;
         case 'S': a->serve = optarg; break;
         default:
+            if (c >= SIM_CLI_OPT0 && c < SIM_CLI_OPT0 + SIM_CLI_NOPT) {
+                if (sim_cli_set(&a->rec, c, optarg, err, sizeof err) != 0)
+                    return amb_env_usage(env, "simulate", "%s", err);
+                break;
+            }
             if (c >= MODEL_CLI_AXIS_OPT0) {
                 if (model_cli_axis_set(ov, c, optarg, err, sizeof err) != 0)
                     return amb_env_usage(env, "simulate", "%s", err);
@@ -346,6 +357,8 @@ static int make_meta(acq_meta_item *meta, size_t *pn, const run_args *a,
         add_meta_s(meta, pn, "key_model", key_text(a, keytxt, nk)) != 0 ||
         add_meta_s(meta, pn, "source", "SIMULATED by ambkit simulate (not measured)") != 0 ||
         add_meta_s(meta, pn, "rig", r->name[0] ? r->name : path) != 0)
+        return -1;
+    if (sim_cli_meta(meta, pn, so, in, d) != 0)
         return -1;
     snprintf(buf, sizeof buf, "Timoshenko FE %zu elements, %zu free-free modes to %.4g rad/s, "
              "modal damping %.3g, %s bearings, %s", d->nelem, in->nmode,
@@ -421,6 +434,7 @@ typedef struct run_summary {
     const char *path;           /* the rig file */
     const rig *r;
     const rotor_desc *d;
+    const simulate_opts *so;
     const simulate_info *in;
     const amb_axis *ax;
     const double *peak;         /* m, 2 nsta: peak |x|, |y| per station */
@@ -465,6 +479,7 @@ static int summary_json(FILE *f, const run_args *a, const run_summary *u)
         json_array_append_new(st, o);
     }
     json_object_set_new(root, "stations", st);
+    sim_cli_json(root, u->so, in, d);
     json_object_set_new(root, "elapsed_s", json_real(elapsed));
     if (json_dumpf(root, f, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0)
         status = EXIT_INTERNAL;
@@ -495,6 +510,7 @@ static void summary_text(FILE *f, const run_args *a, const run_summary *u)
     fprintf(f, "unbalance    %s\n", a->nunb ? unb_text : "none");
     fprintf(f, "noise        %.6g um rms, seed %llu\n", a->noise, a->seed);
     fprintf(f, "key          %s\n", keytxt);
+    sim_cli_text(f, u->so, in, d);
     for (size_t j = 0; j < 2 * d->namb; j++)
         fprintf(f, "bearing %s-%c  kp %.6g A/m, kint %.6g A/(m s), kd %.6g A s/m, fb %.6g rad/s, "
                 "ki %.6g N/A, ks %.6g N/m\n", d->amb[j / 2].name, j % 2 ? 's' : 'r',
@@ -513,6 +529,33 @@ static void summary_text(FILE *f, const run_args *a, const run_summary *u)
                     ? "  the rotor would touch down here (no contact modelled)" : "");
     }
     fprintf(f, "\nelapsed      %.2f s\n", elapsed);
+}
+
+/* The simulator's options from the command line and the rig. */
+static void fill_opts(const run_args *a, const rig *r, const rotor_unbalance *unb,
+                      const amb_axis *ax, simulate_opts *so)
+{
+    memset(so, 0, sizeof *so);
+    so->fs_hz = a->fs > 0 ? a->fs : r->fs_hz > 0 ? r->fs_hz : 5000.0;
+    so->duration = a->duration;
+    so->w0 = a->w0;
+    so->w1 = a->w1;
+    so->theta0 = -M_PI / 2;     /* the first key edge a quarter revolution in */
+    so->unb = unb;
+    so->nunb = a->nunb;
+    so->ax = ax;
+    so->noise = a->noise * 1e-6;
+    so->seed = a->seed;
+    so->nonlinear = a->nonlinear;
+    so->digital = a->digital;
+    so->wmax = a->wmax;
+    so->key_level = 5.0;
+    so->key_threshold = r->map.key_threshold > 0 && r->map.key_threshold < 5.0
+                      ? r->map.key_threshold : 2.5;
+    so->key_model = a->key_ideal ? SIM_KEY_IDEAL : SIM_KEY_STEP;
+    so->key_duty = a->key_width / 360.0;
+    so->key_jitter = a->key_jitter;
+    sim_cli_apply(&a->rec, r, so);
 }
 
 int cmd_simulate(int argc, char **argv, const amb_env *env)
@@ -564,26 +607,7 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
     }
 
     simulate_opts so;
-    memset(&so, 0, sizeof so);
-    so.fs_hz = a.fs > 0 ? a.fs : r->fs_hz > 0 ? r->fs_hz : 5000.0;
-    so.duration = a.duration;
-    so.w0 = a.w0;
-    so.w1 = a.w1;
-    so.theta0 = -M_PI / 2;      /* the first key edge a quarter revolution in */
-    so.unb = unb;
-    so.nunb = a.nunb;
-    so.ax = ax;
-    so.noise = a.noise * 1e-6;
-    so.seed = a.seed;
-    so.nonlinear = a.nonlinear;
-    so.digital = a.digital;
-    so.wmax = a.wmax;
-    so.key_level = 5.0;
-    so.key_threshold = r->map.key_threshold > 0 && r->map.key_threshold < 5.0
-                     ? r->map.key_threshold : 2.5;
-    so.key_model = a.key_ideal ? SIM_KEY_IDEAL : SIM_KEY_STEP;
-    so.key_duty = a.key_width / 360.0;
-    so.key_jitter = a.key_jitter;
+    fill_opts(&a, r, unb, ax, &so);
     clock_t c0 = clock();
     rc = simulate_create(mc.m, mc.dmp, &so, &sim, &diag);
     if (rc != AMB_OK)
@@ -644,7 +668,7 @@ int cmd_simulate(int argc, char **argv, const amb_env *env)
     double elapsed = (double)(clock() - c0) / CLOCKS_PER_SEC;
 
     /* summary */
-    run_summary u = { path, r, d, in, ax, peak, so.fs_hz, nsamp, unb_text, keytxt, elapsed };
+    run_summary u = { path, r, d, &so, in, ax, peak, so.fs_hz, nsamp, unb_text, keytxt, elapsed };
     if (a.json)
         status = summary_json(env->out, &a, &u);
     else

@@ -17,6 +17,7 @@ typedef struct rig {
     size_t nplane;
     bal_plane *plane;      /* balancing planes */
     double fs_hz;          /* controller / logging sample rate, Hz (0: not given) */
+    double gravity[2];     /* m/s^2, gravity in the sensor x-y frame (0, 0: vertical) */
 } rig;
 
 /* Read a rig description. On bad input returns AMB_EINPUT with diag naming file, line,

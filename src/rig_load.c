@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "rig_channels.h"
+#include "rig_gravity.h"
 #include "yaml_doc.h"
 
 #define ELEM_MAX 10000          /* more elements than any rotor model needs */
@@ -749,7 +750,7 @@ static int load_doc(const yaml_doc *doc, rig *r, amb_diag *d)
     static const char *const keys[] = { "version", "name", "sample_rate", "axis_angle",
                                         "materials", "shaft", "disks", "ambs", "sensors",
                                         "keyphasor", "speed", "planes", "damping",
-                                        "daq", "channels", NULL };   /* daq: read by cli_daq.c */
+                                        "daq", "channels", "gravity", NULL };   /* daq: read by cli_daq.c */
     ctx c = { d, r, NULL, 0, 0, M_PI / 4 };
     yaml_doc_node root = yaml_doc_root(doc);
     long version = 1;
@@ -771,7 +772,8 @@ static int load_doc(const yaml_doc *doc, rig *r, amb_diag *d)
         (rc = load_channels(&c, &root)) ||
         (rc = load_planes(&c, &root)) ||
         (rc = load_damping(&c, &root)) ||
-        (rc = rig_channels_load(&root, r, d)))
+        (rc = rig_channels_load(&root, r, d)) ||
+        (rc = rig_gravity_load(&root, r, d)))
         goto done;
     r->map.axis_angle = c.axis_angle;
 done:
