@@ -10,6 +10,11 @@ version: 1
 name: heavy two-disk rotor (ROSS example on AMBs)
 sample_rate: 1 kHz            # logging rate: 45 samples a revolution at 140 rad/s
 axis_angle: 45 deg
+# A vertical rotor (an axial bearing carries its weight): no radial gravity. Horizontal,
+# its PD bearings without integral action would hold its 1050 N only with a static sag
+# of 0.55-0.8 mm at the sensors (load / (kp ki - ks), kp 9000-13000 A/m), beyond the
+# 0.5 mm clearance. 'ambkit simulate --gravity -90deg' shows that sag.
+gravity: none
 
 materials:
   steel: {E: 211 GPa, G: 81.2 GPa, density: 7810 kg/m^3}   # ROSS's steel
@@ -25,7 +30,7 @@ disks:
   - {name: disk2, node: 5, od: 350 mm, id: 50 mm, length: 70 mm, material: steel}  # z = 1.0 m
 
 # ki and ks as a lab would first guess them (the data sheet); the controller: PD, no
-# integral (gravity is left out of the model), kp 9000-13000 A/m is the stable range
+# integral (a vertical rotor: no weight to hold), kp 9000-13000 A/m is the stable range
 # used for identification run-ups.
 ambs:
   - name: A
