@@ -50,6 +50,8 @@ run modes "$R" --stiffness 1e6 --undamped --count 2
 run campbell "$R" --speeds 0:1000:50 --count 2
 run critical-map "$R" --stiffness 1e5:1e7 --points 3
 run simulate "$R" --speed 2400rpm --duration 0.2 -o "$TMP/sim.amb"
+run simulate "$S/heavy-rig.yaml" --speed 100 --duration 0.2 --gravity -90deg \
+  --offset-um 20,-35,10,15 --glitch-um 50 --glitch-rate 1 -o "$TMP/sim2.amb"
 run plot orbit "$R" "$S/runup-kp15900.amb" --speed 400 -o "$TMP/orbit.png"
 run plot waterfall "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channel xA -o "$TMP/wf.png"
 run plot bode "$R" "$S/runup-kp15900.amb" -o "$TMP/bode.png" --size 400x300
