@@ -99,7 +99,7 @@ static void per_channel(char *buf, size_t nb, const double *v, double scale,
     for (size_t c = 0; c < 2 * d->nsensor; c++) {
         size_t used = strlen(buf);
         snprintf(buf + used, nb - used, "%s%c%s %.6g", c ? ", " : "", c % 2 ? 'y' : 'x',
-                 d->sensor[c / 2].name, v[c] * scale);
+                 d->sensor[c / 2].name, v[c] * scale + 0.0);
     }
 }
 
