@@ -203,4 +203,25 @@ static PT_UNUSED long pt_lines(const char *path)
         assert_true(pt_rc_ >= 0);                                            \
     } while (0)
 
+/* PT_FAULT_LOOP for a draw function on a fresh figure each time, made outside the
+ * fault window: fail allocation k = 0, 1, ... of the draw until it succeeds; every
+ * failure must be AMB_ENOMEM (and free cleanly, which ASan checks). */
+typedef int (*pt_draw_fn)(plot_fig *f, const void *data);
+
+static PT_UNUSED void pt_alloc_faults(pt_draw_fn draw, const void *data)
+{
+    for (int k = 0;; k++) {
+        assert_true(k < 500);
+        plot_fig *f = NULL;
+        assert_true(plot_fig_create(NULL, &f) >= 0);
+        amb_alloc_fail_after(k);
+        int rc = draw(f, data);
+        amb_alloc_fail_after(-1);
+        plot_fig_free(f);
+        if (rc == AMB_OK)
+            break;
+        assert_int_equal(rc, AMB_ENOMEM);
+    }
+}
+
 #endif

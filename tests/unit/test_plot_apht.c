@@ -157,6 +157,11 @@ static void test_sizes_fonts_speed(void **state)
     assert_int_equal(pt_lines(csv), 1 + 2 * N);
 }
 
+static int draw(plot_fig *f, const void *d)
+{
+    return plot_apht_draw(f, d, NULL);
+}
+
 static void test_bad_and_faults(void **state)
 {
     (void)state;
@@ -171,17 +176,7 @@ static void test_bad_and_faults(void **state)
     assert_int_equal(plot_apht_draw(f, &d2, NULL), AMB_EINPUT);
     plot_fig_free(f);
     plot_apht_data d = { 1, &s, N, t, 0, 1, 0 };
-    for (int k = 0;; k++) {
-        assert_true(k < 500);
-        assert_true(plot_fig_create(NULL, &f) >= 0);
-        amb_alloc_fail_after(k);
-        int rc = plot_apht_draw(f, &d, NULL);
-        amb_alloc_fail_after(-1);
-        plot_fig_free(f);
-        if (rc == AMB_OK)
-            break;
-        assert_int_equal(rc, AMB_ENOMEM);
-    }
+    pt_alloc_faults(draw, &d);
 }
 
 int main(void)

@@ -105,6 +105,11 @@ static void test_sizes_fonts_stations(void **state)
     assert_int_equal(pt_lines(csv), 1 + 2 * N);
 }
 
+static int draw(plot_fig *f, const void *d)
+{
+    return plot_centerline_draw(f, d, NULL);
+}
+
 static void test_bad_and_faults(void **state)
 {
     (void)state;
@@ -118,17 +123,7 @@ static void test_bad_and_faults(void **state)
     assert_int_equal(plot_centerline_draw(f, &dn, NULL), AMB_EINPUT);
     plot_fig_free(f);
     plot_centerline_data d = { 1, &st, N, sp };
-    for (int k = 0;; k++) {
-        assert_true(k < 500);
-        assert_true(plot_fig_create(NULL, &f) >= 0);
-        amb_alloc_fail_after(k);
-        int rc = plot_centerline_draw(f, &d, NULL);
-        amb_alloc_fail_after(-1);
-        plot_fig_free(f);
-        if (rc == AMB_OK)
-            break;
-        assert_int_equal(rc, AMB_ENOMEM);
-    }
+    pt_alloc_faults(draw, &d);
 }
 
 int main(void)
