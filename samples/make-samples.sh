@@ -18,7 +18,12 @@ NOISE="--noise-um 1.5"
 # The keyphasor as the rig records it: the 0/5 V step of a probe over a 90 deg notch as
 # the A/D samples it (docs/signals.md), with 10 us rms of edge jitter.
 KEY="--key step --key-width 90 --key-jitter 10us"
-NOISE="$NOISE $KEY"
+# The recording as the rig makes it: the rotor's weight (the rig file's default,
+# horizontal, gravity along -y: with integral action the sensors read zero mean, the
+# currents carry it) and the DC offsets of the four displacement channels (xA yA xB yB,
+# um: probes not zeroed on the magnetic centre; the same probes in every log).
+OFFSETS="--offset-um 18,-27,9,31"
+NOISE="$NOISE $KEY $OFFSETS"
 
 # Three run-ups 200 -> 600 rad/s in 20 s at 5 kHz, kp the same on both axes.
 seed=11
@@ -52,13 +57,15 @@ done
 
 # ---- The heavy two-disk rotor (heavy-rig.yaml; samples/README.md): three run-ups
 # 40 -> 140 rad/s in 30 s (3.3 rad/s^2) through its sharp first modes (amplification
-# factors 13-20), at 1 kHz, the rig's keyphasor model (the default), 2 um noise.
+# factors 13-20), at 1 kHz, the rig's keyphasor model (the default), 2 um noise, its
+# own probes' offsets; a vertical rotor (heavy-rig.yaml: gravity none), so no sag.
 HRIG=$here/heavy-rig.yaml
 HTRUE="--ki-r 95 --ks-r 0.22e6 --ki-s 105 --ks-s 0.18e6"
 HUNB="--unbalance disk1:10g@30 --unbalance disk2:8g@200"
 seed=31
 for kp in 9000 11000 13000; do
   "$A" simulate "$HRIG" --runup 40:140 --duration 30 --fs 1000 --kp "$kp" $HTRUE $HUNB \
-       --noise-um 2 --seed $seed --force -o "$here/heavy-runup-kp$kp.amb"
+       --noise-um 2 --offset-um -22,14,30,-8 --seed $seed --force \
+       -o "$here/heavy-runup-kp$kp.amb"
   seed=$((seed + 1))
 done
