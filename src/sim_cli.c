@@ -133,10 +133,12 @@ void sim_cli_text(FILE *f, const simulate_opts *o, const simulate_info *in,
     for (size_t j = 0; in->weight > 0 && j < 2 * d->namb; j++)
         fprintf(f, "bearing %s-%c  static control current %.4g A\n", d->amb[j / 2].name,
                 j % 2 ? 's' : 'r', in->current[j]);
-    fprintf(f, "sensors      static (weight) and offset, um:");
-    for (size_t c = 0; c < 2 * d->nsensor; c++)
-        fprintf(f, "  %c%s %.4g%+.4g", c % 2 ? 'y' : 'x', d->sensor[c / 2].name,
-                in->sag[c] * 1e6, in->offset[c] * 1e6);
+    fprintf(f, "sensors      static under the weight + offset [um]:");
+    for (size_t c = 0; c < 2 * d->nsensor; c++) {
+        double sag = fabs(in->sag[c]) < 5e-9 ? 0.0 : in->sag[c] * 1e6;   /* no "-0.00" */
+        double off = fabs(in->offset[c]) < 5e-9 ? 0.0 : in->offset[c] * 1e6;
+        fprintf(f, "  %c%s %.2f%+.2f", c % 2 ? 'y' : 'x', d->sensor[c / 2].name, sag, off);
+    }
     fprintf(f, "\n");
     if (o->rec.glitch_size > 0 && o->rec.glitch_rate > 0)
         fprintf(f, "glitches     %.4g um spikes, %.4g per s per channel\n",
