@@ -125,22 +125,7 @@ static int add_meta(acq_meta_item *m, size_t *n, const char *key, const char *fm
 {
     char buf[64];
     snprintf(buf, sizeof buf, fmt, v);
-    m[*n].key = amb_strdup(key);
-    m[*n].value = amb_strdup(buf);
-    if (!m[*n].key || !m[*n].value)
-        return -1;
-    (*n)++;
-    return 0;
-}
-
-static int add_meta_s(acq_meta_item *m, size_t *n, const char *key, const char *v)
-{
-    m[*n].key = amb_strdup(key);
-    m[*n].value = amb_strdup(v);
-    if (!m[*n].key || !m[*n].value)
-        return -1;
-    (*n)++;
-    return 0;
+    return sim_cli_meta_add(m, n, key, buf);
 }
 
 /* The controller settings and bearing parameters of every axis, the keys of docs/logs.md
@@ -353,13 +338,13 @@ static int make_meta(acq_meta_item *meta, size_t *pn, const run_args *a,
                  a->w0, a->w1, a->duration);
     else
         snprintf(buf, sizeof buf, "constant %.10g rad/s (%.8g rpm)", a->w0, a->w0 * 30 / M_PI);
-    if (add_meta_s(meta, pn, "speed_profile", buf) != 0 ||
-        add_meta_s(meta, pn, "unbalance", a->nunb ? unb_text : "none") != 0 ||
+    if (sim_cli_meta_add(meta, pn, "speed_profile", buf) != 0 ||
+        sim_cli_meta_add(meta, pn, "unbalance", a->nunb ? unb_text : "none") != 0 ||
         add_meta(meta, pn, "noise_um", "%.10g", a->noise) != 0 ||
-        add_meta_s(meta, pn, "seed", seedtxt) != 0 ||
-        add_meta_s(meta, pn, "key_model", key_text(a, keytxt, nk)) != 0 ||
-        add_meta_s(meta, pn, "source", "SIMULATED by ambkit simulate (not measured)") != 0 ||
-        add_meta_s(meta, pn, "rig", r->name[0] ? r->name : path) != 0)
+        sim_cli_meta_add(meta, pn, "seed", seedtxt) != 0 ||
+        sim_cli_meta_add(meta, pn, "key_model", key_text(a, keytxt, nk)) != 0 ||
+        sim_cli_meta_add(meta, pn, "source", "SIMULATED by ambkit simulate (not measured)") != 0 ||
+        sim_cli_meta_add(meta, pn, "rig", r->name[0] ? r->name : path) != 0)
         return -1;
     if (sim_cli_meta(meta, pn, so, in, d) != 0)
         return -1;
@@ -369,7 +354,7 @@ static int make_meta(acq_meta_item *meta, size_t *pn, const run_args *a,
                                                                        : "linearised",
              a->digital ? "digital PID at the sample rate (Tustin, hold, computation delay)"
                         : "continuous PID");
-    return add_meta_s(meta, pn, "model", buf) != 0 ? -1 : 0;
+    return sim_cli_meta_add(meta, pn, "model", buf) != 0 ? -1 : 0;
 }
 
 /* Every block of the run into the writer (and the live stream), with the peak |x|, |y|

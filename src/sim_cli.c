@@ -81,7 +81,7 @@ void sim_cli_apply(const sim_cli_rec *a, const rig *r, simulate_opts *o)
     }
 }
 
-static int meta_add(acq_meta_item *m, size_t *n, const char *key, const char *v)
+int sim_cli_meta_add(acq_meta_item *m, size_t *n, const char *key, const char *v)
 {
     m[*n].key = amb_strdup(key);
     m[*n].value = amb_strdup(v);
@@ -109,17 +109,17 @@ int sim_cli_meta(acq_meta_item *m, size_t *n, const simulate_opts *o,
     char buf[1024];
     snprintf(buf, sizeof buf, "%.6g %.6g (x, y; weight %.6g N)", o->gravity[0],
              o->gravity[1], in->weight);
-    if (meta_add(m, n, "gravity_m_per_s2", buf) != 0)
+    if (sim_cli_meta_add(m, n, "gravity_m_per_s2", buf) != 0)
         return -1;
     per_channel(buf, sizeof buf, in->offset, 1e6, d);
-    if (meta_add(m, n, "sensor_offset_um", buf) != 0)
+    if (sim_cli_meta_add(m, n, "sensor_offset_um", buf) != 0)
         return -1;
     per_channel(buf, sizeof buf, in->gain, 1.0, d);
-    if (meta_add(m, n, "sensor_gain_error", buf) != 0)
+    if (sim_cli_meta_add(m, n, "sensor_gain_error", buf) != 0)
         return -1;
     snprintf(buf, sizeof buf, "%.6g um at %.6g per s per channel", o->rec.glitch_size * 1e6,
              o->rec.glitch_size > 0 ? o->rec.glitch_rate : 0.0);
-    return meta_add(m, n, "glitches", buf);
+    return sim_cli_meta_add(m, n, "glitches", buf);
 }
 
 void sim_cli_text(FILE *f, const simulate_opts *o, const simulate_info *in,

@@ -43,6 +43,9 @@ int sim_cli_set(sim_cli_rec *a, int val, const char *arg, char *err, size_t n);
 /* The options into o (gravity from the rig unless given). */
 void sim_cli_apply(const sim_cli_rec *a, const rig *r, simulate_opts *o);
 
+/* One metadata line key: v appended at m[*n] (copies). 0, or -1 out of memory. */
+int sim_cli_meta_add(acq_meta_item *m, size_t *n, const char *key, const char *v);
+
 /* Metadata lines gravity_m_per_s2, sensor_offset_um, sensor_gain_error, glitches
  * (docs/logs.md) into m from *n on. 0, or -1 out of memory. */
 int sim_cli_meta(acq_meta_item *m, size_t *n, const simulate_opts *o,

@@ -1,6 +1,7 @@
 /* test_sim_gravity.c - the rotor's weight in `simulate` (ident/sim_gravity.h) against an
  * independent static calculation, on the three sample rigs; the recording chain's
- * offsets, gain errors and glitches (ident/sim_record.h); allocation faults.
+ * offsets, gain errors and glitches (ident/sim_record.h). (Allocation faults with gravity
+ * and the recording chain on: test_simulate.c's fault test.)
  *
  * The independent calculation: the full FE stiffness K (fe_model_dense) with every
  * bearing axis j as its static law, force f_j = ki i_j + ks d_j along u_j at the bearing
@@ -135,6 +136,15 @@ static void static_solve(const fixture *f, const double g[2], double *x)
     free(u);
 }
 
+/* Options of a run at constant speed w (rad/s), fs (Hz), dur (s), nothing else. */
+static void opts_init(simulate_opts *o, double fs, double dur, double w)
+{
+    memset(o, 0, sizeof *o);
+    o->fs_hz = fs;
+    o->duration = dur;
+    o->w0 = o->w1 = w;
+}
+
 /* A run at constant speed, no unbalance, no noise: every sample of every displacement
  * channel against the static solution x (within tol m), and the static currents (within
  * tol_i A). */
@@ -143,10 +153,7 @@ static void check_run(const fixture *f, const double g[2], int full, int digital
 {
     const rotor_desc *d = &f->r->rotor;
     simulate_opts o;
-    memset(&o, 0, sizeof o);
-    o.fs_hz = 2000;
-    o.duration = 0.05;
-    o.w0 = o.w1 = 100;
+    opts_init(&o, 2000, 0.05, 100);
     o.ax = f->ax;
     o.full_model = full;
     o.digital = digital;
@@ -205,10 +212,7 @@ static void test_heavy_sag(void **state)
     double mass = rho * M_PI / 4 * (di * di * L + (0.28 * 0.28 - di * di) * 0.07 +
                                     (0.35 * 0.35 - di * di) * 0.07);
     simulate_opts o;
-    memset(&o, 0, sizeof o);
-    o.fs_hz = 1000;
-    o.duration = 0.01;
-    o.w0 = o.w1 = 100;
+    opts_init(&o, 1000, 0.01, 100);
     o.full_model = 1;
     o.gravity[1] = -SIM_GRAVITY_G0;
     simulate *s = NULL;
@@ -258,10 +262,7 @@ static void test_nonlinear_equilibrium(void **state)
     fixture f;
     fixture_load(&f, "bath-rig.yaml");
     simulate_opts o;
-    memset(&o, 0, sizeof o);
-    o.fs_hz = 5000;
-    o.duration = 0.1;
-    o.w0 = o.w1 = 200;
+    opts_init(&o, 5000, 0.1, 200);
     o.nonlinear = 1;
     o.gravity[1] = -SIM_GRAVITY_G0;
     simulate *s = NULL, *lin = NULL;
@@ -354,47 +355,6 @@ static void test_record(void **state)
     sim_record_release(&r);
 }
 
-/* Allocation faults with gravity and the recording chain on: every failure unwinds
- * (AMB_ENOMEM), and some k succeeds; linear, nonlinear and digital. */
-static void test_faults(void **state)
-{
-    (void)state;
-    fixture f;
-    fixture_load(&f, "bath-rig.yaml");
-    simulate_opts o;
-    memset(&o, 0, sizeof o);
-    o.fs_hz = 5000;
-    o.duration = 0.01;
-    o.w0 = o.w1 = 100;
-    o.gravity[1] = -SIM_GRAVITY_G0;
-    o.rec.offset_rms = 1e-5;
-    o.rec.glitch_size = 1e-5;
-    o.rec.glitch_rate = 10;
-    for (int mode = 0; mode < 3; mode++) {
-        o.nonlinear = mode == 1;
-        o.digital = mode == 2;
-        int ok = 0;
-        for (long k = 0; k < 1000 && !ok; k++) {
-            simulate *s = NULL;
-            acq_block b;
-            acq_block_init(&b);
-            amb_alloc_fail_after(k);
-            int rc = simulate_create(f.m, NULL, &o, &s, NULL);
-            while (rc == AMB_OK)
-                rc = simulate_next(s, 64, &b);
-            amb_alloc_fail_after(-1);
-            if (rc == AMB_EOF)
-                ok = 1;
-            else
-                assert_int_equal(rc, AMB_ENOMEM);
-            acq_block_release(&b);
-            simulate_free(s);
-        }
-        assert_true(ok);
-    }
-    fixture_free(&f);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -402,7 +362,6 @@ int main(void)
         cmocka_unit_test(test_integral_rigs),
         cmocka_unit_test(test_nonlinear_equilibrium),
         cmocka_unit_test(test_record),
-        cmocka_unit_test(test_faults),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -493,11 +493,15 @@ static void test_bad_input_and_faults(void **state)
     o.fs_hz = 0;
     assert_int_equal(simulate_create(md.m, md.dm, &o, &s, &d), AMB_EINPUT);
     o.fs_hz = 5000;
+    o.gravity[1] = -9.80665;         /* the weight and the recording chain too */
+    o.rec.offset_rms = 1e-5;
+    o.rec.glitch_size = 1e-5;
+    o.rec.glitch_rate = 10;
     for (int nl = 0; nl < 3; nl++) {
         o.nonlinear = nl == 1;
         o.digital = nl == 2;
         int ok = 0;
-        for (long k = 0; k < 300 && !ok; k++) {
+        for (long k = 0; k < 600 && !ok; k++) {
             acq_block b;
             acq_block_init(&b);
             amb_alloc_fail_after(k);
