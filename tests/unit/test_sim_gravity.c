@@ -355,6 +355,42 @@ static void test_record(void **state)
     sim_record_release(&r);
 }
 
+/* The rig file's gravity key (docs/rig.md): absent, none, angles; bad values name the
+ * line and column. */
+static void test_rig_key(void **state)
+{
+    (void)state;
+    static const char *base = "materials:\n  steel: {E: 210 GPa, G: 80 GPa, density: 7.8 g/cm^3}\n"
+                              "shaft: {material: steel, od: 30 mm, elements: [{length: 1 m}]}\n";
+    static const struct { const char *line; double gx, gy; } ok[] = {
+        { "", 0, -SIM_GRAVITY_G0 }, { "gravity: none\n", 0, 0 },
+        { "gravity: 0 deg\n", SIM_GRAVITY_G0, 0 }, { "gravity: -90 deg\n", 0, -SIM_GRAVITY_G0 },
+        { "gravity: 180 deg\n", -SIM_GRAVITY_G0, 0 } };
+    char text[512];
+    for (size_t k = 0; k < sizeof ok / sizeof ok[0]; k++) {
+        snprintf(text, sizeof text, "%s%s", base, ok[k].line);
+        rig *r = NULL;
+        amb_diag d;
+        amb_diag_init(&d, "t.yaml");
+        assert_int_equal(rig_load_string("t.yaml", text, strlen(text), &r, &d), AMB_OK);
+        assert_float_equal(r->gravity[0], ok[k].gx, 1e-12);
+        assert_float_equal(r->gravity[1], ok[k].gy, 1e-12);
+        rig_free(r);
+    }
+    static const char *const bad[] = { "gravity: sideways\n", "gravity: [0, -1]\n",
+                                       "gravity: 1000 deg\n", "gravity:\n" };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        snprintf(text, sizeof text, "%s%s", base, bad[k]);
+        rig *r = NULL;
+        amb_diag d;
+        amb_diag_init(&d, "t.yaml");
+        assert_int_equal(rig_load_string("t.yaml", text, strlen(text), &r, &d), AMB_EINPUT);
+        assert_null(r);
+        assert_int_equal(d.line, 4);
+        assert_true(d.col > 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -362,6 +398,7 @@ int main(void)
         cmocka_unit_test(test_integral_rigs),
         cmocka_unit_test(test_nonlinear_equilibrium),
         cmocka_unit_test(test_record),
+        cmocka_unit_test(test_rig_key),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
