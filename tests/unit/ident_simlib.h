@@ -18,6 +18,7 @@
 #include "fe_assemble.h"
 #include "fe_damping.h"
 #include "ident_run.h"
+#include "sim_gravity.h"
 #include "simulate.h"
 #include "synvec_pipe.h"
 
@@ -150,6 +151,11 @@ static int simdata_make(const simset *set, simdata *s)
          * 1.08-1.26 x noise and ks is biased ~1.4 % at 2.5 kHz (the angle's slowly
          * varying error, 0.05 sample rms), which is issue 11's open part */
         o.key_model = set->step_key ? SIM_KEY_STEP : SIM_KEY_IDEAL;
+        /* recorded as the rig records otherwise: the rotor's weight (horizontal, the
+         * integral action holds the sensors on zero mean) and 20 um rms probe offsets
+         * drawn from the seed; 1X ignores both (docs/simulate.md) */
+        o.gravity[1] = -SIM_GRAVITY_G0;
+        o.rec.offset_rms = 20e-6;
         simulate *sim = NULL;
         synvec_pipe *pipe = NULL;
         synvec_list l;
