@@ -533,7 +533,8 @@ static int create_model(simulate *s, const fe_model *m, const fe_damping *dmp,
     s->ax = amb_alloc(s->naxis + 1, sizeof *s->ax);
     if (!s->unb || !s->ax)
         return AMB_ENOMEM;
-    memcpy(s->unb, opts->unb, o->nunb * sizeof *s->unb);
+    if (o->nunb > 0)            /* opts->unb may be NULL without unbalance */
+        memcpy(s->unb, opts->unb, o->nunb * sizeof *s->unb);
     o->unb = s->unb;
     if (opts->ax)
         memcpy(s->ax, opts->ax, s->naxis * sizeof *s->ax);
