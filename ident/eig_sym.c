@@ -59,68 +59,14 @@ static void spmv(size_t n, const fe_idx *p, const fe_idx *i, const double *ax,
     }
 }
 
-int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
-                   const double *mx, double sigma, size_t nwant, double *lambda,
-                   double *vec, int *iters, int *nops)
+/* The ARPACK driver: dsaupd/dseupd in mode 3 (generalised shift-invert, B = M) with the
+ * operator's solve and mass product.  See eig_sym.h. */
+static int arpack_iterate(size_t n, const eig_sym_op *op, a_int nev, a_int ncv, double tol,
+                          double *resid, double *v, double *workd, double *workl,
+                          a_int lworkl, double *tmp, a_int *iparam, a_int *ipntr, int *nops)
 {
-    if (nwant == 0 || nwant >= n)
-        return AMB_EINPUT;
-    int rc = AMB_ENOMEM;
-    cholmod_common cc;
-    cholmod_sparse *A = NULL;
-    cholmod_factor *L = NULL;
-    cholmod_dense *B = NULL, *X = NULL, *Y = NULL, *E = NULL;
-    double *resid = NULL, *v = NULL, *workd = NULL, *workl = NULL, *d = NULL, *z = NULL;
-    a_int *select = NULL;
-    size_t nnz = (size_t)p[n];
-
-    cholmod_l_start(&cc);
-    cc.print = 0;
-    /* K - sigma M, upper triangle read (stype 1). */
-    A = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &cc);
-    B = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &cc);
-    if (!A || !B)
-        goto done;
-    memcpy(A->p, p, (n + 1) * sizeof *p);
-    memcpy(A->i, i, nnz * sizeof *i);
-    double *axv = A->x;
-    for (size_t k = 0; k < nnz; k++)
-        axv[k] = kx[k] - sigma * mx[k];
-    L = cholmod_l_analyze(A, &cc);
-    if (!L)
-        goto done;
-    if (!cholmod_l_factorize(A, L, &cc) || cc.status != CHOLMOD_OK) {
-        rc = cc.status == CHOLMOD_OUT_OF_MEMORY ? AMB_ENOMEM : AMB_ESINGULAR;
-        goto done;
-    }
-
-    a_int nev = (a_int)nwant, ncv = (a_int)(2 * nwant + 1 > 20 ? 2 * nwant + 1 : 20);
-    if ((size_t)ncv > n)
-        ncv = (a_int)n;
-    if (ncv <= nev) {
-        rc = AMB_EINPUT;
-        goto done;
-    }
-    a_int lworkl = ncv * (ncv + 8);
-    resid = amb_alloc(n, sizeof *resid);
-    v = amb_alloc(n * (size_t)ncv, sizeof *v);
-    workd = amb_alloc(3 * n, sizeof *workd);
-    workl = amb_alloc((size_t)lworkl, sizeof *workl);
-    d = amb_alloc((size_t)ncv, sizeof *d);
-    z = amb_alloc(vec ? n * (size_t)nev : 1, sizeof *z);
-    select = amb_alloc((size_t)ncv, sizeof *select);
-    if (!resid || !v || !workd || !workl || !d || !z || !select)
-        goto done;
-    /* A fixed start vector keeps runs reproducible. */
-    for (size_t k = 0; k < n; k++)
-        resid[k] = 1.0 + 0.5 * sin(0.7 * (double)k);
-    a_int iparam[11] = { 0 }, ipntr[14] = { 0 }, ido = 0, info = 1;
-    iparam[0] = 1;           /* exact shifts */
-    iparam[2] = 1000;        /* max restarts */
-    iparam[6] = 3;           /* shift-invert */
-    double tol = 1e-13;
+    a_int ido = 0, info = 1;
     int ops = 0;
-    double *bx = B->x;
     for (;;) {
         dsaupd_c(&ido, "G", (a_int)n, "LM", nev, tol, resid, ncv, v, (a_int)n, iparam,
                  ipntr, workd, workl, lworkl, &info);
@@ -128,31 +74,26 @@ int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
             /* y = (K - sigma M)^-1 M x; for ido == 1, M x is already at ipntr[2]. */
             double *x = workd + ipntr[0] - 1, *y = workd + ipntr[1] - 1;
             if (ido == -1)
-                spmv(n, p, i, mx, x, bx);
+                op->mass(op->ctx, x, tmp);
             else
-                memcpy(bx, workd + ipntr[2] - 1, n * sizeof *bx);
-            if (!cholmod_l_solve2(CHOLMOD_A, L, B, NULL, &X, NULL, &Y, &E, &cc))
-                goto done;
-            memcpy(y, X->x, n * sizeof *y);
+                memcpy(tmp, workd + ipntr[2] - 1, n * sizeof *tmp);
+            int rc = op->solve(op->ctx, tmp, y);
+            if (rc != AMB_OK)
+                return rc;
             ops++;
         } else if (ido == 2) {
-            spmv(n, p, i, mx, workd + ipntr[0] - 1, workd + ipntr[1] - 1);
+            op->mass(op->ctx, workd + ipntr[0] - 1, workd + ipntr[1] - 1);
         } else {
             break;
         }
     }
-    if (info != 0) {
-        rc = AMB_ESINGULAR;
-        goto done;
-    }
-    a_int ierr = 0;   /* Ritz vectors only if they are wanted: n x nev less work */
-    dseupd_c(vec != NULL, "A", select, d, z, (a_int)n, sigma, "G", (a_int)n, "LM", nev, tol, resid,
-             ncv, v, (a_int)n, iparam, ipntr, workd, workl, lworkl, &ierr);
-    if (ierr != 0 || iparam[4] < nev) {
-        rc = AMB_ESINGULAR;
-        goto done;
-    }
-    /* Ascending order (dseupd returns them ascending already; sort to be sure). */
+    *nops = ops;
+    return info == 0 ? AMB_OK : AMB_ESINGULAR;
+}
+
+/* Ascending order of d[0..nwant) with the vectors z (n each), in place. */
+static void sort_pairs(size_t n, size_t nwant, double *d, double *z)
+{
     for (size_t a = 0; a < nwant; a++) {
         size_t best = a;
         for (size_t b = a + 1; b < nwant; b++)
@@ -162,35 +103,143 @@ int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
             double t = d[a];
             d[a] = d[best];
             d[best] = t;
-            for (size_t k = 0; vec && k < n; k++) {
+            for (size_t k = 0; z && k < n; k++) {
                 t = z[a * n + k];
                 z[a * n + k] = z[best * n + k];
                 z[best * n + k] = t;
             }
         }
     }
+}
+
+int eig_sym_arpack(size_t n, const eig_sym_op *op, double sigma, size_t nwant, double *lambda,
+                   double *vec, int *iters, int *nops)
+{
+    if (nwant == 0 || nwant >= n)
+        return AMB_EINPUT;
+    a_int nev = (a_int)nwant, ncv = (a_int)(2 * nwant + 1 > 20 ? 2 * nwant + 1 : 20);
+    if ((size_t)ncv > n)
+        ncv = (a_int)n;
+    if (ncv <= nev)
+        return AMB_EINPUT;
+    int rc = AMB_ENOMEM;
+    a_int lworkl = ncv * (ncv + 8);
+    double *resid = amb_alloc(n, sizeof *resid);
+    double *v = amb_alloc(n * (size_t)ncv, sizeof *v);
+    double *workd = amb_alloc(3 * n, sizeof *workd);
+    double *workl = amb_alloc((size_t)lworkl, sizeof *workl);
+    double *d = amb_alloc((size_t)ncv, sizeof *d);
+    double *tmp = amb_alloc(n, sizeof *tmp);
+    a_int *select = amb_alloc((size_t)ncv, sizeof *select);
+    if (!resid || !v || !workd || !workl || !d || !tmp || !select)
+        goto done;
+    /* A fixed start vector keeps runs reproducible. */
+    for (size_t k = 0; k < n; k++)
+        resid[k] = 1.0 + 0.5 * sin(0.7 * (double)k);
+    a_int iparam[11] = { 0 }, ipntr[14] = { 0 };
+    iparam[0] = 1;           /* exact shifts */
+    iparam[2] = 1000;        /* max restarts */
+    iparam[6] = 3;           /* shift-invert */
+    double tol = 1e-13;
+    int ops = 0;
+    rc = arpack_iterate(n, op, nev, ncv, tol, resid, v, workd, workl, lworkl, tmp, iparam,
+                        ipntr, &ops);
+    if (rc != AMB_OK)
+        goto done;
+    /* Ritz vectors only if they are wanted, written straight into vec (n x nev) */
+    a_int ierr = 0;
+    dseupd_c(vec != NULL, "A", select, d, vec ? vec : tmp, (a_int)n, sigma, "G", (a_int)n,
+             "LM", nev, tol, resid, ncv, v, (a_int)n, iparam, ipntr, workd, workl, lworkl,
+             &ierr);
+    if (ierr != 0 || iparam[4] < nev) {
+        rc = AMB_ESINGULAR;
+        goto done;
+    }
+    /* Ascending order (dseupd returns them ascending already; sort to be sure). */
+    sort_pairs(n, nwant, d, vec);
     memcpy(lambda, d, nwant * sizeof *lambda);
-    if (vec)
-        memcpy(vec, z, n * nwant * sizeof *vec);
     if (iters)
         *iters = (int)iparam[2];
     if (nops)
         *nops = ops;
     rc = AMB_OK;
 done:
-    cholmod_l_free_dense(&B, &cc);
-    cholmod_l_free_dense(&X, &cc);
-    cholmod_l_free_dense(&Y, &cc);
-    cholmod_l_free_dense(&E, &cc);
-    cholmod_l_free_factor(&L, &cc);
-    cholmod_l_free_sparse(&A, &cc);
-    cholmod_l_finish(&cc);
     amb_free(resid);
     amb_free(v);
     amb_free(workd);
     amb_free(workl);
     amb_free(d);
-    amb_free(z);
+    amb_free(tmp);
     amb_free(select);
+    return rc;
+}
+
+/* The CHOLMOD operator of eig_sym_sparse. */
+typedef struct chol_op {
+    size_t n;
+    const fe_idx *p, *i;
+    const double *mx;
+    cholmod_common *cc;
+    cholmod_factor *L;
+    cholmod_dense *B, *X, *Y, *E;
+} chol_op;
+
+static int chol_solve(void *ctx, const double *b, double *y)
+{
+    chol_op *c = ctx;
+    memcpy(c->B->x, b, c->n * sizeof *b);
+    if (!cholmod_l_solve2(CHOLMOD_A, c->L, c->B, NULL, &c->X, NULL, &c->Y, &c->E, c->cc))
+        return c->cc->status == CHOLMOD_OUT_OF_MEMORY ? AMB_ENOMEM : AMB_ESINGULAR;
+    memcpy(y, c->X->x, c->n * sizeof *y);
+    return AMB_OK;
+}
+
+static void chol_mass(void *ctx, const double *x, double *y)
+{
+    const chol_op *c = ctx;
+    spmv(c->n, c->p, c->i, c->mx, x, y);
+}
+
+int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
+                   const double *mx, double sigma, size_t nwant, double *lambda,
+                   double *vec, int *iters, int *nops)
+{
+    if (nwant == 0 || nwant >= n)
+        return AMB_EINPUT;
+    int rc = AMB_ENOMEM;
+    cholmod_common cc;
+    cholmod_sparse *A = NULL;
+    chol_op c = { n, p, i, mx, &cc, NULL, NULL, NULL, NULL, NULL };
+    size_t nnz = (size_t)p[n];
+
+    cholmod_l_start(&cc);
+    cc.print = 0;
+    /* K - sigma M, upper triangle read (stype 1). */
+    A = cholmod_l_allocate_sparse(n, n, nnz, 1, 1, 1, CHOLMOD_REAL, &cc);
+    c.B = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &cc);
+    if (!A || !c.B)
+        goto done;
+    memcpy(A->p, p, (n + 1) * sizeof *p);
+    memcpy(A->i, i, nnz * sizeof *i);
+    double *axv = A->x;
+    for (size_t k = 0; k < nnz; k++)
+        axv[k] = kx[k] - sigma * mx[k];
+    c.L = cholmod_l_analyze(A, &cc);
+    if (!c.L)
+        goto done;
+    if (!cholmod_l_factorize(A, c.L, &cc) || cc.status != CHOLMOD_OK) {
+        rc = cc.status == CHOLMOD_OUT_OF_MEMORY ? AMB_ENOMEM : AMB_ESINGULAR;
+        goto done;
+    }
+    eig_sym_op op = { chol_solve, chol_mass, &c };
+    rc = eig_sym_arpack(n, &op, sigma, nwant, lambda, vec, iters, nops);
+done:
+    cholmod_l_free_dense(&c.B, &cc);
+    cholmod_l_free_dense(&c.X, &cc);
+    cholmod_l_free_dense(&c.Y, &cc);
+    cholmod_l_free_dense(&c.E, &cc);
+    cholmod_l_free_factor(&c.L, &cc);
+    cholmod_l_free_sparse(&A, &cc);
+    cholmod_l_finish(&cc);
     return rc;
 }

@@ -49,33 +49,49 @@ static size_t chain_at(const fe_idx *p, size_t r, size_t c)
     return (size_t)p[c] + (r - 4 * lo);
 }
 
-/* Values of one matrix (which = 0 M, 1 G, 2 K): every element block, then every disk
- * block, added in that order into entries that start as -0 (so that the first addition
- * is exact, sign of zero included): the sums a triplet list summed in its order gives. */
-static void fill_values(const rotor_desc *d, const fe_element_mats *em, int which,
-                        const fe_idx *p, size_t nnz, double *x)
+/* Add element block a (8 x 8, column-major) into x at element e's columns. */
+static void add_block8(const fe_idx *p, size_t e, const double *a, double *x)
+{
+    for (size_t c = 0; c < 8; c++) {
+        double *col = x + chain_at(p, 4 * e, 4 * e + c);   /* rows 4e .. 4e + 7 */
+        for (size_t r = 0; r < 8; r++)
+            col[r] += a[c * 8 + r];
+    }
+}
+
+/* M, G, K in one pass over the elements, then the disks, added into entries that start as
+ * -0 (so that the first addition is exact, sign of zero included): per entry the sums a
+ * triplet list summed in its order gives.  An element equal to the one before it (a
+ * refined shaft is made of runs of equal elements) reuses its matrices, which are the
+ * same to the bit.  Returns the 1-based number of a bad element, or 0. */
+static size_t fill_values(const rotor_desc *d, const fe_idx *p, size_t nnz, double *mx,
+                          double *gx, double *kx)
 {
     for (size_t k = 0; k < nnz; k++)
-        x[k] = -0.0;
+        mx[k] = gx[k] = kx[k] = -0.0;
+    fe_element_mats em;
     for (size_t e = 0; e < d->nelem; e++) {
-        const double *a = which == 0 ? em[e].m : which == 1 ? em[e].g : em[e].k;
-        for (size_t c = 0; c < 8; c++) {
-            double *col = x + chain_at(p, 4 * e, 4 * e + c);   /* rows 4e .. 4e + 7 */
-            for (size_t r = 0; r < 8; r++)
-                col[r] += a[c * 8 + r];
-        }
+        if ((e == 0 || memcmp(&d->elem[e], &d->elem[e - 1], sizeof d->elem[e]) != 0) &&
+            fe_element_matrices(&d->elem[e], &em) != AMB_OK)
+            return e + 1;
+        add_block8(p, e, em.m, mx);
+        add_block8(p, e, em.g, gx);
+        add_block8(p, e, em.k, kx);
     }
     for (size_t k = 0; k < d->ndisk; k++) {
         double m[16], g[16];
         fe_element_disk(&d->disk[k], m, g);
-        const double *a = which == 0 ? m : which == 1 ? g : NULL;
         size_t q = 4 * d->disk[k].node;
         for (size_t c = 0; c < 4; c++) {
-            double *col = x + chain_at(p, q, q + c);
-            for (size_t r = 0; r < 4; r++)
-                col[r] += a ? a[c * 4 + r] : 0.0;
+            size_t at = chain_at(p, q, q + c);
+            for (size_t r = 0; r < 4; r++) {
+                mx[at + r] += m[c * 4 + r];
+                gx[at + r] += g[c * 4 + r];
+                kx[at + r] += 0.0;
+            }
         }
     }
+    return 0;
 }
 
 int fe_model_create(const rotor_desc *desc, fe_model **out, amb_diag *diag)
@@ -84,21 +100,10 @@ int fe_model_create(const rotor_desc *desc, fe_model **out, amb_diag *diag)
     *out = NULL;
     if (rc != AMB_OK)
         return rc;
-    fe_model *m = NULL;
-    fe_element_mats *em = NULL;
-
     rc = AMB_ENOMEM;
-    em = amb_alloc(desc->nelem, sizeof *em);
-    m = amb_calloc(1, sizeof *m);
-    if (!em || !m)
+    fe_model *m = amb_calloc(1, sizeof *m);
+    if (!m)
         goto done;
-    for (size_t e = 0; e < desc->nelem; e++)
-        if (fe_element_matrices(&desc->elem[e], &em[e]) != AMB_OK) {
-            rc = amb_diag_set(diag, 0, 0, "shaft element %zu has a non-positive length, "
-                              "diameter, modulus or density; expected positive numbers "
-                              "(inner diameter below the outer)", e + 1);
-            goto done;
-        }
     m->desc = desc;
     m->nnode = desc->nelem + 1;
     m->ndof = 4 * m->nnode;
@@ -113,12 +118,15 @@ int fe_model_create(const rotor_desc *desc, fe_model **out, amb_diag *diag)
     if (!m->p || !m->i || !m->mx || !m->gx || !m->kx)
         goto done;
     chain_pattern(nn, m->p, m->i);
-    fill_values(desc, em, 0, m->p, m->nnz, m->mx);
-    fill_values(desc, em, 1, m->p, m->nnz, m->gx);
-    fill_values(desc, em, 2, m->p, m->nnz, m->kx);
+    size_t bad = fill_values(desc, m->p, m->nnz, m->mx, m->gx, m->kx);
+    if (bad) {
+        rc = amb_diag_set(diag, 0, 0, "shaft element %zu has a non-positive length, "
+                          "diameter, modulus or density; expected positive numbers "
+                          "(inner diameter below the outer)", bad);
+        goto done;
+    }
     rc = AMB_OK;
 done:
-    amb_free(em);
     if (rc != AMB_OK)
         m = fe_model_free(m);
     *out = m;

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "eig_plane.h"
 #include "eig_sym.h"
 
 int fe_damping_create(const fe_model *m, const rotor_damping *d, size_t nmax,
@@ -49,7 +50,7 @@ int fe_damping_create(const fe_model *m, const rotor_damping *d, size_t nmax,
         vec = amb_alloc(n * nw, sizeof *vec);
         if (!lam || !vec)
             goto done;
-        rc = eig_sym_sparse(n, m->p, m->i, m->kx, m->mx, -1.0, nw, lam, vec, NULL, NULL);
+        rc = eig_plane_solve(m, m->kx, -1.0, nw, lam, vec, NULL);
     }
     if (rc != AMB_OK)
         goto done;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "amb_base.h"
+#include "eig_plane.h"
 #include "eig_sym.h"
 #include "fe_dense.h"
 #include "fe_reduce.h"
@@ -268,9 +269,11 @@ static int modes_symmetric(const fe_model *m, const fe_damping *dmp, const fe_mo
                     size_t q = 4 * d->amb[b].node + a;
                     kx[fe_model_find(m, q, q)] += o->stiffness;
                 }
-        rc = eig_sym_sparse(n, m->p, m->i, kx, m->mx, -1.0, nw, lam, vec, NULL, NULL);
-        snprintf(r->method, sizeof r->method,
-                 "ARPACK shift-invert, CHOLMOD factorisation, %zu DOF", n);
+        int plane = 0;
+        rc = eig_plane_solve(m, kx, -1.0, nw, lam, vec, &plane);
+        snprintf(r->method, sizeof r->method, plane
+                 ? "ARPACK shift-invert on one bending plane, banded Cholesky, %zu DOF"
+                 : "ARPACK shift-invert, CHOLMOD factorisation, %zu DOF", n);
     }
     if (rc != AMB_OK)
         goto done;

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "amb_base.h"
+#include "eig_plane.h"
 #include "eig_sym.h"
 
 int fe_reduce_create(const fe_model *m, const fe_damping *dmp, size_t nmode, double wmax,
@@ -32,7 +33,7 @@ int fe_reduce_create(const fe_model *m, const fe_damping *dmp, size_t nmode, dou
         fe_model_dense(m, 'M', M);
         rc = eig_sym_dense(n, K, M, nw, lam, vec);
     } else {
-        rc = eig_sym_sparse(n, m->p, m->i, m->kx, m->mx, -1.0, nw, lam, vec, NULL, NULL);
+        rc = eig_plane_solve(m, m->kx, -1.0, nw, lam, vec, NULL);
     }
     if (rc != AMB_OK)
         goto done;

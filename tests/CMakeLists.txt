@@ -69,3 +69,12 @@ add_test(NAME check.layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check/lay
 # test stays as written and is shown as disabled (ctest lists it as "Not Run
 # (Disabled)"); the program itself runs by hand: build/tests/test_ident_ratio.
 set_tests_properties(unit.test_ident_ratio PROPERTIES DISABLED TRUE)
+
+# solvers (issue 17): the model benchmark program, built only on demand
+# (`cmake --build build --target bench_model`, as tests/bench/bench_model.sh and
+# run-all.sh do), so that its include paths and libraries come from the targets and
+# cannot drift from the tree's layout again.
+add_executable(bench_model EXCLUDE_FROM_ALL bench/bench_model.c)
+target_link_libraries(bench_model PRIVATE amb_ident)
+target_include_directories(bench_model PRIVATE ${AMB_INTERNAL_INCLUDES}
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit)

@@ -33,6 +33,20 @@ int eig_sym_sparse(size_t n, const fe_idx *p, const fe_idx *i, const double *kx,
                    const double *mx, double sigma, size_t nwant, double *lambda,
                    double *vec, int *iters, int *nops);
 
+/* The shift-invert operator of a solver: solve y = (K - sigma M)^-1 b (b, y: n; AMB_OK,
+ * AMB_ENOMEM or AMB_ESINGULAR) and y = M x. */
+typedef struct eig_sym_op {
+    int (*solve)(void *ctx, const double *b, double *y);
+    void (*mass)(void *ctx, const double *x, double *y);
+    void *ctx;
+} eig_sym_op;
+
+/* The ARPACK driver under eig_sym_sparse (and eig_plane.h): nwant < n lowest pairs with
+ * any factorisation of K - sigma M, ncv = max(2 nwant + 1, 20) Lanczos vectors, tolerance
+ * 1e-13, a fixed start vector.  Outputs as eig_sym_sparse. */
+int eig_sym_arpack(size_t n, const eig_sym_op *op, double sigma, size_t nwant, double *lambda,
+                   double *vec, int *iters, int *nops);
+
 #ifdef __cplusplus
 }
 #endif
