@@ -10,6 +10,7 @@
 #include "amb_base.h"
 #include "fe_dense.h"
 #include "fe_reduce.h"
+#include "unbalance_par.h"
 #include "unbalance_sparse.h"
 
 struct unbalance_resp {
@@ -29,6 +30,7 @@ struct unbalance_resp {
     double beta;            /* r-axis angle of the first bearing, rad */
     int solver;             /* 1 dense full, 2 sparse UMFPACK, 3 modal */
     int sparse;             /* solver == 2 */
+    size_t nthread;         /* sparse path: workers of an evaluation (unbalance_par.h) */
     size_t rd;              /* damping columns of the sparse path (0 otherwise) */
     /* dense and modal paths: a second-order model in nc coordinates */
     fe_dense *fd;
@@ -117,6 +119,7 @@ int unbalance_resp_create(const fe_model *m, const fe_damping *dmp,
         solver = r->n <= UNBALANCE_RESP_DENSE_MAX ? 1 : 3;
     r->solver = solver;
     r->sparse = solver == 2;
+    r->nthread = o ? o->nthread : 0;
     r->dmp = dmp;
     if (!r->sparse) {
         if (solver == 1) {
@@ -527,6 +530,18 @@ static int eval_one(const unbalance_resp *p, unbalance_resp_work *w, const amb_a
     return apply(p, w->RY, w->VY, 1, 0, om, ax, ax, &w2, X);
 }
 
+int unbalance_resp_eval_one(const unbalance_resp *p, unbalance_resp_work *w,
+                            const amb_axis *ax, const rotor_unbalance *u, size_t nu,
+                            double om, double complex *X)
+{
+    return eval_one(p, w, ax, u, nu, om, X);
+}
+
+void unbalance_resp_work_restart(unbalance_resp_work *w)
+{
+    unbalance_sparse_work_restart(w->sw);
+}
+
 int unbalance_resp_eval(const unbalance_resp *p, unbalance_resp_work *w, const amb_axis *ax,
                         const rotor_unbalance *u, size_t nu, const double *omega, size_t nw,
                         double complex *X)
@@ -535,6 +550,8 @@ int unbalance_resp_eval(const unbalance_resp *p, unbalance_resp_work *w, const a
         ax = p->ax0;
     if (check_axes(p, ax) != AMB_OK || check_unbalance(p, u, nu) != AMB_OK)
         return AMB_EINPUT;
+    if (p->sparse)
+        return unbalance_par_eval(p, w, ax, u, nu, omega, nw, X, p->nthread);
     for (size_t k = 0; k < nw; k++) {
         int rc = eval_one(p, w, ax, u, nu, omega[k], X + k * 2 * p->nsta);
         if (rc != AMB_OK)

@@ -28,8 +28,9 @@
  * LAPACK zgesv on the full model (small models) or on a modal reduction (large models:
  * the lowest free-free modes from ARPACK shift-invert, a cost linear in the model's size;
  * the truncation at 40 modes changes the 1X response of the thesis rig by ~1.3e-4), or
- * KLU on the full sparse model (complex, one ordering in the plan, a factorisation at a
- * work's first speed and refactorisations with the same pivots after it; the modal
+ * KLU on the full sparse model (complex, one ordering in the plan, a factorisation at the
+ * first of every 32 speeds of an evaluation and refactorisations with the same pivots
+ * after it; the modal
  * damping there is a low-rank Woodbury term on the ndamp lowest modes, which costs one
  * solve each).  A table stores, per speed, the solution of the
  * nominal Z for unit forces at the unbalance nodes and at the bearings; a change of any
@@ -37,7 +38,8 @@
  * (a few small complex solves), exactly equal to the direct result.
  *
  * Threads: a plan and a table are read-only after creation; each thread needs its own
- * work.
+ * work.  An evaluation on the sparse path splits its speeds over opts.nthread workers
+ * of its own when asked (the caller's work and one more work per further worker).
  */
 #ifndef UNBALANCE_RESP_H
 #define UNBALANCE_RESP_H
@@ -72,6 +74,10 @@ typedef struct unbalance_resp_opts {
     int sparse_umfpack;     /* solver 2: 0 KLU, refactorised with the same pivots from
                                speed to speed (unbalance_sparse.h); 1 UMFPACK, one full
                                factorisation per speed (the former path, 5-10x slower) */
+    size_t nthread;         /* solver 2: worker threads an evaluation splits its speeds
+                               over (0 or 1: the caller's thread); the speeds go in fixed
+                               chunks of 32, each from a fresh factorisation, so the
+                               result is the same to the bit for any number */
 } unbalance_resp_opts;
 
 /* Directions of a response component at a station. */

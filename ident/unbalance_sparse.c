@@ -258,6 +258,12 @@ unbalance_sparse_work *unbalance_sparse_work_free(unbalance_sparse_work *w)
     return NULL;
 }
 
+void unbalance_sparse_work_restart(unbalance_sparse_work *w)
+{
+    if (w && w->num)
+        klu_zl_free_numeric(&w->num, &w->common);
+}
+
 static int klu_status(const klu_l_common *c)
 {
     return c->status == KLU_OUT_OF_MEMORY ? AMB_ENOMEM : AMB_ESINGULAR;

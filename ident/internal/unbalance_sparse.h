@@ -31,6 +31,8 @@ unbalance_sparse *unbalance_sparse_free(unbalance_sparse *s);
 
 int unbalance_sparse_work_create(const unbalance_sparse *s, unbalance_sparse_work **out);
 unbalance_sparse_work *unbalance_sparse_work_free(unbalance_sparse_work *w);
+/* The next solve factorises anew (KLU; nothing for UMFPACK, which always does). */
+void unbalance_sparse_work_restart(unbalance_sparse_work *w);
 
 /* Solve Z(om; ax) Y = B in place: Y holds ncol columns of n on entry (B) and on return.
  * AMB_OK, AMB_ESINGULAR, AMB_ENOMEM. */

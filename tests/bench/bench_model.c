@@ -2,7 +2,9 @@
  * process per measurement so that the peak memory is the measurement's own):
  *     bench_model modes K        first 10 free-free modes of the rig refined K times
  *     bench_model resp K SOLVER  1X unbalance response at 500 speeds (SOLVER: sparse
- *                                (KLU), sparse-umfpack (the former path), modal, dense)
+ *                                (KLU on AMBKIT_THREADS workers, default 2), sparse1
+ *                                (KLU, one), sparse-umfpack (the former path), modal,
+ *                                dense)
  *     bench_model sim            a 20 s run-up of the 14-element rig at 5 kHz
  * Prints "elements seconds detail". */
 #include <complex.h>
@@ -65,9 +67,12 @@ int main(int argc, char **argv)
         fe_modes_free(r);
     } else if (strcmp(argv[1], "resp") == 0) {
         const char *sv = argc > 3 ? argv[3] : "sparse";
+        /* sparse: KLU on AMBKIT_THREADS workers (default 2); sparse1: one */
+        const char *th = getenv("AMBKIT_THREADS");
         unbalance_resp_opts o = { NULL, 0, strcmp(sv, "dense") == 0 ? 1 :
                                   strcmp(sv, "modal") == 0 ? 3 : 2, 0, 0,
-                                  strcmp(sv, "sparse-umfpack") == 0 };
+                                  strcmp(sv, "sparse-umfpack") == 0,
+                                  strcmp(sv, "sparse") == 0 ? (th ? (size_t)atol(th) : 2) : 1 };
         fe_damping *dm = NULL;
         unbalance_resp *p = NULL;
         unbalance_resp_work *w = NULL;

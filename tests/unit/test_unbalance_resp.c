@@ -102,7 +102,7 @@ static void test_dense_vs_sparse(void **state)
     unbalance_resp *pl[3] = { NULL, NULL, NULL };
     unbalance_resp_work *wk[3] = { NULL, NULL, NULL };
     for (int k = 0; k < 3; k++) {   /* dense, KLU, UMFPACK */
-        unbalance_resp_opts o = { NULL, 0, k ? 2 : 1, 0, (size_t)-1, k == 2 };
+        unbalance_resp_opts o = { NULL, 0, k ? 2 : 1, 0, (size_t)-1, k == 2, 0 };
         assert_int_equal(unbalance_resp_create(m, dm, &o, &pl[k], NULL), AMB_OK);
         assert_int_equal(unbalance_resp_is_sparse(pl[k]), k > 0);
         assert_int_equal(unbalance_resp_work_create(pl[k], &wk[k]), AMB_OK);
@@ -153,7 +153,7 @@ static void test_modal_vs_full(void **state)
     assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
     unbalance_resp *pd = NULL, *pm = NULL;
     unbalance_resp_work *wd = NULL, *wm = NULL;
-    unbalance_resp_opts o = { NULL, 0, 1, 0, 0, 0 };
+    unbalance_resp_opts o = { NULL, 0, 1, 0, 0, 0, 0 };
     assert_int_equal(unbalance_resp_create(m, dm, &o, &pd, NULL), AMB_OK);
     o.solver = 3;
     assert_int_equal(unbalance_resp_create(m, dm, &o, &pm, NULL), AMB_OK);
@@ -205,7 +205,7 @@ static void test_table_overrides(void **state)
     for (int k = 0; k < 60; k++)
         om[k] = 150 + 10.0 * k;
     for (int solver = 1; solver <= 3; solver++) {
-        unbalance_resp_opts o = { NULL, 0, solver, 0, (size_t)-1, 0 };
+        unbalance_resp_opts o = { NULL, 0, solver, 0, (size_t)-1, 0, 0 };
         unbalance_resp *p = NULL;
         unbalance_resp_work *w = NULL;
         unbalance_resp_table *t = NULL;
@@ -265,7 +265,7 @@ static void test_fault_injection(void **state)
             unbalance_resp *p = NULL;
             unbalance_resp_work *w = NULL;
             unbalance_resp_table *t = NULL;
-            unbalance_resp_opts o = { NULL, 0, solver, 0, 0, 0 };
+            unbalance_resp_opts o = { NULL, 0, solver, 0, 0, 0, 0 };
             amb_alloc_fail_after(k);
             int rc = fe_model_create(&f.d, &m, NULL);
             if (rc == AMB_OK)
