@@ -2,11 +2,12 @@
 # Benchmark of the rotor model (by hand, not part of ctest):
 #   tests/bench/bench_model.sh [BUILD_DIR] [--full]
 # The thesis rig (14 elements) refined to about 1e2, 1e3, 1e4 and 1e5 elements:
-#   - the first 10 free-free modes (ARPACK shift-invert + CHOLMOD above 600 DOF),
+#   - the first 10 free-free modes (above 600 DOF: ARPACK shift-invert on one bending
+#     plane with LAPACK's banded Cholesky, ident/eig_plane.c),
 #   - the 1X unbalance response at 500 speeds, 2..1000 rad/s, with the PID bearings and
 #     the modal damping: the modal path (automatic for large models: 40 free-free modes
 #     from ARPACK, then dense 40 x 40 solves) and, up to 1e3 elements (1e4 with --full,
-#     a few minutes), the exact sparse KLU path;
+#     a few minutes), the exact sparse KLU path (2 workers; AMBKIT_THREADS=N sets them);
 #   - one 20 s run-up (200 -> 600 rad/s) of the 14-element rig at 5 kHz.
 # Each measurement runs in its own process: wall time and peak resident memory
 # (/usr/bin/time). The growth exponent is the least-squares slope of log(time) and
@@ -18,15 +19,13 @@ build=${1:-$root/build}
 full=0
 for a in "$@"; do [ "$a" = --full ] && full=1; done
 [ "${build#--}" != "$build" ] && build=$root/build
-[ -f "$build/ident/libamb_ident.a" ] || { echo "no $build/ident/libamb_ident.a: build first (cmake --build $build)" >&2; exit 1; }
+[ -f "$build/CMakeCache.txt" ] || { echo "no $build/CMakeCache.txt: configure and build first (cmake -S . -B $build && cmake --build $build)" >&2; exit 1; }
 command -v /usr/bin/time >/dev/null || { echo "needs /usr/bin/time (apt-get install time)" >&2; exit 1; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-ss=$(pkg-config --cflags-only-I cholmod 2>/dev/null || echo -I/usr/include/suitesparse)
-cc -O2 -std=c11 -D_DEFAULT_SOURCE -I "$root/ident" -I "$root/ident/internal" -I "$root/acquisition" -I "$root/acquisition/internal" -I "$root/acquisition/base" -I "$root/tests/unit" \
-   -I /usr/include/suitesparse $ss "$here/bench_model.c" -o "$tmp/bench_model" \
-   "$build/ident/libamb_ident.a" "$build/acquisition/libamb_acq.a" "$build/acquisition/base/libamb_base.a" \
-   -lmatio -lz -lisal -lfftw3 -lklu -lumfpack -lcholmod -lsuitesparseconfig -larpack -llapacke -llapack \
-   -lopenblas -lm
+# the benchmark program is a CMake target outside `all` (tests/CMakeLists.txt): its
+# include paths and libraries come from the targets
+cmake --build "$build" -j2 --target bench_model > /dev/null
+cp "$build/tests/bench_model" "$tmp/bench_model"
 export OPENBLAS_NUM_THREADS=1
 
 run() {   # run TASK K [SOLVER]: prints "elements seconds peak_MB detail"
