@@ -138,13 +138,16 @@ static void z_values(const unbalance_sparse *r, double w, const amb_axis *ax, do
     }
 }
 
-/* The ordering, on the values at 100 rad/s with the description's axes. */
+/* The ordering: KLU the natural one (BTF only); UMFPACK on the values at 100 rad/s with
+ * the description's axes. */
 static int analyse(unbalance_sparse *r, const amb_axis *ax0)
 {
     if (!r->umf) {
         klu_l_common c;
         klu_l_defaults(&c);
-        r->klu = klu_l_analyze((SuiteSparse_long)r->n, r->p, r->i, &c);
+        /* the natural order of the chain: its fill stays in the band (plus the spans
+         * between bearing and sensor nodes); measured 6 % faster than AMD's */
+        r->klu = klu_l_analyze_given((SuiteSparse_long)r->n, r->p, r->i, NULL, NULL, &c);
         return r->klu ? AMB_OK : c.status == KLU_OUT_OF_MEMORY ? AMB_ENOMEM : AMB_ESINGULAR;
     }
     double *zx = amb_alloc(r->nnz, sizeof *zx), *zz = amb_alloc(r->nnz, sizeof *zz);

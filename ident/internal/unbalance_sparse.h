@@ -2,9 +2,11 @@
  * solver 2): Z(Omega) = K - Omega^2 M + i Omega^2 G + the bearings, on the union pattern
  * of the FE matrices and the bearing-sensor couplings, factorised at each speed.
  *
- * KLU (the default): the pattern is ordered once (BTF + AMD) in the plan; a work's first
- * speed is factorised with partial pivoting, the next ones are refactorised with the same
- * pivots (klu_zl_refactor: no search, no allocation), and factorised anew whenever the
+ * KLU (the default): the pattern is ordered once in the plan (BTF and the natural order
+ * of the chain, whose fill stays in its band); the first speed of a chunk
+ * (unbalance_par.h) is factorised with partial pivoting, the next ones are refactorised
+ * with the same pivots (klu_zl_refactor: no search, no allocation), and factorised anew
+ * whenever the
  * reciprocal pivot growth of the refactorisation falls below a tenth of the last full
  * factorisation's or a pivot is zero. UMFPACK (umf = 1) is the former path, one numeric
  * factorisation per speed, kept as the benchmark's baseline and the tests' cross-check.
