@@ -10,6 +10,7 @@
 #include "amb_base.h"
 #include "fe_dense.h"
 #include "fe_reduce.h"
+#include "unbalance_dot.h"
 #include "unbalance_par.h"
 #include "unbalance_sparse.h"
 
@@ -314,26 +315,6 @@ static int solve_dense(const unbalance_resp *p, unbalance_resp_work *w, double o
     return info == 0 ? AMB_OK : info < 0 ? AMB_EINTERNAL : AMB_ESINGULAR;
 }
 
-/* sum a[r] y[r] over n: two running sums of real and imaginary parts each, in plain
- * doubles the compiler keeps in registers (one add chain would wait on each add). */
-static double complex dot_real(const double *a, const double complex *y, size_t n)
-{
-    const double *v = (const double *)y;   /* (re, im) pairs (C11 6.2.5) */
-    double r0 = 0, i0 = 0, r1 = 0, i1 = 0;
-    size_t r = 0;
-    for (; r + 2 <= n; r += 2) {
-        r0 += a[r] * v[2 * r];
-        i0 += a[r] * v[2 * r + 1];
-        r1 += a[r + 1] * v[2 * r + 2];
-        i1 += a[r + 1] * v[2 * r + 3];
-    }
-    if (r < n) {
-        r0 += a[r] * v[2 * r];
-        i0 += a[r] * v[2 * r + 1];
-    }
-    return (r0 + r1) + I * (i0 + i1);
-}
-
 /* Columns of the right-hand side, in order: the force columns (u given: one column, the
  * unbalances' force per unit speed^2; u NULL: unit x and y forces at each table node),
  * the bearing force directions (with_amb), the damping vectors psi (sparse path).
@@ -386,8 +367,7 @@ static int solve(const unbalance_resp *p, unbalance_resp_work *w, double om, con
                 w->VY[c * nv + j] = p->u[j][0] * y[ds] + p->u[j][1] * y[ds + 1];
                 w->VY[c * nv + na + j] = p->u[j][0] * y[db] + p->u[j][1] * y[db + 1];
             }
-            for (size_t k = 0; k < p->rd; k++)
-                w->VY[c * nv + 2 * na + k] = dot_real(p->dmp->psi + k * n, y, n);
+            unbalance_dot_rows(p->dmp->psi, p->rd, n, y, w->VY + c * nv + 2 * na);
         } else {
             for (size_t q = 0; q < nr; q++) {
                 const double *row = p->sta_rows + q * n;
