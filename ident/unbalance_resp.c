@@ -367,7 +367,8 @@ static int solve(const unbalance_resp *p, unbalance_resp_work *w, double om, con
                 w->VY[c * nv + j] = p->u[j][0] * y[ds] + p->u[j][1] * y[ds + 1];
                 w->VY[c * nv + na + j] = p->u[j][0] * y[db] + p->u[j][1] * y[db + 1];
             }
-            unbalance_dot_rows(p->dmp->psi, p->rd, n, y, w->VY + c * nv + 2 * na);
+            if (p->rd)
+                unbalance_dot_rows(p->dmp->psi, p->rd, n, y, w->VY + c * nv + 2 * na);
         } else {
             for (size_t q = 0; q < nr; q++) {
                 const double *row = p->sta_rows + q * n;
