@@ -20,7 +20,18 @@
 #include "rotor_refine.h"
 #include "unbalance_resp.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SANITIZED 1
+#endif
+#endif
+#ifdef SANITIZED
+enum { NW = 100 };   /* 4 chunks: 10x slower under ASan + UBSan, the same checks */
+#else
 enum { NW = 250 };
+#endif
 
 static const char *path_in(const char *name)
 {
@@ -47,7 +58,8 @@ static void response(const fe_model *m, const fe_damping *dm, int solver, int um
 
 /* Each sample rig (as shipped, 60-100 DOF: every flexural mode damped, as the dense
  * path does, costs a solve each on the sparse path) with unbalance on its
- * first and last disk, 250 speeds from 4 to 1000 rad/s through its critical speeds:
+ * first and last disk, 250 speeds from 4 to 1000 rad/s through its critical speeds (100,
+ * to 400 rad/s, under the sanitizers):
  * KLU on 2, 3 and 8 workers gives one worker's numbers to the bit (the chunks of 32
  * speeds do not depend on the workers) and agrees with dense LAPACK and with UMFPACK
  * within 1e-9 relative, the test of unbalance_resp.h's sparse path. */
