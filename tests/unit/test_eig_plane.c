@@ -144,18 +144,25 @@ static void test_samples(void **state)
     }
 }
 
+/* The thesis rig refined 12 times (168 elements, 676 DOF) and its model. */
+static fe_model *bath_model(rotor_desc **d)
+{
+    bath_fixture f;
+    bath_fixture_init(&f, BATH_OUTBOARD);
+    assert_int_equal(rotor_refine_create(&f.d, 12, d), AMB_OK);
+    fe_model *m = NULL;
+    assert_int_equal(fe_model_create(*d, &m, NULL), AMB_OK);
+    return m;
+}
+
 /* Coupled planes (a spring between x and y at one node) or unequal ones (a spring on x
  * only): the check refuses the one-plane path and the whole model is solved, the same
  * eigenvalues as eig_sym_sparse gives for those matrices. */
 static void test_fallback(void **state)
 {
     (void)state;
-    bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     rotor_desc *d = NULL;
-    assert_int_equal(rotor_refine_create(&f.d, 12, &d), AMB_OK);
-    fe_model *m = NULL;
-    assert_int_equal(fe_model_create(d, &m, NULL), AMB_OK);
+    fe_model *m = bath_model(&d);
     double *kx = malloc(m->nnz * sizeof *kx);
     assert_true(eig_plane_applies(m, m->kx));
     for (int c = 0; c < 2; c++) {
@@ -194,12 +201,8 @@ static void test_fallback(void **state)
 static void test_odd_count(void **state)
 {
     (void)state;
-    bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     rotor_desc *d = NULL;
-    assert_int_equal(rotor_refine_create(&f.d, 12, &d), AMB_OK);
-    fe_model *m = NULL;
-    assert_int_equal(fe_model_create(d, &m, NULL), AMB_OK);
+    fe_model *m = bath_model(&d);
     size_t n = m->ndof;
     double lam[7], *vec = malloc(n * 7 * sizeof *vec), l8[8];
     assert_int_equal(eig_plane_solve(m, m->kx, -1.0, 7, lam, vec, NULL), AMB_OK);
@@ -221,12 +224,8 @@ static void test_odd_count(void **state)
 static void test_fault_injection(void **state)
 {
     (void)state;
-    bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     rotor_desc *d = NULL;
-    assert_int_equal(rotor_refine_create(&f.d, 12, &d), AMB_OK);
-    fe_model *m = NULL;
-    assert_int_equal(fe_model_create(d, &m, NULL), AMB_OK);
+    fe_model *m = bath_model(&d);
     size_t n = m->ndof;
     double lam[NW], *vec = malloc(n * NW * sizeof *vec);
     int ok = 0;
