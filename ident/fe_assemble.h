@@ -8,10 +8,10 @@
  * The equation of the free rotor spinning at Omega (rad/s) is
  *     M q'' + (C + Omega G) q' + K q = f,
  * q the 4*nnode DOFs of rotor_desc.h (node i: x, y, phi_x, phi_y at 4i..4i+3).
- * Damping C is not part of the model (fe_damping.h).  The elements are assembled as
- * triplets (cholmod_triplet -> cholmod_sparse, duplicates summed, explicit zeros kept) so
- * that the three matrices share one pattern: a combination such as K - w^2 M + i w^2 G is
- * a loop over the value arrays.
+ * Damping C is not part of the model (fe_damping.h).  The elements are added straight
+ * into the chain's block-tridiagonal pattern (explicit zeros kept; the sums a triplet
+ * list gives, to the bit), so that the three matrices share one pattern: a combination
+ * such as K - w^2 M + i w^2 G is a loop over the value arrays.
  *
  * The model borrows desc: it must outlive the model (the AMB, sensor and damping data are
  * read from it by the later stages).
