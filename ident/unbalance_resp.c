@@ -10,6 +10,8 @@
 #include "amb_base.h"
 #include "fe_dense.h"
 #include "fe_reduce.h"
+#include "unbalance_dot.h"
+#include "unbalance_par.h"
 #include "unbalance_sparse.h"
 
 struct unbalance_resp {
@@ -29,6 +31,7 @@ struct unbalance_resp {
     double beta;            /* r-axis angle of the first bearing, rad */
     int solver;             /* 1 dense full, 2 sparse UMFPACK, 3 modal */
     int sparse;             /* solver == 2 */
+    size_t nthread;         /* sparse path: workers of an evaluation (unbalance_par.h) */
     size_t rd;              /* damping columns of the sparse path (0 otherwise) */
     /* dense and modal paths: a second-order model in nc coordinates */
     fe_dense *fd;
@@ -117,6 +120,7 @@ int unbalance_resp_create(const fe_model *m, const fe_damping *dmp,
         solver = r->n <= UNBALANCE_RESP_DENSE_MAX ? 1 : 3;
     r->solver = solver;
     r->sparse = solver == 2;
+    r->nthread = o ? o->nthread : 0;
     r->dmp = dmp;
     if (!r->sparse) {
         if (solver == 1) {
@@ -311,26 +315,6 @@ static int solve_dense(const unbalance_resp *p, unbalance_resp_work *w, double o
     return info == 0 ? AMB_OK : info < 0 ? AMB_EINTERNAL : AMB_ESINGULAR;
 }
 
-/* sum a[r] y[r] over n: two running sums of real and imaginary parts each, in plain
- * doubles the compiler keeps in registers (one add chain would wait on each add). */
-static double complex dot_real(const double *a, const double complex *y, size_t n)
-{
-    const double *v = (const double *)y;   /* (re, im) pairs (C11 6.2.5) */
-    double r0 = 0, i0 = 0, r1 = 0, i1 = 0;
-    size_t r = 0;
-    for (; r + 2 <= n; r += 2) {
-        r0 += a[r] * v[2 * r];
-        i0 += a[r] * v[2 * r + 1];
-        r1 += a[r + 1] * v[2 * r + 2];
-        i1 += a[r + 1] * v[2 * r + 3];
-    }
-    if (r < n) {
-        r0 += a[r] * v[2 * r];
-        i0 += a[r] * v[2 * r + 1];
-    }
-    return (r0 + r1) + I * (i0 + i1);
-}
-
 /* Columns of the right-hand side, in order: the force columns (u given: one column, the
  * unbalances' force per unit speed^2; u NULL: unit x and y forces at each table node),
  * the bearing force directions (with_amb), the damping vectors psi (sparse path).
@@ -383,8 +367,8 @@ static int solve(const unbalance_resp *p, unbalance_resp_work *w, double om, con
                 w->VY[c * nv + j] = p->u[j][0] * y[ds] + p->u[j][1] * y[ds + 1];
                 w->VY[c * nv + na + j] = p->u[j][0] * y[db] + p->u[j][1] * y[db + 1];
             }
-            for (size_t k = 0; k < p->rd; k++)
-                w->VY[c * nv + 2 * na + k] = dot_real(p->dmp->psi + k * n, y, n);
+            if (p->rd)
+                unbalance_dot_rows(p->dmp->psi, p->rd, n, y, w->VY + c * nv + 2 * na);
         } else {
             for (size_t q = 0; q < nr; q++) {
                 const double *row = p->sta_rows + q * n;
@@ -527,6 +511,18 @@ static int eval_one(const unbalance_resp *p, unbalance_resp_work *w, const amb_a
     return apply(p, w->RY, w->VY, 1, 0, om, ax, ax, &w2, X);
 }
 
+int unbalance_resp_eval_one(const unbalance_resp *p, unbalance_resp_work *w,
+                            const amb_axis *ax, const rotor_unbalance *u, size_t nu,
+                            double om, double complex *X)
+{
+    return eval_one(p, w, ax, u, nu, om, X);
+}
+
+void unbalance_resp_work_restart(unbalance_resp_work *w)
+{
+    unbalance_sparse_work_restart(w->sw);
+}
+
 int unbalance_resp_eval(const unbalance_resp *p, unbalance_resp_work *w, const amb_axis *ax,
                         const rotor_unbalance *u, size_t nu, const double *omega, size_t nw,
                         double complex *X)
@@ -535,6 +531,8 @@ int unbalance_resp_eval(const unbalance_resp *p, unbalance_resp_work *w, const a
         ax = p->ax0;
     if (check_axes(p, ax) != AMB_OK || check_unbalance(p, u, nu) != AMB_OK)
         return AMB_EINPUT;
+    if (p->sparse)
+        return unbalance_par_eval(p, w, ax, u, nu, omega, nw, X, p->nthread);
     for (size_t k = 0; k < nw; k++) {
         int rc = eval_one(p, w, ax, u, nu, omega[k], X + k * 2 * p->nsta);
         if (rc != AMB_OK)
