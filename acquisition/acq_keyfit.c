@@ -1,6 +1,8 @@
 /* acq_keyfit.c - angle marks from key edges by a local cubic fit; key faults. */
 #include "acq_keyfit.h"
 
+#include "acq_keycens.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,6 +38,11 @@ struct acq_keyfit {
     size_t nfault;
     acq_keyfit_stats st;
     double ss;             /* s^2, sum of the scaled residuals */
+    double ssh;            /* s^2, sum of the marks' squared shift ranges */
+    int ws_ok, ws_deg;     /* the last censored fit of this run (a warm start): */
+    double ws_c[4];        /*   its polynomial, about */
+    long long ws_k;        /*   revolution ws_k at */
+    double ws_tc, ws_P;    /*   s, time ws_tc, u in periods of ws_P s */
     double grid;           /* samples, the first edge's offset from the sample grid */
     long long offgrid;     /* edges not at that offset (a key with sub-sample edges) */
 };
@@ -101,59 +108,10 @@ static int push_mark(acq_keyfit *f, double t, long long k, double omega, int sta
     return AMB_OK;
 }
 
-/* Least squares y ~ sum_j c_j u^j, j <= deg (<= 3), by the normal equations (u is
- * scaled to a few tens at most). *h00: [(X'X)^-1]_00, the leverage of a point at u = 0.
- * 0, or -1 if singular. */
 static int polyfit(const double *u, const double *y, size_t m, int deg, double c[4],
                    double *h00)
 {
-    const int nc = deg + 1;
-    double A[4][4] = { { 0 } }, b[4] = { 0 }, L[4][4] = { { 0 } };
-    for (size_t i = 0; i < m; i++) {
-        double pw[7] = { 1 };
-        for (int j = 1; j < 2 * nc - 1; j++)
-            pw[j] = pw[j - 1] * u[i];
-        for (int r = 0; r < nc; r++) {
-            b[r] += pw[r] * y[i];
-            for (int s = 0; s < nc; s++)
-                A[r][s] += pw[r + s];
-        }
-    }
-    for (int r = 0; r < nc; r++)                   /* Cholesky A = L L' */
-        for (int s = 0; s <= r; s++) {
-            double v = A[r][s];
-            for (int j = 0; j < s; j++)
-                v -= L[r][j] * L[s][j];
-            if (r == s) {
-                if (!(v > 1e-12 * A[r][r]))
-                    return -1;
-                L[r][r] = sqrt(v);
-            } else {
-                L[r][s] = v / L[s][s];
-            }
-        }
-    double z[4], e[4] = { 1, 0, 0, 0 };
-    for (int pass = 0; pass < 2; pass++) {         /* solve for b, then for e0 */
-        const double *rhs = pass ? e : b;
-        for (int r = 0; r < nc; r++) {
-            double v = rhs[r];
-            for (int j = 0; j < r; j++)
-                v -= L[r][j] * z[j];
-            z[r] = v / L[r][r];
-        }
-        for (int r = nc - 1; r >= 0; r--) {
-            double v = z[r];
-            for (int j = r + 1; j < nc; j++)
-                v -= L[j][r] * z[j];
-            z[r] = v / L[r][r];
-        }
-        if (pass)
-            *h00 = z[0];
-        else
-            for (int j = 0; j < 4; j++)
-                c[j] = j < nc ? z[j] : 0.0;
-    }
-    return 0;
+    return acq_keycens_polyfit(u, y, NULL, m, deg, c, h00);
 }
 
 static double pval(const double c[4], double u)
@@ -227,6 +185,48 @@ static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, s
     return 0;
 }
 
+/* 1 if every edge so far lies on one sample grid: a sampled step (acq_keycens.h) */
+static int gridded(const acq_keyfit *f)
+{
+    return f->p.fs_hz > 0 && f->offgrid == 0 && f->st.nedge >= 5;
+}
+
+/* The last censored fit p(u) about (ws_k, ws_tc, ws_P) in this mark's coordinates:
+ * p(a + b v) - (kc - ws_k), a = (tc - ws_tc) / ws_P, b = Pc / ws_P. */
+static void warm_start(const acq_keyfit *f, long long kc, double tc, double Pc, double s[4])
+{
+    const double *c = f->ws_c, a = (tc - f->ws_tc) / f->ws_P, b = Pc / f->ws_P;
+    s[0] = c[0] + a * (c[1] + a * (c[2] + a * c[3])) - (double)(kc - f->ws_k);
+    s[1] = b * (c[1] + a * (2.0 * c[2] + 3.0 * a * c[3]));
+    s[2] = b * b * (c[2] + 3.0 * a * c[3]);
+    s[3] = b * b * b * c[3];
+}
+
+/* A gridded key's window lo..hi, fitted by least squares in c: the interval-censored
+ * fit instead (each edge within half a sample of its time), and the range of time
+ * shifts (s) the samples leave open in *shift. */
+static void censor(acq_keyfit *f, long long kc, double tc, double Pc, size_t lo, size_t hi,
+                   int deg, double c[4], double *shift)
+{
+    double u[BUFN], y[BUFN], work[4 * BUFN], sh, s[4];
+    const size_t m = hi - lo + 1;
+    if ((int)m < deg + 2)
+        return;
+    for (size_t i = 0; i < m; i++) {
+        u[i] = (f->t[lo + i] - tc) / Pc;
+        y[i] = (double)(f->k[lo + i] - kc);
+    }
+    const int warm = f->ws_ok && f->ws_deg == deg;
+    if (warm)
+        warm_start(f, kc, tc, Pc, s);
+    if (acq_keycens_fit(u, y, m, deg, 0.5 / (f->p.fs_hz * Pc), warm ? s : NULL, c, &sh,
+                        work) == 0) {
+        *shift = sh * Pc;
+        memcpy(f->ws_c, c, sizeof f->ws_c);
+        f->ws_ok = 1, f->ws_deg = deg, f->ws_k = kc, f->ws_tc = tc, f->ws_P = Pc;
+    }
+}
+
 static int cmp_dbl(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -247,10 +247,9 @@ static int cmp_dbl(const void *a, const void *b)
 static double scatter_ref(const acq_keyfit *f)
 {
     double q = f->p.fs_hz > 0 ? 1.0 / (f->p.fs_hz * sqrt(12.0)) : INFINITY;
-    int gridded = f->p.fs_hz > 0 && f->offgrid == 0 && f->st.nedge >= 5;
     if (f->st.nresid >= 10)
-        return gridded ? fmax(f->st.scatter_s, q) : f->st.scatter_s;
-    if (gridded)
+        return gridded(f) ? fmax(f->st.scatter_s, q) : f->st.scatter_s;
+    if (gridded(f))
         return q;
     double d4[BUFN];
     size_t m = 0;
@@ -338,7 +337,10 @@ static int emit_mark(acq_keyfit *f, long long kc)
         hi = lo + 1;
         fitted = fit_window(f, kc, tc, Pc, lo, hi, c, &h00, &deg, &s2) == 0;
     }
-    double tk = tc, w = TWO_PI / Pc;
+    double tk = tc, w = TWO_PI / Pc, cls[4], shift = 0;
+    memcpy(cls, c, sizeof cls);
+    if (fitted && gridded(f) && hi > lo)
+        censor(f, kc, tc, Pc, lo, hi, deg, c, &shift);
     if (fitted) {
         double x = 0;
         for (int it = 0; it < 30; it++) {
@@ -352,12 +354,15 @@ static int emit_mark(acq_keyfit *f, long long kc)
             w = TWO_PI * pder(c, x) / Pc;
         }
         if (real && (int)(hi - lo + 1) >= deg + 3 && h00 < 0.95) {
-            double r = -c[0] / c[1] * Pc;          /* the edge's own residual, s */
+            double r = -cls[0] / cls[1] * Pc;      /* the edge's own residual, s */
             f->ss += r * r / (1.0 - h00);
             f->st.nresid++;
             f->st.scatter_s = sqrt(f->ss / (double)f->st.nresid);
         }
     }
+    f->ssh += shift * shift;
+    f->st.nloose += shift * f->p.fs_hz > 0.5;
+    f->st.angle_sd_s = sqrt(f->ssh / 12.0 / (double)(f->st.nknot + 1));
     int start = !f->run_started;
     f->run_started = 1;
     return push_mark(f, tk, kc, w, start);
@@ -427,6 +432,7 @@ static void start_run(acq_keyfit *f, double t)
     f->n = 1;
     f->run_started = 0;
     f->have_pred = 0;
+    f->ws_ok = 0;
 }
 
 /* Predicted time of revolution k_newest + j (j >= 1) from the last edges. */

@@ -91,6 +91,12 @@ typedef struct acq_keyfit_stats {
     long long nfault[4];    /* by acq_key_fault_kind */
     long long nresid;       /* edges in the scatter estimate */
     double scatter_s;       /* s rms, edge timing scatter about the fit (NaN: none) */
+    double angle_sd_s;      /* s rms over the marks, the time error a sampled step key's
+                               quantisation leaves in them: the range of shifts the
+                               censored fit leaves open / sqrt 12 (acq_keycens.h); 0
+                               for a key with sub-sample edges */
+    long long nloose;       /* marks with more than half a sample of that range left (a
+                               speed at a whole number of samples per revolution) */
 } acq_keyfit_stats;
 
 typedef struct acq_keyfit_mark {

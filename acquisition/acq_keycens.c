@@ -1,0 +1,241 @@
+/* acq_keycens.c - plain and interval-censored polynomial fits of key edges. */
+#include "acq_keycens.h"
+
+#include <math.h>
+#include <string.h>
+
+#define LAMBDA 1e-4       /* weight of the distance from the mid-points inside intervals */
+#define MAXIT 30           /* Newton steps at most */
+#define HF 1.02            /* the centre's intervals: h HF (a strictly feasible start) */
+
+
+/* The normal equations A c = b, A_rs = S[r + s] (r, s <= deg), by Cholesky; *h00 =
+ * [A^-1]_00. 0, or -1 if singular. */
+static int solve_normal(const double S[7], const double b[4], int deg, double c[4],
+                        double *h00)
+{
+    const int nc = deg + 1;
+    double L[4][4] = { { 0 } };
+    for (int r = 0; r < nc; r++)                   /* Cholesky A = L L' */
+        for (int s = 0; s <= r; s++) {
+            double v = S[r + s];
+            for (int j = 0; j < s; j++)
+                v -= L[r][j] * L[s][j];
+            if (r == s) {
+                if (!(v > 1e-12 * S[2 * r]))
+                    return -1;
+                L[r][r] = sqrt(v);
+            } else {
+                L[r][s] = v / L[s][s];
+            }
+        }
+    double z[4], e[4] = { 1, 0, 0, 0 };
+    for (int pass = 0; pass < 2; pass++) {         /* solve for b, then for e0 */
+        const double *rhs = pass ? e : b;
+        for (int r = 0; r < nc; r++) {
+            double v = rhs[r];
+            for (int j = 0; j < r; j++)
+                v -= L[r][j] * z[j];
+            z[r] = v / L[r][r];
+        }
+        for (int r = nc - 1; r >= 0; r--) {
+            double v = z[r];
+            for (int j = r + 1; j < nc; j++)
+                v -= L[j][r] * z[j];
+            z[r] = v / L[r][r];
+        }
+        if (pass)
+            *h00 = z[0];
+        else
+            for (int j = 0; j < 4; j++)
+                c[j] = j < nc ? z[j] : 0.0;
+    }
+    return 0;
+}
+
+int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_t m,
+                        int deg, double c[4], double *h00)
+{
+    double S[7] = { 0 }, b[4] = { 0 };
+    for (size_t i = 0; i < m; i++) {            /* the moments sum w u^j, sum w y u^j */
+        const double x = u[i], p0 = w ? w[i] : 1.0, p1 = p0 * x, p2 = p1 * x, p3 = p2 * x;
+        const double yy = y[i];
+        S[0] += p0, S[1] += p1, S[2] += p2, S[3] += p3;
+        S[4] += p3 * x, S[5] += p3 * x * x, S[6] += p3 * x * x * x;
+        b[0] += p0 * yy, b[1] += p1 * yy, b[2] += p2 * yy, b[3] += p3 * yy;
+    }
+    return solve_normal(S, b, deg, c, h00);
+}
+
+static double pval(const double c[4], double u)
+{
+    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
+}
+
+static double pder(const double c[4], double u)
+{
+    return c[1] + u * (2.0 * c[2] + u * 3.0 * c[3]);
+}
+
+/* The loss at c (sum over the edges), and each edge's time offset delta_i, its slope
+ * d_i; INFINITY if the curve does not rise at an edge. */
+static double loss(const double *u, const double *y, size_t m, double h, const double c[4],
+                   double *delta, double *d)
+{
+    double s = 0;
+    for (size_t i = 0; i < m; i++) {
+        d[i] = pder(c, u[i]);
+        if (!(d[i] > 0))
+            return INFINITY;
+        delta[i] = (y[i] - pval(c, u[i])) / d[i];
+        double a = fabs(delta[i]), o = a > h ? a - h : 0.0;
+        s += o * o + LAMBDA * delta[i] * delta[i];
+    }
+    return s;
+}
+
+/* The centre's Newton system at c, in revolutions: edge i's residual e_i = y_i - p(u_i)
+ * must lie strictly inside +-hd_i (its interval, H times the slope p' there); with the
+ * barrier's derivatives g, hh in e (de/dc_j = -u^j) the step's normal equations
+ * (H'' dc = -grad) have the moments S_j = sum hh u^j and rhs_j = sum g u^j. The
+ * residuals in *e. 0, or -1 if an edge is not strictly inside. */
+static int newton_system(const double *u, const double *y, const double *hd, size_t m,
+                         const double c[4], double *e, double S[7], double rhs[4])
+{
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
+    double r0 = 0, r1 = 0, r2 = 0, r3 = 0, slack = INFINITY;
+    for (size_t i = 0; i < m; i++) {
+        const double x = u[i], ei = y[i] - pval(c, x), a = hd[i] - ei, b = hd[i] + ei;
+        const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
+        const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
+        const double sl = a < b ? a : b;
+        e[i] = ei;
+        slack = sl < slack ? sl : slack;
+        s0 += w, s1 += w * x, s2 += w * x2, s3 += w * x3;
+        s4 += w * x2 * x2, s5 += w * x2 * x3, s6 += w * x3 * x3;
+        r0 += g, r1 += g * x, r2 += g * x2, r3 += g * x3;
+    }
+    S[0] = s0, S[1] = s1, S[2] = s2, S[3] = s3, S[4] = s4, S[5] = s5, S[6] = s6;
+    rhs[0] = r0, rhs[1] = r1, rhs[2] = r2, rhs[3] = r3;
+    return slack > 0 && isfinite(s0) ? 0 : -1;
+}
+
+/* The analytic centre of {|e_i| < hd_i}: the minimum of the barrier
+ * -sum_i log(hd_i - e_i) + log(hd_i + e_i), from the strictly feasible c, by Newton
+ * damped as for a self-concordant barrier (step 1 / (1 + lambda) while the Newton
+ * decrement lambda >= 1/4), halved if an edge would leave its interval; until lambda^2 <
+ * 1e-10 (quadratic convergence: what is left after the last step is of the order of its
+ * square). 0 with the residuals e at the result, or -1 if c is not strictly feasible. */
+static int centre(const double *u, const double *y, const double *hd, size_t m, int deg,
+                  double c[4], double *e)
+{
+    double S[7], rhs[4];
+    if (newton_system(u, y, hd, m, c, e, S, rhs) != 0)
+        return -1;
+    for (int it = 0; it < MAXIT; it++) {
+        double dc[4], h00, cn[4], lam2 = 0;
+        if (solve_normal(S, rhs, deg, dc, &h00) != 0)
+            break;
+        for (int j = 0; j < 4; j++)                /* dc' H'' dc = dc' rhs */
+            lam2 += dc[j] * rhs[j];
+        double step = lam2 >= 0.0625 ? 1.0 / (1.0 + sqrt(lam2)) : 1.0;
+        int ok = 0;
+        for (int ls = 0; ls < 40 && !ok; ls++, step *= 0.5) {
+            for (int j = 0; j < 4; j++)
+                cn[j] = c[j] + step * dc[j];
+            ok = newton_system(u, y, hd, m, cn, e, S, rhs) == 0;
+        }
+        if (!ok)
+            return newton_system(u, y, hd, m, c, e, S, rhs) == 0 ? 0 : -1;
+        memcpy(c, cn, sizeof cn);
+        if (lam2 < 1e-10)
+            break;
+    }
+    return 0;
+}
+
+/* The flat-bottomed loss's minimum by Newton on the pieces: with the edges outside their
+ * intervals as the active set, the loss is the quadratic sum_i w_i (delta_i - s_i)^2
+ * (inside: w = lambda, s = 0; outside: w = 1 + lambda, s = h sign(delta_i) /
+ * (1 + lambda)), delta_i linear in c through the slope d_i: a weighted fit of
+ * y_i - s_i d_i with weights w_i / d_i^2. Repeated until the active set stays; the best
+ * iterate is kept in c. 0, or -1 if c does not rise at every edge. */
+static int flat_bottom(const double *u, const double *y, size_t m, int deg, double h,
+                       double c[4], double *delta, double *d, double *wt)
+{
+    double best[4], cur[4];
+    memcpy(cur, c, sizeof cur);
+    double fbest = loss(u, y, m, h, cur, delta, d);
+    if (!isfinite(fbest))
+        return -1;
+    memcpy(best, cur, sizeof best);
+    size_t nout_prev = (size_t)-1;
+    double sig_prev = NAN;
+    for (int it = 0; it < MAXIT; it++) {
+        size_t nout = 0;
+        double sig = 0;                             /* a signature of the active set */
+        for (size_t i = 0; i < m; i++) {
+            double a = fabs(delta[i]), w = LAMBDA, s = 0;
+            if (a > h) {
+                w = 1.0 + LAMBDA;
+                s = h * (delta[i] > 0 ? 1.0 : -1.0) / (1.0 + LAMBDA);
+                nout++;
+                sig += (double)(i + 1) * (delta[i] > 0 ? 1.0 : -0.5);
+            }
+            wt[i] = w / (d[i] * d[i]);
+            delta[i] = y[i] - s * d[i];             /* the target, in revolutions */
+        }
+        if (nout == nout_prev && sig == sig_prev)
+            break;
+        nout_prev = nout;
+        sig_prev = sig;
+        double h00;
+        if (acq_keycens_polyfit(u, delta, wt, m, deg, cur, &h00) != 0)
+            break;
+        double fc = loss(u, y, m, h, cur, delta, d);
+        if (!isfinite(fc))
+            break;
+        if (fc < fbest) {
+            fbest = fc;
+            memcpy(best, cur, sizeof best);
+        }
+    }
+    memcpy(c, best, sizeof best);
+    return isfinite(loss(u, y, m, h, c, delta, d)) ? 0 : -1;
+}
+
+int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
+                    const double *start, double c[4], double *shift, double *work)
+{
+    double *delta = work, *d = work + m, *hd = work + 2 * m, *wt = work + 3 * m, cc[4];
+    if (!(h > 0))
+        return -1;
+    for (size_t i = 0; i < m; i++) {                /* the intervals in revolutions */
+        hd[i] = HF * h * pder(c, u[i]);
+        if (!(hd[i] > 0))
+            return -1;
+    }
+    memcpy(cc, start ? start : c, sizeof cc);
+    if (!(start && centre(u, y, hd, m, deg, cc, delta) == 0)) {
+        memcpy(cc, start ? start : c, sizeof cc);
+        if (flat_bottom(u, y, m, deg, h, cc, delta, d, wt) != 0) {
+            memcpy(cc, c, sizeof cc);                 /* a start that did not rise */
+            if (!start || flat_bottom(u, y, m, deg, h, cc, delta, d, wt) != 0)
+                return -1;
+        }
+        double cf[4];                               /* exact edges: the centre */
+        memcpy(cf, cc, sizeof cf);
+        if (centre(u, y, hd, m, deg, cf, delta) == 0)
+            memcpy(cc, cf, sizeof cc);
+    }
+    memcpy(c, cc, sizeof cc);
+    double qlo = 1, qhi = 0;
+    for (size_t i = 0; i < m; i++) {
+        double q = ((y[i] - pval(c, u[i])) / pder(c, u[i]) + h) / (2.0 * h);
+        q = q < 0 ? 0 : q > 1 ? 1 : q;
+        qlo = q < qlo ? q : qlo;
+        qhi = q > qhi ? q : qhi;
+    }
+    *shift = 2.0 * h * (1.0 - (qhi > qlo ? qhi - qlo : 0.0));
+    return 0;
+}

@@ -1,0 +1,64 @@
+/* acq_keycens.h - polynomial fits of key edges, plain and interval-censored
+ * (docs/signals.md, "Key edges and angle").
+ *
+ * A key sampled as a 0/5 V step is only known to lie in one sample interval: the
+ * detector puts the edge half-way between the last low and the first high sample, and
+ * the true edge lies within half a sample of that. Least squares on those mid-points
+ * averages the quantisation errors, which only works where the edges' positions within
+ * their sample intervals vary from edge to edge. Near a whole (or simple fractional)
+ * number of samples per revolution they drift slowly or not at all, and the local
+ * average of the error is then a bias that wanders over hundreds of revolutions.
+ *
+ * The censored fit uses what the samples say: edge i's true time lies in
+ * [u_i - h, u_i + h]. With p the polynomial of revolution count against time and
+ * delta_i = (y_i - p(u_i)) / p'(u_i) the model's time of revolution y_i minus u_i, it
+ * first minimises the convex, piecewise quadratic
+ *
+ *     sum_i  max(|delta_i| - h, 0)^2 + lambda delta_i^2,     lambda = 1e-4,
+ *
+ * whose minimiser is (up to lambda) the point of the feasible set (every edge inside its
+ * interval) nearest the least-squares fit: exact edges pin the curve where their
+ * positions vary, and where they do not (an exactly commensurate speed) it stays at the
+ * least-squares fit. A jittered key (edges outside their intervals) gives a
+ * flat-bottomed, symmetric loss: still unbiased. Solved by Newton on the pieces (active
+ * set: the edges outside their intervals), a few iterations. Where that point leaves
+ * the edges inside their intervals it is moved to the feasible set's centre (below).
+ *
+ * The information left: the whole curve can be moved in time by any shift that keeps
+ * every edge inside its interval. With q_i in [0, 1] each edge's place in its interval
+ * at the solution, that range is 2 h (1 - (max q - min q)): near 0 when the positions
+ * vary over the window, the whole sample (2 h) at an exactly commensurate speed, where
+ * the samples cannot tell where in the sample the edges are.
+ */
+#ifndef ACQ_KEYCENS_H
+#define ACQ_KEYCENS_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Weighted least squares y ~ sum_j c_j u^j, j <= deg (<= 3), by the normal equations (u
+ * scaled to a few tens at most); w NULL: all weights 1. *h00: [(X'WX)^-1]_00 (the
+ * leverage of a point at u = 0 for unit weights). 0, or -1 if singular. */
+int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_t m,
+                        int deg, double c[4], double *h00);
+
+/* The censored fit above of the m edges (u_i, y_i), intervals u_i +- h (h > 0), degree
+ * deg; c holds the least-squares fit on entry and the censored one on return. Where the
+ * edges are consistent with exact ones (the loss's minimum leaves none of them more
+ * than 2 % of h outside its interval), the result is the analytic centre of the
+ * feasible set with the intervals widened by 2 % (the minimum of the log barrier
+ * -sum log(H - delta_i) + log(H + delta_i), H = 1.02 h): a point in the middle of all
+ * the curves the samples allow, not one on its edge. start: NULL, or a guess in the same
+ * coordinates (the last mark's result moved to this one: fewer iterations, the same
+ * result). *shift: the range of time shifts (u units) that keep every edge in its
+ * interval (0 .. 2 h). work: 4 m doubles. 0, or -1 if the fit failed (c unchanged). */
+int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
+                    const double *start, double c[4], double *shift, double *work);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
