@@ -250,6 +250,8 @@ void acq_angle_stats_get(const acq_angle *a, acq_angle_stats *st)
         memcpy(st->nfault, ks.nfault, sizeof st->nfault);
         st->nresid = ks.nresid;
         st->scatter_s = ks.scatter_s;
+        st->angle_sd_s = ks.angle_sd_s;
+        st->nloose = ks.nloose;
     }
 }
 

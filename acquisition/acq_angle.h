@@ -72,6 +72,10 @@ typedef struct acq_angle_stats {
     long long nfault[4];  /* key faults by acq_key_fault_kind (key mode) */
     long long nresid;  /* key edges in the scatter estimate */
     double scatter_s;  /* s rms, key edge timing scatter about the smooth fit (NaN: none) */
+    double angle_sd_s; /* s rms over the knots, the time error a sampled step key's
+                          quantisation may leave in them (acq_keyfit.h); 0 otherwise */
+    long long nloose;  /* knots whose key edges all sit at nearly one place in their
+                          samples (a commensurate speed): known to about a sample only */
 } acq_angle_stats;
 
 typedef struct acq_angle acq_angle;   /* opaque */

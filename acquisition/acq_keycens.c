@@ -6,6 +6,7 @@
 
 #define LAMBDA 1e-4       /* weight of the distance from the mid-points inside intervals */
 #define MAXIT 30           /* Newton steps at most */
+#define NBIN 64            /* bins of the place within a sample (the gap's resolution) */
 #define HF 1.02            /* the centre's intervals: h HF (a strictly feasible start) */
 
 
@@ -215,6 +216,9 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
         if (!(hd[i] > 0))
             return -1;
     }
+    double ls[4], h00;                              /* the straight line: places below */
+    if (acq_keycens_polyfit(u, y, NULL, m, 1, ls, &h00) != 0 || !(ls[1] > 0))
+        memcpy(ls, c, sizeof ls);
     memcpy(cc, start ? start : c, sizeof cc);
     if (!(start && centre(u, y, hd, m, deg, cc, delta) == 0)) {
         memcpy(cc, start ? start : c, sizeof cc);
@@ -229,13 +233,18 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
             memcpy(cc, cf, sizeof cc);
     }
     memcpy(c, cc, sizeof cc);
-    double qlo = 1, qhi = 0;
+    unsigned char bin[NBIN] = { 0 };                /* the edges' places in their samples */
     for (size_t i = 0; i < m; i++) {
-        double q = ((y[i] - pval(c, u[i])) / pder(c, u[i]) + h) / (2.0 * h);
-        q = q < 0 ? 0 : q > 1 ? 1 : q;
-        qlo = q < qlo ? q : qlo;
-        qhi = q > qhi ? q : qhi;
+        double q = ((y[i] - pval(ls, u[i])) / pder(ls, u[i]) + h) / (2.0 * h);
+        q -= floor(q);                              /* on the circle: 0 and 1 meet */
+        int b = (int)(q * NBIN);
+        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
     }
-    *shift = 2.0 * h * (1.0 - (qhi > qlo ? qhi - qlo : 0.0));
+    int run = 0, best = 0;
+    for (int b = 0; b < 2 * NBIN; b++) {            /* the longest run of empty bins */
+        run = bin[b % NBIN] ? 0 : run + 1;
+        best = run > best ? run : best;
+    }
+    *shift = 2.0 * h * fmin(1.0, (double)(best + 1) / NBIN);
     return 0;
 }

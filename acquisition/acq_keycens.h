@@ -24,11 +24,15 @@
  * set: the edges outside their intervals), a few iterations. Where that point leaves
  * the edges inside their intervals it is moved to the feasible set's centre (below).
  *
- * The information left: the whole curve can be moved in time by any shift that keeps
- * every edge inside its interval. With q_i in [0, 1] each edge's place in its interval
- * at the solution, that range is 2 h (1 - (max q - min q)): near 0 when the positions
- * vary over the window, the whole sample (2 h) at an exactly commensurate speed, where
- * the samples cannot tell where in the sample the edges are.
+ * The information left: where the edges' places within their samples (the time of each
+ * edge on the least-squares straight line through the window, against its sample
+ * interval: q_i in [0, 1), a point on a circle) leave a gap G, the curve can move by up
+ * to G samples without any edge leaving its interval (found from 64 bins). The straight
+ * line, not the censored cubic, which bends to pass the few edges that pin it (an edge
+ * exactly on a sample, read a sample late) and so spreads the places of the others. Over a window whose speed sweeps through many sample phases G
+ * is a few 1/64; at an exactly commensurate speed (a whole number of samples per
+ * revolution, constant) every edge sits at the same place, G = 1: the samples cannot
+ * tell where in the sample the edges are, and the mark is only known to a sample.
  */
 #ifndef ACQ_KEYCENS_H
 #define ACQ_KEYCENS_H
@@ -53,8 +57,8 @@ int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_
  * -sum log(H - delta_i) + log(H + delta_i), H = 1.02 h): a point in the middle of all
  * the curves the samples allow, not one on its edge. start: NULL, or a guess in the same
  * coordinates (the last mark's result moved to this one: fewer iterations, the same
- * result). *shift: the range of time shifts (u units) that keep every edge in its
- * interval (0 .. 2 h). work: 4 m doubles. 0, or -1 if the fit failed (c unchanged). */
+ * result). *shift: G 2 h (u units), the gap above: the time the curve may move by
+ * without an edge leaving its interval. work: 4 m doubles. 0, or -1 if the fit failed (c unchanged). */
 int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
                     const double *start, double c[4], double *shift, double *work);
 

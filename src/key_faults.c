@@ -27,6 +27,9 @@ int key_faults_from(key_faults *kf, const acq_angle_stats *st, const acq_key_fau
     memcpy(kf->n, st->nfault, sizeof kf->n);
     kf->nresid = st->nresid;
     kf->scatter_s = st->scatter_s;
+    kf->nmark = st->nknot;
+    kf->angle_sd_s = st->angle_sd_s;
+    kf->nloose = st->nloose;
     if (nlist == 0)
         return AMB_OK;
     if (!(kf->list = malloc(nlist * sizeof *kf->list)))
@@ -64,8 +67,9 @@ int key_faults_merge(key_faults *a, const key_faults *b)
     if (!a->have_key) {
         key_faults_release(a);
         return key_faults_from(a, &(acq_angle_stats){ .nfault = { b->n[0], b->n[1], b->n[2],
-                               b->n[3] }, .nresid = b->nresid, .scatter_s = b->scatter_s },
-                               b->list, b->nlist);
+                               b->n[3] }, .nresid = b->nresid, .scatter_s = b->scatter_s,
+                               .nknot = b->nmark, .angle_sd_s = b->angle_sd_s,
+                               .nloose = b->nloose }, b->list, b->nlist);
     }
     if (b->nlist) {
         acq_key_fault *l = realloc(a->list, (a->nlist + b->nlist) * sizeof *l);
@@ -84,6 +88,12 @@ int key_faults_merge(key_faults *a, const key_faults *b)
                                             (double)n)
                                      : b->scatter_s;
     a->nresid = n;
+    long long nm = a->nmark + b->nmark;
+    if (nm > 0)
+        a->angle_sd_s = sqrt((a->angle_sd_s * a->angle_sd_s * (double)a->nmark +
+                              b->angle_sd_s * b->angle_sd_s * (double)b->nmark) / (double)nm);
+    a->nmark = nm;
+    a->nloose += b->nloose;
     return AMB_OK;
 }
 
@@ -102,6 +112,12 @@ void key_faults_print(FILE *f, const char *indent, const key_faults *kf)
         fprintf(f, "timing scatter -");
     else
         fprintf(f, "timing scatter %.1f us rms about the smooth fit", kf->scatter_s * 1e6);
+    if (kf->angle_sd_s > 0)
+        fprintf(f, ", angle %.1f us rms left by its sampling", kf->angle_sd_s * 1e6);
+    if (kf->nloose > 0)
+        fprintf(f, " (%lld revolution%s at a commensurate speed, a whole number of samples "
+                "per revolution: the edges all at one place in their samples, the angle "
+                "known to a sample only)", kf->nloose, kf->nloose == 1 ? "" : "s");
     if (nf == 0) {
         fprintf(f, "; no faults\n");
         return;
@@ -129,6 +145,8 @@ json_t *key_faults_json(const key_faults *kf)
     }
     json_object_set_new(o, "scatter_us", isnan(kf->scatter_s) ? json_null()
                                                               : json_real(kf->scatter_s * 1e6));
+    json_object_set_new(o, "angle_sd_us", json_real(kf->angle_sd_s * 1e6));
+    json_object_set_new(o, "commensurate_revs", json_integer(kf->nloose));
     for (int k = 0; k < 4; k++)
         json_object_set_new(o, NAMES[k], json_integer(kf->n[k]));
     for (size_t i = 0; i < kf->nlist; i++)

@@ -16,6 +16,10 @@ typedef struct key_faults {
     long long n[4];             /* faults by acq_key_fault_kind */
     long long nresid;           /* edges in the scatter estimate */
     double scatter_s;           /* s rms, key edge timing scatter about the fit (NaN: none) */
+    long long nmark;            /* angle marks */
+    double angle_sd_s;          /* s rms over the marks, the angle's time error the key's
+                                   sampling may leave (acq_angle_stats) */
+    long long nloose;           /* marks at a commensurate speed, known to a sample only */
     acq_key_fault *list;        /* nlist listed faults (owned) */
     size_t nlist;
 } key_faults;
@@ -38,7 +42,7 @@ const char *key_fault_name(acq_key_fault_kind k);
 void key_faults_print(FILE *f, const char *indent, const key_faults *kf);
 /* The same for run number `run` of a multi-log report: "  run 2 key ..." lines. */
 void key_faults_print_run(FILE *f, size_t run, const key_faults *kf);
-/* {"scatter_us": x|null, "spurious": n, "double": n, "missed": n, "jump": n,
+/* {"scatter_us": x|null, "angle_sd_us": x, "commensurate_revs": n, "spurious": n, "double": n, "missed": n, "jump": n,
  *  "list": [{"t_s": t, "kind": "missed"}, ...]}; NULL without a key. */
 struct json_t *key_faults_json(const key_faults *kf);
 /* key_faults_json, or JSON null without a key (never NULL unless out of memory). */
