@@ -115,8 +115,8 @@ void key_faults_print(FILE *f, const char *indent, const key_faults *kf)
     if (kf->angle_sd_s > 0)
         fprintf(f, ", angle %.1f us rms left by its sampling", kf->angle_sd_s * 1e6);
     if (kf->nloose > 0)
-        fprintf(f, " (%lld revolution%s at a commensurate speed, a whole number of samples "
-                "per revolution: the edges all at one place in their samples, the angle "
+        fprintf(f, " (%lld revolution%s whose key edges all sit at one place in their "
+                "samples, as at a whole number of samples per revolution: the angle there "
                 "known to a sample only)", kf->nloose, kf->nloose == 1 ? "" : "s");
     if (nf == 0) {
         fprintf(f, "; no faults\n");

@@ -57,15 +57,8 @@ add_test(NAME check.sizes COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check/size
 add_test(NAME check.layers COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check/layers.py
   ${PROJECT_SOURCE_DIR})
 
-# Issue 11 asks the whole-response residual of Method 2 to be at most 1.1 x the noise on
-# step-key run-ups with the smoothed angle; measured 1.20-1.21 (1.22 before the key fit's
-# run-up start was fixed). Measured cause: with 0 noise, single-revolution phases of a
-# step-key log differ from the ideal key's by 0.18 deg rms, +-0.15-0.2 deg means over
-# hundreds of revolutions: the smoothing window's own error (1.5 sigma / sqrt(N), 0.02-
-# 0.03 sample at N about 300 edges), independent of the noise (the excess over the noise
-# is 0.18 um at 1.5 and at 0.5 um noise), so not a bias and not reached by wider windows
-# (tried: 400 revolutions, 16 s: 1.21). What is left: the falling edges (a second,
-# independent measurement per revolution) or the angle error in the noise model. The
-# test stays as written and is shown as disabled (ctest lists it as "Not Run
-# (Disabled)"); the program itself runs by hand: build/tests/test_ident_ratio.
-set_tests_properties(unit.test_ident_ratio PROPERTIES DISABLED TRUE)
+# keyangle (issue 11): unit.test_ident_ratio runs again. The whole-response residual of
+# Method 2 on step-key run-ups was 1.20-1.21 x the noise with a least-squares fit of the
+# key's mid-point edge times (their quantisation error, correlated over hundreds of
+# revolutions, left 0.18 deg rms in the 1X phases); with the interval-censored fit of the
+# edges (acquisition/acq_keycens.h) it is 1.026 (measured; the ideal key: 1.00-1.02).

@@ -31,7 +31,7 @@ cp "$TMP/out" "$TMP/ic.json"
 expect_status 0 "$A" info "$R" "$TMP/faulty.csv" --json
 cp "$TMP/out" "$TMP/if.json"
 expect_status 0 "$A" info "$R" "$TMP/faulty.csv"
-expect_grep '^  key +timing scatter [0-9.]+ us rms about the smooth fit; 2 faults \(1 spurious, 0 double, 1 missed, 0 jump\)' "$TMP/out"
+expect_grep '^  key +timing scatter [0-9.]+ us rms about the smooth fit, angle [0-9.]+ us rms left by its sampling.*; 2 faults \(1 spurious, 0 double, 1 missed, 0 jump\)' "$TMP/out"
 expect_grep 'fault +t = [0-9.]+ s +spurious pulse \(dropped\)' "$TMP/out"
 expect_grep 'fault +t = [0-9.]+ s +missed pulse \(re-inserted from the fit\)' "$TMP/out"
 python3 - "$TMP/ic.json" "$TMP/if.json" "$TS" <<'PY' || fail "info: faults or revolutions"
