@@ -33,8 +33,15 @@
  * edge's own speed (the fit's slope there). A key whose edges all lie on one sample grid
  * (a sampled step) has its quantisation T/sqrt(12) as the scatter's floor.
  *
- * The key's timing scatter is the rms of each edge's residual from its own fit, divided
- * by sqrt(1 - leverage) (so it estimates sigma, not the smaller residual).
+ * A key whose edges all lie on one sample grid (a sampled 0/5 V step) has each edge known
+ * to one sample interval: the window's least-squares cubic is then replaced by the
+ * interval-censored fit of acq_keycens.h (the centre of the cubics that keep every edge
+ * within half a sample of its time), started from the last mark's; the gap the edges'
+ * places within their samples leave gives what the sampling leaves of the mark's error
+ * (stats angle_sd_s, nloose: the whole sample at an exactly commensurate speed).
+ *
+ * The key's timing scatter is the rms of each edge's residual from its own least-squares
+ * fit, divided by sqrt(1 - leverage) (so it estimates sigma, not the smaller residual).
  *
  * Faults. Each new edge is checked against the prediction of a quadratic through the
  * last (up to 8) edges of the run, with a tolerance of max(10 % of a period, 6 samples):

@@ -148,7 +148,10 @@ static int simdata_make(const simset *set, simdata *s)
          * identification to the noise limit (residual within 1.1 x noise, ks to its
          * interval); with the sampled step key and the smoothed angle the residual is
          * 1.08-1.26 x noise and ks is biased ~1.4 % at 2.5 kHz (the angle's slowly
-         * varying error, 0.05 sample rms), which is issue 11's open part */
+         * varying error, 0.05 sample rms) with a least-squares key fit; the censored
+         * key fit (acq_keycens.h) brings the coverage set (5 kHz, 1.5 um) to 1.03, but
+         * at 2.5 kHz its marks still wander by 0.01-0.03 sample, more than 0.1 um of
+         * sensor noise explains */
         o.key_model = set->step_key ? SIM_KEY_STEP : SIM_KEY_IDEAL;
         simulate *sim = NULL;
         synvec_pipe *pipe = NULL;
