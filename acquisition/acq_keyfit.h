@@ -33,8 +33,15 @@
  * edge's own speed (the fit's slope there). A key whose edges all lie on one sample grid
  * (a sampled step) has its quantisation T/sqrt(12) as the scatter's floor.
  *
- * The key's timing scatter is the rms of each edge's residual from its own fit, divided
- * by sqrt(1 - leverage) (so it estimates sigma, not the smaller residual).
+ * A key whose edges all lie on one sample grid (a sampled 0/5 V step) has each edge known
+ * to one sample interval: the window's least-squares cubic is then replaced by the
+ * interval-censored fit of acq_keycens.h (the centre of the cubics that keep every edge
+ * within half a sample of its time), started from the last mark's; the gap the edges'
+ * places within their samples leave gives what the sampling leaves of the mark's error
+ * (stats angle_sd_s, nloose: the whole sample at an exactly commensurate speed).
+ *
+ * The key's timing scatter is the rms of each edge's residual from its own least-squares
+ * fit, divided by sqrt(1 - leverage) (so it estimates sigma, not the smaller residual).
  *
  * Faults. Each new edge is checked against the prediction of a quadratic through the
  * last (up to 8) edges of the run, with a tolerance of max(10 % of a period, 6 samples):
@@ -91,6 +98,12 @@ typedef struct acq_keyfit_stats {
     long long nfault[4];    /* by acq_key_fault_kind */
     long long nresid;       /* edges in the scatter estimate */
     double scatter_s;       /* s rms, edge timing scatter about the fit (NaN: none) */
+    double angle_sd_s;      /* s rms over the marks, the time error a sampled step key's
+                               quantisation leaves in them: the range of shifts the
+                               censored fit leaves open / sqrt 12 (acq_keycens.h); 0
+                               for a key with sub-sample edges */
+    long long nloose;       /* marks with more than half a sample of that range left (a
+                               speed at a whole number of samples per revolution) */
 } acq_keyfit_stats;
 
 typedef struct acq_keyfit_mark {
