@@ -40,16 +40,20 @@ const char *spectrum_window_name(spectrum_window w)
 
 struct spectrum {
     size_t nfft, hop, nbin;
+    size_t nft;           /* transform length, pad nfft */
+    int full;             /* z = x + i y, two-sided */
     double fs;
     double *win, sumw;
     double *buf, *sbuf;   /* queued samples and speeds, from head to len */
+    double *ybuf;         /* full: queued y samples */
     size_t head, len, cap;
     int started;
     double T0;
     long long F0, next;
     long long base;       /* log index of buf[0] */
-    double *in;
-    fftw_complex *out;
+    double *in;           /* real: nft */
+    fftw_complex *cin;    /* full: nft */
+    fftw_complex *out;    /* real: nbin; full: nft */
     fftw_plan plan;
 };
 
@@ -67,6 +71,8 @@ spectrum *spectrum_free(spectrum *s)
     amb_free(s->win);
     amb_free(s->buf);
     amb_free(s->sbuf);
+    amb_free(s->ybuf);
+    amb_free(s->cin);
     amb_free(s->in);
     amb_free(s->out);
     amb_free(s);
@@ -76,8 +82,9 @@ spectrum *spectrum_free(spectrum *s)
 int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out)
 {
     *out = NULL;
-    size_t nfft = p->nfft ? p->nfft : 4096;
-    if (!is_pow2(nfft) || nfft < 16 || nfft > ((size_t)1 << 26) || !(p->overlap >= 0) ||
+    size_t nfft = p->nfft ? p->nfft : 4096, pad = p->pad ? p->pad : 1;
+    if (!is_pow2(nfft) || nfft < 16 || nfft > ((size_t)1 << 26) || !is_pow2(pad) || pad > 16 ||
+        (p->full != 0 && p->full != 1) || !(p->overlap >= 0) ||
         !(p->overlap <= 0.95) || !(fs_hz > 0) || !isfinite(fs_hz) ||
         !spectrum_window_name(p->window))
         return AMB_EINPUT;
@@ -85,15 +92,20 @@ int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out)
     if (!s)
         return AMB_ENOMEM;
     s->nfft = nfft;
-    s->nbin = nfft / 2 + 1;
+    s->nft = nfft * pad;
+    s->full = p->full;
+    s->nbin = s->full ? s->nft : s->nft / 2 + 1;
     s->hop = (size_t)llround((double)nfft * (1.0 - p->overlap));
     if (s->hop < 1)
         s->hop = 1;
     s->fs = fs_hz;
     s->win = amb_alloc(nfft, sizeof *s->win);
-    s->in = amb_alloc(nfft, sizeof *s->in);
+    if (s->full)
+        s->cin = amb_calloc(s->nft, sizeof *s->cin);
+    else
+        s->in = amb_calloc(s->nft, sizeof *s->in);   /* beyond nfft: the zero padding */
     s->out = amb_alloc(s->nbin, sizeof *s->out);
-    if (!s->win || !s->in || !s->out) {
+    if (!s->win || !(s->in || s->cin) || !s->out) {
         spectrum_free(s);
         return AMB_ENOMEM;
     }
@@ -106,7 +118,8 @@ int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out)
         s->win[n] = v;
         s->sumw += v;
     }
-    s->plan = fftw_plan_dft_r2c_1d((int)nfft, s->in, s->out, FFTW_ESTIMATE);
+    s->plan = s->full ? fftw_plan_dft_1d((int)s->nft, s->cin, s->out, FFTW_FORWARD, FFTW_ESTIMATE)
+                      : fftw_plan_dft_r2c_1d((int)s->nft, s->in, s->out, FFTW_ESTIMATE);
     if (!s->plan) {
         spectrum_free(s);
         return AMB_ENOMEM;
@@ -122,12 +135,49 @@ size_t spectrum_nbin(const spectrum *s)
 
 double spectrum_df(const spectrum *s)
 {
-    return s->fs / (double)s->nfft;
+    return s->fs / (double)s->nft;
+}
+
+double spectrum_f0(const spectrum *s)
+{
+    return s->full ? -(double)(s->nft / 2) * spectrum_df(s) : 0.0;
 }
 
 int spectrum_feed(spectrum *s, const double *x, const double *speed, size_t n,
                   long long first, double t0)
 {
+    return spectrum_feed_xy(s, x, NULL, speed, n, first, t0);
+}
+
+/* Room for len + n queued samples in buf, sbuf (and ybuf). */
+static int reserve(spectrum *s, size_t n)
+{
+    if (s->len + n <= s->cap)
+        return AMB_OK;
+    size_t cap = s->len + n;
+    double *b = amb_realloc(s->buf, cap, sizeof *b);
+    if (!b)
+        return AMB_ENOMEM;
+    s->buf = b;
+    double *sb = amb_realloc(s->sbuf, cap, sizeof *sb);
+    if (!sb)
+        return AMB_ENOMEM;
+    s->sbuf = sb;
+    if (s->full) {
+        double *yb = amb_realloc(s->ybuf, cap, sizeof *yb);
+        if (!yb)
+            return AMB_ENOMEM;
+        s->ybuf = yb;
+    }
+    s->cap = cap;
+    return AMB_OK;
+}
+
+int spectrum_feed_xy(spectrum *s, const double *x, const double *y, const double *speed,
+                     size_t n, long long first, double t0)
+{
+    if (s->full && !y)
+        return AMB_EINPUT;
     if (n == 0)
         return AMB_OK;
     if (!s->started) {
@@ -143,23 +193,18 @@ int spectrum_feed(spectrum *s, const double *x, const double *speed, size_t n,
     if (s->head > 0) {                        /* compact: keep memory to one frame + n */
         memmove(s->buf, s->buf + s->head, (s->len - s->head) * sizeof *s->buf);
         memmove(s->sbuf, s->sbuf + s->head, (s->len - s->head) * sizeof *s->sbuf);
+        if (s->full)
+            memmove(s->ybuf, s->ybuf + s->head, (s->len - s->head) * sizeof *s->ybuf);
         s->len -= s->head;
         s->base += (long long)s->head;
         s->head = 0;
     }
-    if (s->len + n > s->cap) {
-        size_t cap = s->len + n;
-        double *b = amb_realloc(s->buf, cap, sizeof *b);
-        if (!b)
-            return AMB_ENOMEM;
-        s->buf = b;
-        double *sb = amb_realloc(s->sbuf, cap, sizeof *sb);
-        if (!sb)
-            return AMB_ENOMEM;
-        s->sbuf = sb;
-        s->cap = cap;
-    }
+    int rc = reserve(s, n);
+    if (rc != AMB_OK)
+        return rc;
     memcpy(s->buf + s->len, x, n * sizeof *x);
+    if (s->full)
+        memcpy(s->ybuf + s->len, y, n * sizeof *y);
     if (speed)
         memcpy(s->sbuf + s->len, speed, n * sizeof *speed);
     else
@@ -178,7 +223,12 @@ int spectrum_next(spectrum *s, double *amp, double *t, double *speed)
     double ws = 0;
     size_t nw = 0;
     for (size_t i = 0; i < s->nfft; i++) {
-        s->in[i] = x[i] * s->win[i];
+        if (s->full) {
+            s->cin[i][0] = x[i] * s->win[i];
+            s->cin[i][1] = s->ybuf[s->head + i] * s->win[i];
+        } else {
+            s->in[i] = x[i] * s->win[i];
+        }
         if (!isnan(w[i])) {
             ws += w[i];
             nw++;
@@ -186,9 +236,17 @@ int spectrum_next(spectrum *s, double *amp, double *t, double *speed)
     }
     fftw_execute(s->plan);
     const double g = 2.0 / s->sumw;           /* a sinusoid of amplitude A reads A */
-    for (size_t k = 0; k < s->nbin; k++) {
-        double m = hypot(s->out[k][0], s->out[k][1]);
-        amp[k] = (k == 0 || k == s->nbin - 1) ? m / s->sumw : m * g;
+    if (s->full) {
+        /* a circle of radius R reads R: no factor 2; bin j is FFT bin j - nft/2 */
+        for (size_t j = 0; j < s->nbin; j++) {
+            size_t k = (j + s->nft / 2) % s->nft;
+            amp[j] = hypot(s->out[k][0], s->out[k][1]) / s->sumw;
+        }
+    } else {
+        for (size_t k = 0; k < s->nbin; k++) {
+            double m = hypot(s->out[k][0], s->out[k][1]);
+            amp[k] = (k == 0 || k == s->nbin - 1) ? m / s->sumw : m * g;
+        }
     }
     *t = s->T0 + ((double)(s->base + (long long)s->head - s->F0) +
                   0.5 * (double)(s->nfft - 1)) / s->fs;
@@ -210,14 +268,26 @@ void spectrum_map_release(spectrum_map *m)
 int spectrum_compute(const spectrum_params *p, double fs_hz, const double *x,
                      const double *speed, size_t n, double t0, spectrum_map *out)
 {
+    spectrum_params q = *p;
+    q.full = 0;
+    return spectrum_compute_xy(&q, fs_hz, x, NULL, speed, n, t0, out);
+}
+
+int spectrum_compute_xy(const spectrum_params *p, double fs_hz, const double *x,
+                        const double *y, const double *speed, size_t n, double t0,
+                        spectrum_map *out)
+{
     memset(out, 0, sizeof *out);
     spectrum *s = NULL;
-    int rc = spectrum_create(p, fs_hz, &s);
+    spectrum_params q = *p;
+    q.full = y != NULL;
+    int rc = spectrum_create(&q, fs_hz, &s);
     if (rc != AMB_OK)
         return rc;
     size_t nf = n >= s->nfft ? 1 + (n - s->nfft) / s->hop : 0;
     out->nbin = s->nbin;
     out->df = spectrum_df(s);
+    out->f0 = spectrum_f0(s);
     rc = AMB_ENOMEM;
     out->t = amb_alloc(nf, sizeof *out->t);
     out->speed = amb_alloc(nf, sizeof *out->speed);
@@ -228,8 +298,8 @@ int spectrum_compute(const spectrum_params *p, double fs_hz, const double *x,
     size_t i = 0, f = 0;
     while (f < nf) {
         size_t m = n - i < s->nfft ? n - i : s->nfft;
-        if (m > 0 && (rc = spectrum_feed(s, x + i, speed ? speed + i : NULL, m,
-                                         (long long)i, t0 + (double)i / fs_hz)) != AMB_OK)
+        if (m > 0 && (rc = spectrum_feed_xy(s, x + i, y ? y + i : NULL, speed ? speed + i : NULL,
+                                            m, (long long)i, t0 + (double)i / fs_hz)) != AMB_OK)
             goto done;
         i += m;
         while (f < nf && spectrum_next(s, out->amp + f * s->nbin, &out->t[f],
@@ -261,4 +331,13 @@ double spectrum_amp_at(const double *amp, size_t nbin, double df, double f)
         if (amp[j] > best)
             best = amp[j];
     return best;
+}
+
+double spectrum_full_amp_at(const double *amp, size_t nbin, double df, double f)
+{
+    double h = (double)(nbin / 2) * df;
+    if (!(df > 0) || !(f >= -h) || f > h - df * (1 - 1e-12))
+        return NAN;
+    /* the bins from -h: the one-sided search on the shifted axis */
+    return spectrum_amp_at(amp, nbin, df, f + h);
 }

@@ -117,7 +117,7 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
     struct option t[NK + PLOT_CLI_NCOMMON + 1];
     plot_cli_opt_table(t, kopts, NK);
     plot_cli_init(c, "waterfall");
-    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN };   /* nfft 0: chosen from the log */
+    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 1 };   /* nfft 0: chosen from the log */
     plot_waterfall_spec_init(&a->ws);
     a->chname = NULL;
     int o, status = -1;
