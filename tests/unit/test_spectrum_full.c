@@ -95,17 +95,18 @@ static double hann_gain(size_t N, double d)
 }
 
 /* Zero padding: a sinusoid half a frame bin off reads A hann_gain(0.5) without padding
- * (-1.42 dB) and A hann_gain(0.125) with pad 4 (its peak bin is an eighth of a frame bin
- * away: -0.09 dB); df is fs / (4 nfft). Real and full spectra alike (the full one of a
+ * (-1.42 dB); with pad 4 the worst place is half a padded bin off, an eighth of a frame
+ * bin, and it reads A hann_gain(0.125) (-0.09 dB); df is fs / (4 nfft). Real and full spectra alike (the full one of a
  * forward circle, which has no mirror line: to 1e-9). */
 static void test_padding(void **state)
 {
     (void)state;
     const size_t N = 512;
-    const double fs = 512, f = 40.5, A = 2.0;
+    const double fs = 512, A = 2.0;
     double *x = malloc(N * sizeof *x), *y = malloc(N * sizeof *y);
-    ellipse(N, fs, f, A, -I * A, x, y);
     for (unsigned pad = 1; pad <= 4; pad *= 4) {
+        const double f = 40 + 0.5 / pad;   /* the worst place: half a padded bin off */
+        ellipse(N, fs, f, A, -I * A, x, y);
         spectrum_params p = { N, 0, SPECTRUM_HANN, 0, pad };
         spectrum_map m;
         assert_int_equal(spectrum_compute(&p, fs, x, NULL, N, 0, &m), AMB_OK);
