@@ -42,6 +42,7 @@ run sync "$R" "$S/excerpt-balance-ref-2400rpm.csv" --orders 1,2 --revs 2
 run sync "$R" "$S/runup-kp15900.amb" --slow-roll 250 --revs 20
 run critical "$R" "$S/runup-kp15900.amb" --operating 450:600
 run spectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channel xA --nfft 256
+run spectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --full A --nfft 256 --pad 2
 run identify --pairs 18400:9.19e5,15900:7.2e5 --axis r
 run identify "$R" "$S/runup-kp12400.amb" "$S/runup-kp15900.amb" "$S/runup-kp18400.amb"
 run modes "$R" --count 3 --shapes
