@@ -110,14 +110,16 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
         { "fmax", required_argument, NULL, 'f' },    { "linear", no_argument, NULL, 'L' },
         { "db-range", required_argument, NULL, 'd' }, { "cascade", no_argument, NULL, 'C' },
         { "against", required_argument, NULL, 'a' }, { "orders", required_argument, NULL, 'O' },
-        { "lines", required_argument, NULL, 'N' },
+        { "lines", required_argument, NULL, 'N' }, { "pad", required_argument, NULL, 'P' },
     };
     const char *cmd = "plot waterfall";
     enum { NK = sizeof kopts / sizeof kopts[0] };
     struct option t[NK + PLOT_CLI_NCOMMON + 1];
     plot_cli_opt_table(t, kopts, NK);
     plot_cli_init(c, "waterfall");
-    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 1 };   /* nfft 0: chosen from the log */
+    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 4 };   /* nfft 0: chosen from the log;
+                                                                pad 4: the ridge's scalloping
+                                                                at most 0.09 dB */
     plot_waterfall_spec_init(&a->ws);
     a->chname = NULL;
     int o, status = -1;
@@ -172,6 +174,13 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
             a->ws.norder = no;
             for (size_t k = 0; k < no; k++)
                 a->ws.order[k] = (double)ord[k];
+            break;
+        }
+        case 'P': {
+            long v = strtol(optarg, &e, 10);
+            if (*e || v < 1 || v > 16 || (v & (v - 1)))
+                return amb_env_usage(env, cmd, "--pad '%s': expected 1, 2, 4, 8 or 16", optarg);
+            a->spp.pad = (unsigned)v;
             break;
         }
         case 'N': {
@@ -295,8 +304,8 @@ int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
     plot_cli_printf(&tx, "log       %s (%s, %.9g Hz), channel %s in %s\n", ops[1], format, fs,
             chname, unit);
     plot_cli_printf(&tx, "spectra   %zu drawn, %zu dropped (no speed); %zu samples per frame (%s "
-            "window, overlap %.2f), %.6g Hz per bin\n", added, dropped, spp.nfft,
-            spectrum_window_name(spp.window), spp.overlap, spectrum_df(sp));
+            "window, overlap %.2f, zero padding x%u), %.6g Hz per bin\n", added, dropped, spp.nfft,
+            spectrum_window_name(spp.window), spp.overlap, spp.pad, spectrum_df(sp));
     plot_cli_printf(&tx, "axes      %s %.6g to %.6g %s, frequency 0 to %.6g Hz, amplitude %s\n",
             against == PLOT_WF_SPEED ? "speed" : "time",
             against == PLOT_WF_SPEED ? ws.xmin * RPM : ws.xmin,
