@@ -29,15 +29,16 @@ static void planes_table(FILE *f, const bal_problem *p, const bal_cli_result *re
         size_t u = 0;
         for (size_t m = 0; keep && m < s->nused && u < sizeof holes; m++) {
             if (s->hole[m] >= 0)
-                u += (size_t)snprintf(holes + u, sizeof holes - u, "%s%.3g g in hole %ld "
+                u += (size_t)snprintf(holes + u, sizeof holes - u, "%s%.3f g in hole %ld "
                                       "(%.1f deg)", m ? ", " : "", s->mass[m] * 1e3,
                                       s->hole[m], s->angle[m] * DEG);
             else
-                u += (size_t)snprintf(holes + u, sizeof holes - u, "%s%.3g g at %.1f deg",
+                u += (size_t)snprintf(holes + u, sizeof holes - u, "%s%.3f g at %.1f deg",
                                       m ? ", " : "", s->mass[m] * 1e3, s->angle[m] * DEG);
         }
         double a = carg(res->c[k]) * DEG;
-        report_html_rowf(f, "%s|%s|%.3g|%.4g|%.1f|%s", p->plane[k].name, keep ? "yes" : "dropped",
+        /* one format per column (fixed decimals, never an exponent) */
+        report_html_rowf(f, "%s|%s|%.3f|%.3f|%.1f|%s", p->plane[k].name, keep ? "yes" : "dropped",
                          res->rank->factor[k], cabs(res->c[k]) * 1e3, a < 0 ? a + 360 : a, holes);
     }
     report_html_table_end(f);
@@ -50,9 +51,9 @@ static void rows_table(FILE *f, const bal_problem *p, const bal_cli_result *res)
     report_html_table_begin(f, "residuals", "1X vibration (0-pk) before and predicted after "
                             "balancing", head, 5);
     for (size_t i = 0; i < p->nrow; i++)
-        report_html_rowf(f, "%s|%.4g|%.4g|%.3g|%.4g", p->point[i], cabs(p->v[i]) * 1e6,
+        report_html_rowf(f, "%s|%.3f|%.3f|%.2f|%.3f", p->point[i], cabs(p->v[i]) * 1e6,
                          cabs(res->r[i]) * 1e6, res->pct[i], cabs(res->rh[i]) * 1e6);
-    report_html_rowf(f, "largest|%.4g|%.4g|%.3g|%.4g", res->sum.max_before * 1e6,
+    report_html_rowf(f, "largest|%.3f|%.3f|%.2f|%.3f", res->sum.max_before * 1e6,
                      res->sum.max_after * 1e6,
                      res->sum.max_before > 0 ? 100 * res->sum.max_after / res->sum.max_before : NAN,
                      res->sumh.max_after * 1e6);

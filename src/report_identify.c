@@ -40,21 +40,21 @@ static void results_table(FILE *f, const identify_view *v)
         char c[6][64];
         if (v->have_m1) {
             const kefit_result *k = &v->m1->fit[a];
-            num(c[0], 64, k->ki, "%.5g");
-            snprintf(c[1], 64, "[%.5g, %.5g]", k->ci_ki[0], k->ci_ki[1]);
-            num(c[2], 64, k->ks * 1e-6, "%.5g");
-            snprintf(c[3], 64, "[%.5g, %.5g]", k->ci_ks[0] * 1e-6, k->ci_ks[1] * 1e-6);
+            num(c[0], 64, k->ki, "%.3f");
+            snprintf(c[1], 64, "[%.3f, %.3f]", k->ci_ki[0], k->ci_ki[1]);
+            num(c[2], 64, k->ks * 1e-6, "%.4f");
+            snprintf(c[3], 64, "[%.4f, %.4f]", k->ci_ks[0] * 1e-6, k->ci_ks[1] * 1e-6);
             if (!k->separable) {
                 snprintf(c[1], 64, "not separable");
                 snprintf(c[3], 64, "-");
             }
-            report_html_rowf(f, "%s|Method 1 (critical speeds)|%s|%s|%s|%s|%.5g|%.5g", axn[a],
+            report_html_rowf(f, "%s|Method 1 (critical speeds)|%s|%s|%s|%s|%.3f|%.4f", axn[a],
                              c[0], c[1], c[2], c[3], b->ki[a], b->ks[a] * 1e-6);
         }
         if (v->have_m2) {
             const ident_fit_result *m = v->m2;
-            report_html_rowf(f, "%s|Method 2 (whole response)|%.5g|[%.5g, %.5g]|%.5g|[%.5g, %.5g]|"
-                             "%.5g|%.5g", axn[a], m->ki[a], m->ci_ki[a][0], m->ci_ki[a][1],
+            report_html_rowf(f, "%s|Method 2 (whole response)|%.3f|[%.3f, %.3f]|%.4f|[%.4f, %.4f]|"
+                             "%.3f|%.4f", axn[a], m->ki[a], m->ci_ki[a][0], m->ci_ki[a][1],
                              m->ks[a] * 1e-6, m->ci_ks[a][0] * 1e-6, m->ci_ks[a][1] * 1e-6,
                              b->ki[a], b->ks[a] * 1e-6);
         }
@@ -66,7 +66,7 @@ static void runs_table(FILE *f, const identify_view *v)
 {
     static const char *const head[] = { "run", "file", "kp r [A/m]", "kp s [A/m]",
                                         "speeds [rad/s]", "vector sets", "noise [um]",
-                                        "ke r [N/m]", "ke s [N/m]" };
+                                        "ke r [MN/m]", "ke s [MN/m]" };
     report_html_table_begin(f, "runs", "Runs (ke: Method 1, per run)", head, 9);
     for (size_t j = 0; j < v->nrun; j++) {
         const identify_log *l = &v->lg[j];
@@ -78,8 +78,10 @@ static void runs_table(FILE *f, const identify_view *v)
         }
         char ke[2][32];
         for (int a = 0; a < 2; a++)
-            num(ke[a], 32, j < v->m1->nrun && v->have_m1 ? v->m1->run[j].ke[a] : NAN, "%.6g");
-        report_html_rowf(f, "%zu|%s|%.6g|%.6g|%.1f to %.1f|%zu|%.4g|%s|%s", j + 1,
+            num(ke[a], 32, j < v->m1->nrun && v->have_m1 ? v->m1->run[j].ke[a] * 1e-6 : NAN,
+                "%.4f");
+        /* one format per column: kp in whole A/m, ke in MN/m to 4 decimals */
+        report_html_rowf(f, "%zu|%s|%.0f|%.0f|%.1f to %.1f|%zu|%.4f|%s|%s", j + 1,
                          v->o->run_paths[j], r->pid[0].kp, r->pid[1].kp, lo, hi, r->n,
                          l->noise * 1e6, ke[0], ke[1]);
     }

@@ -39,6 +39,8 @@ done
 # report prints it (kept on the page, the same run) is in the results table
 ki=$(sed -n '/<pre class="report">/,/<\/pre>/p' "$P" | awk '$1 == "ki_r" {print $2; exit}')
 [ -n "$ki" ] && expect_grep "<td>$ki</td>" "$P" || fail "no ki_r in identify's text report"
+# one format per column in every table (no 847777 beside 1.17027e+06)
+python3 "$(dirname "$0")/report_columns.py" "$P" >&2 && ok || fail "identify page: mixed number formats"
 if [ -n "$BROWSER" ]; then
   render "$P" && ok || fail "chromium could not render $P"
   e=$(page_errors); [ -z "$e" ] && ok || fail "page errors: $e"
@@ -71,6 +73,7 @@ expect_grep "$(sha256sum "$S/balance-trial2-2400rpm.amb" | cut -d' ' -f1)" "$B"
 m=$(awk '/^correction/ {on=1; next} on && $1 == "disk1" {print $2; exit}' "$TMP/bal.txt")
 [ -n "$m" ] && expect_grep "<td>disk1</td><td class=\"l\">yes</td><td>[^<]*</td><td>$m</td>" "$B" || fail "no disk1 mass in balance's table"
 expect_grep 'plane disk2 dropped' "$B"                     # the warning
+python3 "$(dirname "$0")/report_columns.py" "$B" >&2 && ok || fail "balance page: mixed number formats"
 if [ -n "$BROWSER" ]; then
   render "$B" && ok || fail "chromium could not render $B"
   e=$(page_errors); [ -z "$e" ] && ok || fail "page errors: $e"
