@@ -20,6 +20,7 @@ struct plot_waterfall {
     char channel[64];
     char unit[24];
     char title[256];
+    char kind[64];
     plot_fig *f;
     plot_axes ax;            /* the map or the cascade */
     canvas_box cbar;         /* room for the colour bar (map) */
@@ -73,7 +74,8 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
     *out = NULL;
     if (!s || !(s->fmax > 0) || !isfinite(s->fmax) || !isfinite(s->xmin) || !isfinite(s->xmax) ||
         s->db_range < 0 || s->db_ref < 0 || s->amp_max < 0 || s->amp_scale < 0 ||
-        s->norder > PLOT_WF_MAX_ORDERS || s->cascade_lines > 1000)
+        s->norder > PLOT_WF_MAX_ORDERS || s->cascade_lines > 1000 || !(s->fmin < s->fmax) ||
+        !isfinite(s->fmin) || !isfinite(s->f0))
         return AMB_EINPUT;
     plot_waterfall *w = amb_calloc(1, sizeof *w);
     if (!w)
@@ -83,6 +85,9 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
     snprintf(w->unit, sizeof w->unit, "%s", s->amp_unit ? s->amp_unit : "\u00b5m");
     w->sp.channel = w->channel;
     w->sp.amp_unit = w->unit;
+    snprintf(w->kind, sizeof w->kind, "%s", s->title_kind ? s->title_kind :
+             s->style == PLOT_WF_CASCADE ? "Cascade" : "Waterfall");
+    w->sp.title_kind = w->kind;
     if (w->sp.db_ref == 0) w->sp.db_ref = 1e-6;
     if (w->sp.db_range == 0) w->sp.db_range = 60;
     if (w->sp.amp_scale == 0) w->sp.amp_scale = 1e6;
@@ -107,8 +112,7 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
     if (o && o->title)
         snprintf(w->title, sizeof w->title, "%s", o->title);
     else
-        snprintf(w->title, sizeof w->title, "%s of %s%s", 
-                 s->style == PLOT_WF_CASCADE ? "Cascade" : "Waterfall",
+        snprintf(w->title, sizeof w->title, "%s of %s%s", w->kind,
                  w->channel[0] ? w->channel : "the channel",
                  s->xaxis == PLOT_WF_TIME ? " against time" : " against speed");
     double top = 1.5 * st->pad + plot_fig_title_height(w->f, w->title);
@@ -124,11 +128,12 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
         w->ax.outer.w -= cw;
         w->cbar = (canvas_box){ w->ax.outer.x + w->ax.outer.w, 0, cw, 0 };
         plot_axis_set(&w->ax.x, lo, hi, xs, xt, xu, PLOT_AX_FIXED);
-        plot_axis_set(&w->ax.y, 0, s->fmax, 1, "Frequency", "Hz", PLOT_AX_FIXED);
+        plot_axis_set(&w->ax.y, s->fmin, s->fmax, 1, "Frequency", "Hz", PLOT_AX_FIXED);
     } else {
         /* headroom above the last line for its peaks: four line spacings */
         double sp = (hi - lo) / (w->sp.cascade_lines - 1);
-        plot_axis_set(&w->ax.x, 0, s->fmax, 1, "Frequency", "Hz", PLOT_AX_FIXED);
+        plot_axis_set(&w->ax.x, s->fmin, s->fmax, 1, s->fmin < 0 ? "Frequency (\u2212 backward "
+                      "whirl, + forward)" : "Frequency", "Hz", PLOT_AX_FIXED);
         w->headroom = 4 * sp;
         plot_axis_set(&w->ax.y, lo, hi + w->headroom, xs, xt, xu, PLOT_AX_FIXED);
     }
@@ -166,26 +171,34 @@ fail:
     return rc;
 }
 
-/* Resample a spectrum onto n cells covering [0, fmax] (cell 0 at 0 Hz): the peak of the
- * bins inside each cell, or the value interpolated at the cell centre where bins are
- * sparser than cells. out[i] = max(out[i], that) for i = 0..n-1, with stride. */
-static void fold(const double *amp, size_t nbin, double df, double fmax, float *out,
+/* Resample a spectrum (bin k at f0 + k df) onto n cells covering [fmin, fmax] (cell 0 at
+ * fmin): the peak of the bins inside each cell, or the value interpolated at the cell
+ * centre where bins are sparser than cells. out[i] = max(out[i], that) for i = 0..n-1,
+ * with stride. */
+typedef struct fold_axis {
+    double f0, df, fmin, fmax;   /* Hz */
+} fold_axis;
+
+static void fold(const double *amp, size_t nbin, const fold_axis *fa, float *out,
                  long n, long stride, int reverse, double *seen)
 {
+    const double df = fa->df, fmin = fa->fmin, span = fa->fmax - fa->fmin;
     for (size_t k = 0; k < nbin; k++) {
-        double f = k * df;
-        if (f > fmax || !isfinite(amp[k]))
+        double f = fa->f0 + k * df;
+        if (f < fmin || f > fa->fmax || !isfinite(amp[k]))
             continue;
-        long c = (long)floor(f / fmax * n);
+        long c = (long)floor((f - fmin) / span * n);
         if (c >= n) c = n - 1;
         long i = reverse ? n - 1 - c : c;
         if (amp[k] > out[i * stride]) out[i * stride] = (float)amp[k];
         if (amp[k] > *seen) *seen = amp[k];
     }
-    if (df * 1.0 <= fmax / n)   /* every cell holds a bin */
+    if (df * 1.0 <= span / n)   /* every cell holds a bin */
         return;
     for (long c = 0; c < n; c++) {
-        double fc = (c + 0.5) / n * fmax, kk = fc / df;
+        double fc = fmin + (c + 0.5) / n * span, kk = (fc - fa->f0) / df;
+        if (kk < 0)
+            continue;
         size_t k0 = (size_t)floor(kk);
         if (k0 + 1 >= nbin)
             break;
@@ -212,7 +225,8 @@ int plot_waterfall_add(plot_waterfall *w, double t, double speed, const double *
         long c = (long)floor((x * xs - w->ax.x.lo) / (w->ax.x.hi - w->ax.x.lo) * w->ncol);
         if (c < 0) c = 0;
         if (c >= w->ncol) c = w->ncol - 1;
-        fold(amp, nbin, df, w->sp.fmax, w->grid + (size_t)c * w->nrow, w->nrow, 1, 1, &w->amp_seen);
+        fold_axis fa = { w->sp.f0, df, w->sp.fmin, w->sp.fmax };
+        fold(amp, nbin, &fa, w->grid + (size_t)c * w->nrow, w->nrow, 1, 1, &w->amp_seen);
         if (isfinite(speed)) {
             w->colsum[c] += speed;
             w->coln[c]++;
@@ -228,14 +242,18 @@ int plot_waterfall_add(plot_waterfall *w, double t, double speed, const double *
     float *row = w->line + j * (size_t)w->lw;
     if (w->line_dist[j] >= 0 && d >= w->line_dist[j]) {
         /* not kept, but the scale still knows its peak */
-        for (size_t k = 0; k < nbin; k++)
-            if (k * df <= w->sp.fmax && isfinite(amp[k]) && amp[k] > seen) seen = amp[k];
+        for (size_t k = 0; k < nbin; k++) {
+            double fk = w->sp.f0 + k * df;
+            if (fk >= w->sp.fmin && fk <= w->sp.fmax && isfinite(amp[k]) && amp[k] > seen)
+                seen = amp[k];
+        }
         w->amp_seen = seen;
         return AMB_OK;
     }
     for (int i = 0; i < w->lw; i++)
         row[i] = -1;
-    fold(amp, nbin, df, w->sp.fmax, row, w->lw, 1, 0, &w->amp_seen);
+    fold_axis fa = { w->sp.f0, df, w->sp.fmin, w->sp.fmax };
+    fold(amp, nbin, &fa, row, w->lw, 1, 0, &w->amp_seen);
     w->line_dist[j] = d;
     w->line_x[j] = x;
     w->line_speed[j] = speed;
@@ -274,8 +292,10 @@ static int orders(plot_waterfall *w)
     /* thin and broken, so the ridge it marks shows through the gaps */
     plot_line ln = { map ? WHITE : plot_palette_series(1), st->line_thin, 6 * st->scale + 2,
                      6 * st->scale + 3 };
-    for (size_t k = 0; k < w->sp.norder; k++) {
-        double n = w->sp.order[k];
+    /* a two-sided axis (full spectra) has -nX beside +nX */
+    size_t nline = w->sp.fmin < 0 ? 2 * w->sp.norder : w->sp.norder;
+    for (size_t k = 0; k < nline; k++) {
+        double n = w->sp.order[k % w->sp.norder] * (k >= w->sp.norder ? -1 : 1);
         double px[2048], py[2048];
         size_t np = 0;
         if (w->sp.xaxis == PLOT_WF_SPEED) {
@@ -317,12 +337,14 @@ static int orders(plot_waterfall *w)
             double t = 1;
             if (lx > ax1 && lx != fx) t = fmin(t, (ax1 - fx) / (lx - fx));
             if (ly < ay0 && ly != fy) t = fmin(t, (ay0 - fy) / (ly - fy));
+            if (lx < ax0 && lx != fx) t = fmin(t, (ax0 - fx) / (lx - fx));
+            if (ly > ay1 && ly != fy) t = fmin(t, (ay1 - fy) / (ly - fy));
             if (t < 0) continue;   /* the whole line is outside */
             lx = fx + t * (lx - fx);
             ly = fy + t * (ly - fy);
         }
-        char lab[16];
-        snprintf(lab, sizeof lab, "%gX", n);
+        char lab[32];
+        snprintf(lab, sizeof lab, "%s%gX", n < 0 ? "\u2212" : "", fabs(n));
         double g = st->pad * 1.5;
         plot_anchor an[] = {
             { lx - g, ly + g, CANVAS_RIGHT, CANVAS_TOP },
@@ -490,7 +512,8 @@ static int csv_rows(FILE *f, const void *data)
     if (w->sp.style == PLOT_WF_MAP) {
         fprintf(f, "%s", speed_x ? "speed[rpm]" : "time[s]");
         for (int i = w->nrow - 1; i >= 0; i--)
-            fprintf(f, ",%.6gHz", (w->nrow - 1 - i + 0.5) / w->nrow * w->sp.fmax);
+            fprintf(f, ",%.6gHz", w->sp.fmin + (w->nrow - 1 - i + 0.5) / w->nrow *
+                    (w->sp.fmax - w->sp.fmin));
         fputc('\n', f);
         for (int c = 0; c < w->ncol; c++) {
             const float *g = w->grid + (size_t)c * w->nrow;
@@ -504,7 +527,7 @@ static int csv_rows(FILE *f, const void *data)
     } else {
         fprintf(f, "%s", speed_x ? "speed[rpm]" : "time[s]");
         for (int i = 0; i < w->lw; i++)
-            fprintf(f, ",%.6gHz", (i + 0.5) / w->lw * w->sp.fmax);
+            fprintf(f, ",%.6gHz", w->sp.fmin + (i + 0.5) / w->lw * (w->sp.fmax - w->sp.fmin));
         fputc('\n', f);
         for (size_t j = 0; j < w->nline; j++) {
             if (w->line_dist[j] < 0)

@@ -46,6 +46,12 @@ typedef struct plot_waterfall_spec {
     double xmin, xmax;       /* rad/s (speed) or s (time): the range of the speed/time
                                 axis; spectra outside it are dropped */
     double fmax;             /* Hz, top of the frequency axis (> 0) */
+    double fmin;             /* Hz, bottom of the frequency axis (< fmax): 0, or -fmax for
+                                full spectra (backward whirl below 0, order lines +-nX) */
+    double f0;               /* Hz, frequency of bin 0 of the spectra added (0; a full
+                                spectrum: spectrum_f0) */
+    const char *title_kind;  /* "Waterfall"/"Cascade" by default; e.g. "Full-spectrum
+                                cascade" (copied) */
     int db;                  /* 1: amplitude in dB re db_ref; 0: linear */
     double db_ref;           /* channel units at 0 dB; 0: 1e-6 (1 µm for displacement) */
     double db_range;         /* dB shown below the largest amplitude; 0: 60 */

@@ -44,6 +44,18 @@ const char cmd_plot_help[] =
     "      interpolated spectrum: Hann's scalloping, a ripple of up to 1.42 dB along\n"
     "      speed as 1X crosses the bins (period one bin), falls to 0.09 dB (--pad 1:\n"
     "      the plain bins).\n"
+    "  fullspectrum RIG LOG --channels STATION [--speed S] [--cascade | --map]\n"
+    "               [waterfall's --nfft --overlap --window --pad --fmax --orders\n"
+    "               --lines --against]\n"
+    "      the full spectrum of z = x + i y of a sensor station (by name, A, or a\n"
+    "      channel, xA; see 'ambkit help spectrum'): one frame, the one nearest speed S\n"
+    "      (default: the strongest), as whirl radius (um 0-pk) against signed frequency,\n"
+    "      backward whirl (negative, against the rotation from +x toward +y) to the left,\n"
+    "      forward to the right, the order lines 1X, -1X, 2X, -2X dashed. A forward\n"
+    "      circular orbit of radius R reads R at 1X and 0 at -1X; a line of amplitude A\n"
+    "      reads A/2 at both. --cascade: the full spectra against speed (or time) as\n"
+    "      lines, frequency -fmax to fmax across; --map: as the waterfall's colour map.\n"
+    "      Amplitudes linear, in um. Default --pad 4 as for the waterfall.\n"
     "  bode RIG LOG [--channels LIST] [--revs N] [--lag] [--wrap] [--no-critical]\n"
     "       [--model-unbalance PLANE:MASS@ANGLE ... [bearing parameters]]\n"
     "      1X amplitude (um 0-pk) and phase (deg, lead unless --lag; unwrapped unless\n"
@@ -110,6 +122,8 @@ const char cmd_plot_help[] =
     "  ambkit plot orbit samples/bath-rig.yaml samples/runup-kp15900.amb --speed 3600rpm -o orbit.png\n"
     "  ambkit plot waterfall samples/bath-rig.yaml samples/runup-kp15900.amb --channels xA --csv wf.csv\n"
     "  ambkit plot bode samples/bath-rig.yaml samples/runup-kp15900.amb --model-unbalance disk1:7g@0\n"
+    "  ambkit plot fullspectrum samples/bath-rig.yaml samples/runup-kp15900.amb --channels A --speed 4200rpm -o fullspectrum.png\n"
+    "  ambkit plot fullspectrum samples/bath-rig.yaml samples/runup-kp15900.amb --channels A --cascade -o fullspectrum-cascade.png\n"
     "  ambkit balance --problem tests/data/balance-thesis-e26.yaml --json > bal.json; ambkit plot balance bal.json\n";
 
 
@@ -124,16 +138,17 @@ static const struct kind {
     { "campbell", plot_cmd_campbell }, { "modes", plot_cmd_modes },
     { "balance", plot_cmd_balance },
     { "ident", plot_cmd_ident },
+    { "fullspectrum", plot_cmd_fullspectrum },
 };
 
 int cmd_plot(int argc, char **argv, const amb_env *env)
 {
     if (argc < 2)
         return amb_env_usage(env, "plot", "expected a KIND: orbit, waterfall, bode, polar, apht, centerline, "
-                             "campbell, modes, balance or ident");
+                             "campbell, modes, balance, ident or fullspectrum");
     for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; k++)
         if (!strcmp(argv[1], kinds[k].name))
             return kinds[k].fn(argc - 1, argv + 1, env);
     return amb_env_usage(env, "plot", "'%s' is not a KIND; expected orbit, waterfall, bode, "
-                         "polar, apht, centerline, campbell, modes, balance or ident", argv[1]);
+                         "polar, apht, centerline, campbell, modes, balance, ident or fullspectrum", argv[1]);
 }

@@ -17,5 +17,6 @@ int plot_cmd_balance(int argc, char **argv, const amb_env *env);
 int plot_cmd_apht(int argc, char **argv, const amb_env *env);
 int plot_cmd_centerline(int argc, char **argv, const amb_env *env);
 int plot_cmd_ident(int argc, char **argv, const amb_env *env);   /* plot_cmd_ident.c */
+int plot_cmd_fullspectrum(int argc, char **argv, const amb_env *env);   /* plot_cmd_waterfall.c */
 
 #endif

@@ -12,6 +12,8 @@
 #include "acq_calib.h"
 #include "plot_cli.h"
 #include "plot_cmd.h"
+#include "plot_spec_pass.h"
+#include "plot_fullspec.h"
 #include "plot_units.h"
 #include "plot_waterfall.h"
 #include "rig.h"
@@ -22,72 +24,9 @@
 
 #define RPM PLOT_RPM_PER_RAD_S
 
-/* One pass over the log: the channel's samples (calibrated) and speeds, block by block.
- * With sp == NULL only the speed and time ranges are gathered. */
-typedef struct wf_pass {
-    int ci;                     /* the channel */
-    acq_poly cal;
-    double fs;
-    double smin, smax, t0, t1;
-} wf_pass;
-
-static int wf_run(const char *logp, const rig *rg, wf_pass *p, spectrum *sp, plot_waterfall *w,
-                  double *amp, amb_diag *d)
+static int wf_frame(void *ctx, double t, double speed, const double *amp, size_t nbin, double df)
 {
-    acq_source *s = NULL;
-    acq_block b;
-    sig_speed *spd = NULL;
-    double *x = NULL;
-    size_t cap = 0;
-    int rc;
-    acq_block_init(&b);
-    if ((rc = rig_open_log(rg, logp, &s, NULL, d)) != AMB_OK ||
-        (rc = sig_speed_create(&rg->map, acq_source_info(s), &spd)) != AMB_OK)
-        goto done;
-    p->smin = INFINITY;
-    p->smax = -INFINITY;
-    p->t0 = INFINITY;
-    p->t1 = -INFINITY;
-    while ((rc = acq_source_next(s, &b, d)) == AMB_OK) {
-        const size_t n = b.nsamp;
-        if (n > cap) {
-            double *nx = realloc(x, n * sizeof *x);
-            if (!nx) {
-                rc = AMB_ENOMEM;
-                goto done;
-            }
-            x = nx;
-            cap = n;
-        }
-        const double *wp = NULL;
-        if ((rc = sig_speed_block(spd, &b, &wp, d)) != AMB_OK)
-            goto done;
-        for (size_t i = 0; wp && i < n; i++)
-            if (isfinite(wp[i])) {
-                p->smin = fmin(p->smin, wp[i]);
-                p->smax = fmax(p->smax, wp[i]);
-            }
-        p->t0 = fmin(p->t0, b.t0);
-        p->t1 = fmax(p->t1, b.t0 + (double)n / p->fs);
-        if (!sp)
-            continue;
-        memcpy(x, b.x + (size_t)p->ci * b.stride, n * sizeof *x);
-        acq_calib_apply(&p->cal, x, n);
-        if ((rc = spectrum_feed(sp, x, wp, n, b.first, b.t0)) != AMB_OK)
-            goto done;
-        double t, fsw;
-        while (spectrum_next(sp, amp, &t, &fsw) == AMB_OK)
-            if ((rc = plot_waterfall_add(w, t, fsw, amp, spectrum_nbin(sp), spectrum_df(sp))) != AMB_OK)
-                goto done;
-    }
-    if (rc == AMB_EOF)
-        rc = AMB_OK;
-done:
-    sig_speed_free(spd);
-    free(x);
-    acq_block_release(&b);
-    acq_source_close(s);
-    return rc;
+    return plot_waterfall_add(ctx, t, speed, amp, nbin, df);
 }
 
 /* The options of plot waterfall. */
@@ -97,6 +36,9 @@ typedef struct wf_args {
     const char *chname, *ops[2];
     int against;              /* PLOT_WF_SPEED, PLOT_WF_TIME, -1: chosen from the log */
     double fmax;              /* Hz, 0: chosen from the log */
+    int full;                 /* plot fullspectrum: --channels names a station */
+    int map;                  /* fullspectrum --map: the colour map */
+    double speed;             /* fullspectrum: rad/s of the frame shown; NaN: the strongest */
 } wf_args;
 
 /* -1 if fine, else the exit status (printed). */
@@ -111,17 +53,20 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
         { "db-range", required_argument, NULL, 'd' }, { "cascade", no_argument, NULL, 'C' },
         { "against", required_argument, NULL, 'a' }, { "orders", required_argument, NULL, 'O' },
         { "lines", required_argument, NULL, 'N' }, { "pad", required_argument, NULL, 'P' },
+        { "speed", required_argument, NULL, 's' }, { "map", no_argument, NULL, 'M' },
     };
-    const char *cmd = "plot waterfall";
+    const char *cmd = a->full ? "plot fullspectrum" : "plot waterfall";
     enum { NK = sizeof kopts / sizeof kopts[0] };
     struct option t[NK + PLOT_CLI_NCOMMON + 1];
     plot_cli_opt_table(t, kopts, NK);
-    plot_cli_init(c, "waterfall");
+    plot_cli_init(c, a->full ? "fullspectrum" : "waterfall");
     a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 4 };   /* nfft 0: chosen from the log;
                                                                 pad 4: the ridge's scalloping
                                                                 at most 0.09 dB */
     plot_waterfall_spec_init(&a->ws);
+    a->ws.db = !a->full;      /* whirl radii read best linear */
     a->chname = NULL;
+    a->speed = NAN;
     int o, status = -1;
     a->against = -1;
     a->fmax = 0;
@@ -161,6 +106,13 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
                 return amb_env_usage(env, cmd, "--db-range '%s': expected 5 to 300 dB", optarg);
             break;
         case 'C': a->ws.style = PLOT_WF_CASCADE; break;
+        case 'M': a->map = 1; break;
+        case 's':
+            if (qty_read(optarg, "rad/s", QTY_BARE, &a->speed, qerr, sizeof qerr) != 0 ||
+                !(a->speed > 0))
+                return amb_env_usage(env, cmd, "--speed '%s': %s", optarg,
+                                     a->speed > 0 ? qerr : "expected a speed > 0");
+            break;
         case 'a':
             if (!strcmp(optarg, "speed")) a->against = PLOT_WF_SPEED;
             else if (!strcmp(optarg, "time")) a->against = PLOT_WF_TIME;
@@ -197,130 +149,192 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
     if ((status = plot_cli_operands(argc, argv, 2, a->ops, cmd, "RIG LOG", env)) >= 0)
         return status;
     if (!a->chname)
-        return amb_env_usage(env, cmd, "--channel NAME is required");
+        return amb_env_usage(env, cmd, a->full ? "--channels STATION is required" :
+                             "--channel NAME is required");
+    if (!a->full && (a->map || !isnan(a->speed)))
+        return amb_env_usage(env, cmd, "--map and --speed are plot fullspectrum's");
+    if (a->full && a->map)
+        a->ws.style = PLOT_WF_MAP;
+    else if (a->full && a->ws.style != PLOT_WF_CASCADE && a->against >= 0)
+        return amb_env_usage(env, cmd, "--against is for --cascade and --map");
     return -1;
 }
 
-int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
-{
+/* What both pictures need: the parsed options, the log's channel(s), the spectrum. */
+typedef struct wf_job {
     plot_cli c;
     wf_args a;
-    int status = parse(argc, argv, env, &c, &a);
-    if (status >= 0)
-        return status;
-    spectrum_params spp = a.spp;
-    plot_waterfall_spec ws = a.ws;
-    const char *chname = a.chname, *const *ops = a.ops;
-    int against = a.against;
-    double fmax = a.fmax;
-    if ((status = plot_cli_outputs_check(&c, env)) >= 0)
-        return status;
-    rig *rg = NULL;
-    acq_source *s = NULL;
-    spectrum *sp = NULL;
-    plot_waterfall *w = NULL;
-    double *amp = NULL;
-    amb_diag d;
-    int rc;
-    amb_diag_init(&d, NULL);
-    if ((rc = rig_load(ops[0], &rg, &d)) != AMB_OK || (rc = rig_open_log(rg, ops[1], &s, NULL, &d)) != AMB_OK) {
-        status = amb_env_fail(env, rc, &d);
-        goto done;
-    }
-    const acq_info *in = acq_source_info(s);
-    wf_pass p = { -1, { 0, { 0 } }, in->fs_hz, 0, 0, 0, 0 };
-    amb_diag_init(&d, ops[1]);
-    if ((p.ci = acq_info_channel(in, chname)) < 0) {
-        amb_diag_set(&d, 0, 0, "no channel '%s'; expected one of the log's columns", chname);
-        status = amb_env_fail(env, AMB_EINPUT, &d);
-        goto done;
-    }
-    acq_quantity q = sig_speed_channel_cal(&rg->map, chname, in->chan[p.ci].quantity, &p.cal);
-    double fac;
-    const char *unit = sig_unit(q, &fac);
-    const double fs = in->fs_hz;
+    rig *rg;
+    spectrum *sp;
+    plot_spec_pass p;
+    acq_quantity q;
+    const char *unit;          /* display unit */
+    double fac;                /* display units per SI unit */
     char format[16];
-    snprintf(format, sizeof format, "%s", in->format ? in->format : "?");
-    s = acq_source_close(s);   /* each pass opens the log again */
-    in = NULL;
+    char chan[3 * ACQ_NAME_MAX + 48];   /* "xA", or "A (xA + i yA)" */
+    char station[32];
+    int against;
+    double fmax;               /* Hz */
+} wf_job;
+
+/* The channel of --channels, or the station's x and y (fullspectrum). */
+static int find_channels(wf_job *j, const acq_info *in, amb_diag *d)
+{
+    const acq_map *m = &j->rg->map;
+    const char *xn = j->a.chname, *yn = NULL;
+    if (j->a.full) {
+        size_t s = 0;
+        while (s < m->nstation && strcmp(m->station[s].name, xn) != 0 &&
+               strcmp(m->station[s].xchan, xn) != 0 && strcmp(m->station[s].ychan, xn) != 0)
+            s++;
+        if (s == m->nstation)
+            return amb_diag_set(d, 0, 0, "--channels '%s': no sensor station or station "
+                                "channel of that name in the rig", xn);
+        xn = m->station[s].xchan;
+        yn = m->station[s].ychan;
+        snprintf(j->station, sizeof j->station, "%s", m->station[s].name);
+        snprintf(j->chan, sizeof j->chan, "%s (%s + i %s)", j->station, xn, yn);
+    } else {
+        snprintf(j->chan, sizeof j->chan, "%s", xn);
+    }
+    if ((j->p.ci = acq_info_channel(in, xn)) < 0 || (yn && (j->p.cy = acq_info_channel(in, yn)) < 0))
+        return amb_diag_set(d, 0, 0, "no channel '%s'; expected one of the log's columns",
+                            j->p.ci < 0 ? xn : yn);
+    j->q = sig_speed_channel_cal(m, xn, in->chan[j->p.ci].quantity, &j->p.cal);
+    if (yn)
+        sig_speed_channel_cal(m, yn, in->chan[j->p.cy].quantity, &j->p.caly);
+    j->unit = sig_unit(j->q, &j->fac);
+    return AMB_OK;
+}
+
+/* Rig, channels, the first pass (ranges), the spectrum. -1, or the exit status. */
+static int setup(wf_job *j, const amb_env *env, amb_diag *d)
+{
+    acq_source *s = NULL;
+    int rc;
+    amb_diag_init(d, NULL);
+    if ((rc = rig_load(j->a.ops[0], &j->rg, d)) != AMB_OK ||
+        (rc = rig_open_log(j->rg, j->a.ops[1], &s, NULL, d)) != AMB_OK)
+        return amb_env_fail(env, rc, d);
+    const acq_info *in = acq_source_info(s);
+    j->p = (plot_spec_pass){ -1, -1, { 0, { 0 } }, { 0, { 0 } }, in->fs_hz, 0, 0, 0, 0 };
+    const double fs = in->fs_hz;
+    snprintf(j->format, sizeof j->format, "%s", in->format ? in->format : "?");
+    amb_diag_init(d, j->a.ops[1]);
+    rc = find_channels(j, in, d);
+    acq_source_close(s);   /* each pass opens the log again */
+    if (rc != AMB_OK)
+        return amb_env_fail(env, rc, d);
     /* pass 1: the speed and time ranges */
-    if ((rc = wf_run(ops[1], rg, &p, NULL, NULL, NULL, &d)) != AMB_OK) {
-        status = amb_env_fail(env, rc, &d);
-        goto done;
-    }
-    int have_speed = p.smax >= p.smin && p.smax > 0;
-    if (against < 0)
-        against = have_speed && (p.smax - p.smin) > 0.02 * p.smax ? PLOT_WF_SPEED : PLOT_WF_TIME;
-    if (against == PLOT_WF_SPEED && !have_speed) {
-        amb_diag_set(&d, 0, 0, "no speed in the log (neither the rig's speed channel nor its "
+    if ((rc = plot_spec_pass_run(j->a.ops[1], j->rg, &j->p, NULL, NULL, NULL, NULL, d)) != AMB_OK)
+        return amb_env_fail(env, rc, d);
+    const plot_spec_pass *p = &j->p;
+    int have_speed = p->smax >= p->smin && p->smax > 0;
+    j->against = j->a.against;
+    if (j->against < 0)
+        j->against = have_speed && (p->smax - p->smin) > 0.02 * p->smax ? PLOT_WF_SPEED : PLOT_WF_TIME;
+    if (j->against == PLOT_WF_SPEED && !have_speed) {
+        amb_diag_set(d, 0, 0, "no speed in the log (neither the rig's speed channel nor its "
                      "keyphasor); use --against time");
-        status = amb_env_fail(env, AMB_EINPUT, &d);
-        goto done;
+        return amb_env_fail(env, AMB_EINPUT, d);
     }
+    if (!isnan(j->a.speed) && !(have_speed && j->a.speed >= 0.95 * p->smin &&
+                                j->a.speed <= 1.05 * p->smax)) {
+        amb_diag_set(d, 0, 0, "--speed %.6g rad/s (%.0f rpm): the log holds %s", j->a.speed,
+                     j->a.speed * RPM, have_speed ? "other speeds" : "no speed");
+        return amb_env_fail(env, AMB_EINPUT, d);
+    }
+    spectrum_params spp = j->a.spp;
+    spp.full = j->a.full;
     if (spp.nfft == 0) {
         /* enough frames for a smooth picture: about 40 frame lengths in the log, a power
          * of two from 256 to 4096 samples */
-        double nsamp = (p.t1 - p.t0) * fs;
+        double nsamp = (p->t1 - p->t0) * fs;
         spp.nfft = 4096;
         while (spp.nfft > 256 && (double)spp.nfft * 40 > nsamp)
             spp.nfft /= 2;
     }
-    if ((rc = spectrum_create(&spp, fs, &sp)) != AMB_OK) {
-        amb_diag_set(&d, 0, 0, "spectrum parameters do not suit the log (fs %g Hz)", fs);
-        status = amb_env_fail(env, rc, &d);
-        goto done;
+    j->a.spp = spp;
+    if ((rc = spectrum_create(&spp, fs, &j->sp)) != AMB_OK) {
+        amb_diag_set(d, 0, 0, "spectrum parameters do not suit the log (fs %g Hz)", fs);
+        return amb_env_fail(env, rc, d);
     }
-    if (fmax <= 0)
-        fmax = have_speed ? 5 * p.smax / (2 * M_PI) : fs / 2;
-    fmax = fmin(fmax, fs / 2);
-    ws.channel = chname;
+    j->fmax = j->a.fmax > 0 ? j->a.fmax : have_speed ? 5 * p->smax / (2 * M_PI) : fs / 2;
+    j->fmax = fmin(j->fmax, fs / 2);
+    return -1;
+}
+
+/* The lines both pictures print first. */
+static void print_log_lines(const wf_job *j, plot_cli_text *tx)
+{
+    plot_cli_printf(tx, "log       %s (%s, %.9g Hz), %s %s in %s\n", j->a.ops[1], j->format,
+                    j->p.fs, j->a.full ? "station" : "channel", j->chan, j->unit);
+    if (j->a.full)
+        plot_cli_printf(tx, "full      spectrum of x + i y: positive frequencies forward whirl "
+                        "(rotation from +x toward +y), negative backward; amplitude = the "
+                        "whirl circle's radius\n");
+}
+
+/* The waterfall, its cascade, or (fullspectrum) the cascade and map of full spectra. */
+static int waterfall(wf_job *j, const amb_env *env, amb_diag *d)
+{
+    plot_waterfall_spec ws = j->a.ws;
+    plot_waterfall *w = NULL;
+    double *amp = NULL;
+    int status = -1, rc, against = j->against;
+    ws.channel = j->a.full ? j->chan : j->a.chname;
     ws.xaxis = (plot_wf_x)against;
-    ws.xmin = against == PLOT_WF_SPEED ? p.smin : p.t0;
-    ws.xmax = against == PLOT_WF_SPEED ? p.smax : p.t1;
-    ws.fmax = fmax;
-    ws.amp_scale = fac;
-    ws.amp_unit = q == ACQ_Q_LENGTH ? "\u00b5m" : unit;
-    ws.db_ref = 1.0 / fac;   /* 0 dB at one display unit (1 um for displacements) */
-    int wc = plot_waterfall_create(&ws, &c.po, &w);
+    ws.xmin = against == PLOT_WF_SPEED ? j->p.smin : j->p.t0;
+    ws.xmax = against == PLOT_WF_SPEED ? j->p.smax : j->p.t1;
+    ws.fmax = j->fmax;
+    ws.fmin = j->a.full ? -j->fmax : 0;
+    ws.f0 = spectrum_f0(j->sp);
+    ws.title_kind = !j->a.full ? NULL : ws.style == PLOT_WF_CASCADE ? "Full-spectrum cascade" :
+                    "Full-spectrum waterfall";
+    ws.amp_scale = j->fac;
+    ws.amp_unit = j->q == ACQ_Q_LENGTH ? "\u00b5m" : j->unit;
+    ws.db_ref = 1.0 / j->fac;   /* 0 dB at one display unit (1 um for displacements) */
+    int wc = plot_waterfall_create(&ws, &j->c.po, &w);
     if (wc < 0) {
-        status = plot_cli_outputs_finish(&c, wc, env);
+        status = plot_cli_outputs_finish(&j->c, wc, env);
         goto done;
     }
-    if (!(amp = malloc(spectrum_nbin(sp) * sizeof *amp))) {
+    if (!(amp = malloc(spectrum_nbin(j->sp) * sizeof *amp))) {
         status = amb_env_fail(env, AMB_ENOMEM, NULL);
         goto done;
     }
     /* pass 2: spectra folded into the picture one by one */
-    if ((rc = wf_run(ops[1], rg, &p, sp, w, amp, &d)) != AMB_OK) {
-        status = amb_env_fail(env, rc, &d);
+    if ((rc = plot_spec_pass_run(j->a.ops[1], j->rg, &j->p, j->sp, wf_frame, w, amp, d)) != AMB_OK) {
+        status = amb_env_fail(env, rc, d);
         goto done;
     }
-    rc = plot_waterfall_finish(w, c.tmp_png, c.csv ? c.tmp_csv : NULL);
-    if ((status = plot_cli_outputs_finish(&c, rc < 0 ? rc : wc, env)) >= 0)
+    rc = plot_waterfall_finish(w, j->c.tmp_png, j->c.csv ? j->c.tmp_csv : NULL);
+    if ((status = plot_cli_outputs_finish(&j->c, rc < 0 ? rc : wc, env)) >= 0)
         goto done;
     size_t added, dropped;
     plot_waterfall_counts(w, &added, &dropped);
+    const spectrum_params *spp = &j->a.spp;
     plot_cli_text tx = { 0 };
-    plot_cli_printf(&tx, "log       %s (%s, %.9g Hz), channel %s in %s\n", ops[1], format, fs,
-            chname, unit);
+    print_log_lines(j, &tx);
     plot_cli_printf(&tx, "spectra   %zu drawn, %zu dropped (no speed); %zu samples per frame (%s "
-            "window, overlap %.2f, zero padding x%u), %.6g Hz per bin\n", added, dropped, spp.nfft,
-            spectrum_window_name(spp.window), spp.overlap, spp.pad, spectrum_df(sp));
-    plot_cli_printf(&tx, "axes      %s %.6g to %.6g %s, frequency 0 to %.6g Hz, amplitude %s\n",
+            "window, overlap %.2f, zero padding x%u), %.6g Hz per bin\n", added, dropped, spp->nfft,
+            spectrum_window_name(spp->window), spp->overlap, spp->pad, spectrum_df(j->sp));
+    plot_cli_printf(&tx, "axes      %s %.6g to %.6g %s, frequency %.6g to %.6g Hz, amplitude %s\n",
             against == PLOT_WF_SPEED ? "speed" : "time",
             against == PLOT_WF_SPEED ? ws.xmin * RPM : ws.xmin,
             against == PLOT_WF_SPEED ? ws.xmax * RPM : ws.xmax,
-            against == PLOT_WF_SPEED ? "rpm" : "s", fmax, ws.db ? "dB re 1 display unit" : "linear");
+            against == PLOT_WF_SPEED ? "rpm" : "s", ws.fmin, j->fmax,
+            ws.db ? "dB re 1 display unit" : "linear");
     plot_cli_printf(&tx, "memory    %zu bytes for the picture's accumulators, whatever the log's length\n",
             plot_waterfall_bytes(w));
-    status = plot_cli_report(&c, wc, json_pack("{s:s, s:i, s:i, s:s, s:f, s:f, s:f, s:f, s:s, s:i}",
-                                      "channel", chname, "spectra", (int)added, "dropped", (int)dropped,
+    status = plot_cli_report(&j->c, wc, json_pack("{s:s, s:i, s:i, s:s, s:f, s:f, s:f, s:f, s:f, s:s, s:i}",
+                                      "channel", j->chan, "spectra", (int)added, "dropped", (int)dropped,
                                       "against", against == PLOT_WF_SPEED ? "speed" : "time",
                                       against == PLOT_WF_SPEED ? "x_min_rpm" : "x_min_s",
                                       against == PLOT_WF_SPEED ? ws.xmin * RPM : ws.xmin,
                                       against == PLOT_WF_SPEED ? "x_max_rpm" : "x_max_s",
                                       against == PLOT_WF_SPEED ? ws.xmax * RPM : ws.xmax,
-                                      "fmax_Hz", fmax, "df_Hz", spectrum_df(sp),
+                                      "fmin_Hz", ws.fmin, "fmax_Hz", j->fmax, "df_Hz", spectrum_df(j->sp),
                                       "style", ws.style == PLOT_WF_CASCADE ? "cascade" : "map",
                                       "accumulator_bytes", (int)plot_waterfall_bytes(w)),
                     tx.s, env);
@@ -328,8 +342,119 @@ int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
 done:
     free(amp);
     plot_waterfall_free(w);
-    spectrum_free(sp);
-    acq_source_close(s);
-    rig_free(rg);
     return status;
+}
+
+/* fullspectrum's one frame: the one nearest --speed, else the strongest. */
+typedef struct frame_pick {
+    double want;             /* rad/s, NaN: the strongest */
+    double fmax, f0;         /* Hz */
+    double *best;            /* nbin */
+    double t, speed, score;  /* of the frame kept; score: lower is better */
+    int have;
+} frame_pick;
+
+static int pick_frame(void *ctx, double t, double speed, const double *amp, size_t nbin, double df)
+{
+    frame_pick *k = ctx;
+    double score = 0;
+    if (!isnan(k->want)) {
+        score = isfinite(speed) ? fabs(speed - k->want) : INFINITY;
+    } else {
+        for (size_t i = 0; i < nbin; i++) {
+            double f = k->f0 + (double)i * df;
+            if (fabs(f) <= k->fmax && fabs(f) > 1.5 * df && amp[i] > -score)
+                score = -amp[i];
+        }
+    }
+    if (!k->have || score < k->score) {
+        memcpy(k->best, amp, nbin * sizeof *amp);
+        k->t = t;
+        k->speed = speed;
+        k->score = score;
+        k->have = 1;
+    }
+    return AMB_OK;
+}
+
+static int one_frame(wf_job *j, const amb_env *env, amb_diag *d)
+{
+    size_t nbin = spectrum_nbin(j->sp);
+    double *amp = malloc(nbin * sizeof *amp), *best = malloc(nbin * sizeof *best);
+    frame_pick k = { j->a.speed, j->fmax, spectrum_f0(j->sp), best, NAN, NAN, 0, 0 };
+    int status = -1, rc;
+    if (!amp || !best) {
+        status = amb_env_fail(env, AMB_ENOMEM, NULL);
+        goto done;
+    }
+    if ((rc = plot_spec_pass_run(j->a.ops[1], j->rg, &j->p, j->sp, pick_frame, &k, amp, d)) != AMB_OK) {
+        status = amb_env_fail(env, rc, d);
+        goto done;
+    }
+    if (!k.have) {
+        amb_diag_set(d, 0, 0, "no frame: the log is shorter than %zu samples", j->a.spp.nfft);
+        status = amb_env_fail(env, AMB_EINPUT, d);
+        goto done;
+    }
+    plot_fullspec_data fd = { j->station, nbin, best, spectrum_f0(j->sp), spectrum_df(j->sp),
+                              j->fmax, k.speed, k.t, j->a.ws.norder ? j->a.ws.norder : 2, { 1, 2 } };
+    for (size_t i = 0; i < j->a.ws.norder; i++)
+        fd.order[i] = j->a.ws.order[i];
+    rc = plot_fullspec_write(&fd, &j->c.po, j->c.tmp_png, j->c.csv ? j->c.tmp_csv : NULL);
+    if ((status = plot_cli_outputs_finish(&j->c, rc, env)) >= 0)
+        goto done;
+    plot_cli_text tx = { 0 };
+    print_log_lines(j, &tx);
+    plot_cli_printf(&tx, "frame     t = %.4f s, %.2f rad/s (%.0f rpm), %zu samples (%s window, "
+                    "zero padding x%u), %.6g Hz per bin, %s\n", k.t, k.speed, k.speed * RPM,
+                    j->a.spp.nfft, spectrum_window_name(j->a.spp.window), j->a.spp.pad,
+                    spectrum_df(j->sp), isnan(j->a.speed) ? "the strongest" : "nearest --speed");
+    json_t *ol = json_array();
+    for (size_t i = 0; i < fd.norder && isfinite(k.speed); i++) {
+        double fo = fd.order[i] * k.speed / (2 * M_PI);
+        double fa = spectrum_full_amp_at(best, nbin, fd.df, fo) * j->fac;
+        double ba = spectrum_full_amp_at(best, nbin, fd.df, -fo) * j->fac;
+        plot_cli_printf(&tx, "%-9s %.3f Hz: forward %.4f um, backward %.4f um\n",
+                        i == 0 ? "orders" : "", fo, fa, ba);
+        json_array_append_new(ol, json_pack("{s:f, s:f, s:f, s:f}", "order", fd.order[i],
+                                            "frequency_Hz", fo, "forward_um", fa,
+                                            "backward_um", ba));
+    }
+    status = plot_cli_report(&j->c, AMB_OK, json_pack("{s:s, s:f, s:o, s:f, s:f, s:o}",
+                                      "channel", j->chan, "t_s", k.t, "speed_rad_per_s",
+                                      isfinite(k.speed) ? json_real(k.speed) : json_null(),
+                                      "fmax_Hz", j->fmax, "df_Hz", fd.df, "orders", ol),
+                             tx.s, env);
+    free(tx.s);
+done:
+    free(amp);
+    free(best);
+    return status;
+}
+
+static int run(int argc, char **argv, const amb_env *env, int full)
+{
+    wf_job j;
+    memset(&j, 0, sizeof j);
+    j.a.full = full;
+    int status = parse(argc, argv, env, &j.c, &j.a);
+    if (status >= 0 || (status = plot_cli_outputs_check(&j.c, env)) >= 0)
+        return status;
+    amb_diag d;
+    if ((status = setup(&j, env, &d)) < 0)
+        status = full && j.a.ws.style != PLOT_WF_CASCADE && !j.a.map ? one_frame(&j, env, &d)
+                                                                      : waterfall(&j, env, &d);
+    spectrum_free(j.sp);
+    rig_free(j.rg);
+    return status;
+}
+
+int plot_cmd_waterfall(int argc, char **argv, const amb_env *env)
+{
+    return run(argc, argv, env, 0);
+}
+
+int plot_cmd_fullspectrum(int argc, char **argv, const amb_env *env)
+{
+    return run(argc, argv, env, 1);
 }
