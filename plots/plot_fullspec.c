@@ -84,7 +84,8 @@ int plot_fullspec_draw(plot_fig *f, const plot_fullspec_data *d, const plot_opts
     a.grid = o ? o->grid : 0;
     plot_axis_set(&a.x, -d->fmax, d->fmax, 1,
                   "Frequency (\u2212 backward whirl, + forward)", "Hz", PLOT_AX_FIXED);
-    plot_axis_set(&a.y, 0, amax > 0 ? amax * 1.15 : 1e-6, ascale, "Whirl radius 0-pk", aunit, 0);
+    plot_axis_set(&a.y, 0, amax > 0 ? amax * 1.15 : 1e-6, ascale, "Whirl radius 0-pk", aunit,
+                  PLOT_AX_FIXED);
     if ((rc = plot_axes_layout(&a, f)) != AMB_OK || (rc = plot_axes_draw(&a, f)) != AMB_OK)
         return rc;
     /* 0 Hz: the boundary between backward and forward */

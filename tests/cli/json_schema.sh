@@ -53,6 +53,8 @@ run critical-map "$R" --stiffness 1e5:1e7 --points 3
 run simulate "$R" --speed 2400rpm --duration 0.2 -o "$TMP/sim.amb"
 run plot orbit "$R" "$S/runup-kp15900.amb" --speed 400 -o "$TMP/orbit.png"
 run plot waterfall "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channel xA -o "$TMP/wf.png"
+run plot fullspectrum "$R" "$S/runup-kp15900.amb" --channels A --speed 400 -o "$TMP/fs.png" --size 400x300
+run plot fullspectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channels A --cascade -o "$TMP/fsc.png" --size 400x300
 run plot bode "$R" "$S/runup-kp15900.amb" -o "$TMP/bode.png" --size 400x300
 run plot polar "$R" "$S/runup-kp15900.amb" -o "$TMP/polar.png" --size 400x300
 run plot campbell "$R" --speeds 0:1000:50 --count 2 -o "$TMP/campbell.png" --size 400x300

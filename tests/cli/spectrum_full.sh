@@ -55,23 +55,56 @@ expect_grep "expected one of them" "$TMP/err"
 expect_status 1 "$AMBKIT" spectrum "$R" "$L" --full A --pad 3
 expect_grep "expected 1, 2, 4, 8 or 16" "$TMP/err"
 
-# 2. simulated recordings against sync's 1X vectors
-for rpm in 2000 3500; do
-  log=$AMBKIT_SAMPLES/balance-ref-${rpm}rpm.amb
-  expect_status 0 "$AMBKIT" sync "$R" "$log" --json
+# 2. simulated recordings against sync's 1X vectors, on the three sample rigs: the
+#    thesis rig's shipped balancing logs (anisotropic bearings: backward at least 5 % of
+#    forward, asserted), and constant-speed simulations of the heavy and the overhung
+#    rotor with noise (their bearings are alike in r and s: the backward line is small,
+#    and must still match |X - iY|/2)
+H=$AMBKIT_SAMPLES/heavy-rig.yaml
+O=$AMBKIT_SAMPLES/overhung-rig.yaml
+"$AMBKIT" simulate "$H" --speed 2000rpm --duration 2 --unbalance disk2:20g@30 --noise-um 0.5 -o "$TMP/heavy.amb" >/dev/null
+"$AMBKIT" simulate "$O" --speed 3000rpm --duration 2 --unbalance disk:5g@30 --noise-um 0.5 -o "$TMP/overhung.amb" >/dev/null
+while read -r rig log nfft need_bwd; do
+  expect_status 0 "$AMBKIT" sync "$rig" "$log" --json
   cp "$TMP/out" "$TMP/sync.json"
   for st in A B; do
-    expect_status 0 "$AMBKIT" spectrum "$R" "$log" --full $st --window flattop --nfft 4096 --orders 1 --json
-    if jq -e --slurpfile s "$TMP/sync.json" --arg st "$st" '
+    expect_status 0 "$AMBKIT" spectrum "$rig" "$log" --full $st --window flattop --nfft "$nfft" --orders 1 --json
+    if jq -e --slurpfile s "$TMP/sync.json" --arg st "$st" --argjson nb "$need_bwd" '
         def c(v): [v.amp * ((v.phase_lead_deg * 3.141592653589793 / 180) | cos),
                    v.amp * ((v.phase_lead_deg * 3.141592653589793 / 180) | sin)];
         ($s[0].vectors[0].vectors) as $v | c($v["x" + $st][0]) as $X | c($v["y" + $st][0]) as $Y
         | ((($X[0] - $Y[1]) * ($X[0] - $Y[1]) + ($X[1] + $Y[0]) * ($X[1] + $Y[0])) | sqrt / 2) as $F
         | ((($X[0] + $Y[1]) * ($X[0] + $Y[1]) + ($X[1] - $Y[0]) * ($X[1] - $Y[0])) | sqrt / 2) as $B
-        | $B > 0.05 * $F
+        | ($nb == 0 or $B > 0.05 * $F)
+          and (.frames | length) > 0
           and all(.frames[]; (.orders[0].forward_amp - $F | fabs) < 0.02 * $F
                              and (.orders[0].backward_amp - $B | fabs) < 0.02 * $F)' "$TMP/out" >/dev/null
-    then ok; else fail "spectrum --full $st at $rpm rpm: not |X +- iY|/2 of sync"; head -40 "$TMP/out" >&2; fi
+    then ok; else fail "spectrum --full $st of $log: not |X +- iY|/2 of sync"; head -40 "$TMP/out" >&2; fi
   done
-done
+done <<EOT
+$R $AMBKIT_SAMPLES/balance-ref-2000rpm.amb 4096 1
+$R $AMBKIT_SAMPLES/balance-ref-3500rpm.amb 4096 1
+$H $TMP/heavy.amb 1024 0
+$O $TMP/overhung.amb 4096 0
+EOT
+
+# the picture: one frame at a speed (its numbers as the command's), the cascade
+expect_status 0 "$AMBKIT" plot fullspectrum "$R" "$AMBKIT_SAMPLES/balance-ref-2000rpm.amb" --channels A \
+    --window flattop --nfft 4096 --pad 1 --orders 1 -o "$TMP/fs.png" --json
+cp "$TMP/out" "$TMP/fs.json"
+expect_status 0 "$AMBKIT" spectrum "$R" "$AMBKIT_SAMPLES/balance-ref-2000rpm.amb" --full A --window flattop --nfft 4096 --orders 1 --json
+if jq -e --slurpfile p "$TMP/fs.json" '$p[0].kind == "fullspectrum" and
+      any(.frames[]; (.t_s - $p[0].t_s | fabs) < 1e-9
+          and (.orders[0].forward_amp - $p[0].orders[0].forward_um | fabs) < 1e-6
+          and (.orders[0].backward_amp - $p[0].orders[0].backward_um | fabs) < 1e-6)' "$TMP/out" >/dev/null
+then ok; else fail "plot fullspectrum's frame is not spectrum --full's"; cat "$TMP/fs.json" >&2; fi
+[ -s "$TMP/fs.png" ] && ok || fail "no fullspectrum picture"
+expect_status 0 "$AMBKIT" plot fullspectrum "$H" "$AMBKIT_SAMPLES/heavy-runup-kp11000.amb" --channels B --cascade -o "$TMP/fsc.png" --size 640x480
+expect_grep 'frequency -[0-9.]+ to [0-9.]+ Hz' "$TMP/out"
+expect_status 0 "$AMBKIT" plot fullspectrum "$R" "$AMBKIT_SAMPLES/runup-kp15900.amb" --channels xA --map -o "$TMP/fsm.png" --size 640x480
+expect_status 2 "$AMBKIT" plot fullspectrum "$R" "$AMBKIT_SAMPLES/runup-kp15900.amb" --channels Q -o "$TMP/q.png"
+expect_grep 'no sensor station' "$TMP/err"
+expect_status 2 "$AMBKIT" plot fullspectrum "$R" "$AMBKIT_SAMPLES/runup-kp15900.amb" --channels A --speed 20000rpm -o "$TMP/q.png"
+expect_grep 'the log holds other speeds' "$TMP/err"
+expect_status 1 "$AMBKIT" plot waterfall "$R" "$AMBKIT_SAMPLES/runup-kp15900.amb" --channels xA --map -o "$TMP/q.png"
 finish
