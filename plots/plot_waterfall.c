@@ -15,6 +15,10 @@ static const plot_rgb NODATA = { 235, 235, 235 };
 static const plot_rgb WHITE = { 255, 255, 255 };
 static const plot_rgb INK = { 34, 34, 34 };
 
+/* The cascade in oblique 3-D: the back (last) spectrum is shifted right by this fraction
+ * of the frequency span; the frequency axis reads for the front (first) one. */
+#define OBLIQUE 0.25
+
 struct plot_waterfall {
     plot_waterfall_spec sp;
     char channel[64];
@@ -132,8 +136,9 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
     } else {
         /* headroom above the last line for its peaks: four line spacings */
         double sp = (hi - lo) / (w->sp.cascade_lines - 1);
-        plot_axis_set(&w->ax.x, s->fmin, s->fmax, 1, s->fmin < 0 ? "Frequency (\u2212 backward "
-                      "whirl, + forward)" : "Frequency", "Hz", PLOT_AX_FIXED);
+        plot_axis_set(&w->ax.x, s->fmin, s->fmax + OBLIQUE * (s->fmax - s->fmin), 1,
+                      s->fmin < 0 ? "Frequency of the front spectrum (\u2212 backward whirl, + "
+                      "forward)" : "Frequency of the front spectrum", "Hz", PLOT_AX_FIXED);
         w->headroom = 4 * sp;
         plot_axis_set(&w->ax.y, lo, hi + w->headroom, xs, xt, xu, PLOT_AX_FIXED);
     }
@@ -154,7 +159,7 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
         /* no more lines than the height holds at a few pixels apart */
         size_t fit = (size_t)fmax(5, floor(w->ax.area.h / fmax(4, 6 * st->scale)));
         w->nline = w->sp.cascade_lines < fit ? w->sp.cascade_lines : fit;
-        w->lw = (int)lround(w->ax.area.w);
+        w->lw = (int)lround(w->ax.area.w / (1 + OBLIQUE));
         w->line = amb_alloc(w->nline * (size_t)w->lw, sizeof *w->line);
         w->line_x = amb_calloc(w->nline, sizeof *w->line_x);
         w->line_dist = amb_alloc(w->nline, sizeof *w->line_dist);
@@ -260,6 +265,12 @@ int plot_waterfall_add(plot_waterfall *w, double t, double speed, const double *
     return AMB_OK;
 }
 
+/* Cascade: the rightward shift (px) of the spectrum at x (speed or time). */
+static double oblique(const plot_waterfall *w, double x)
+{
+    return OBLIQUE * w->lw * (x - w->sp.xmin) / (w->sp.xmax - w->sp.xmin);
+}
+
 /* Display value of an amplitude: dB re db_ref, or linear in the display unit. */
 static double shown(const plot_waterfall *w, double a)
 {
@@ -303,7 +314,7 @@ static int orders(plot_waterfall *w)
             double s0 = w->sp.xmin, s1 = w->sp.xmax;
             double xs[2] = { s0, s1 }, fs[2] = { n * s0 * PLOT_HZ_PER_RAD_S, n * s1 * PLOT_HZ_PER_RAD_S };
             for (int i = 0; i < 2; i++) {
-                px[np] = map ? plot_axes_px(a, xs[i]) : plot_axes_px(a, fs[i]);
+                px[np] = map ? plot_axes_px(a, xs[i]) : plot_axes_px(a, fs[i]) + oblique(w, xs[i]);
                 py[np] = map ? plot_axes_py(a, fs[i]) : plot_axes_py(a, xs[i]);
                 np++;
             }
@@ -318,7 +329,8 @@ static int orders(plot_waterfall *w)
         } else {
             for (size_t j = 0; j < w->nline && np < 2048; j++) {
                 if (w->line_dist[j] < 0 || !isfinite(w->line_speed[j])) continue;
-                px[np] = plot_axes_px(a, n * w->line_speed[j] * PLOT_HZ_PER_RAD_S);
+                px[np] = plot_axes_px(a, n * w->line_speed[j] * PLOT_HZ_PER_RAD_S) +
+                         oblique(w, w->line_x[j]);
                 py[np] = plot_axes_py(a, w->line_x[j]);
                 np++;
             }
@@ -444,11 +456,11 @@ static int draw_cascade(plot_waterfall *w)
         if (w->line_dist[jj] < 0)
             continue;
         const float *row = w->line + jj * (size_t)n;
-        double base = plot_axes_py(a, w->line_x[jj]);
+        double base = plot_axes_py(a, w->line_x[jj]), dx = oblique(w, w->line_x[jj]);
         int m = 0;
         for (int i = 0; i < n; i++) {
             double v = row[i] >= 0 ? (shown(w, row[i]) - lo) / (hi - lo) : 0;
-            px[m] = a->area.x + i + 0.5;
+            px[m] = a->area.x + i + 0.5 + dx;
             py[m] = base - fmax(0, v) * hmax;
             m++;
         }
@@ -469,7 +481,8 @@ static int draw_cascade(plot_waterfall *w)
         double len = step / (hi - lo) * hmax;
         char lab[64];
         if (w->sp.db)
-            snprintf(lab, sizeof lab, "%g dB", step);
+            snprintf(lab, sizeof lab, "%g dB re %g %s", step, w->sp.db_ref * w->sp.amp_scale,
+                     w->unit);
         else if (!strcmp(w->unit, "\u00b5m") && w->sp.amp_scale == 1e6)
             plot_units_format_length(step / w->sp.amp_scale, lab, sizeof lab);
         else

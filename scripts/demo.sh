@@ -62,6 +62,13 @@ RUN=$S/runup-kp15900.amb
 P() { local name=$1; shift; "$A" plot "$@" -o "$O/$name.png" --csv "$O/$name.csv" --force; echo "  $O/$name.png"; }
 P orbit orbit "$RIG" "$RUN"
 P waterfall waterfall "$RIG" "$RUN" --channels xB
+P waterfall-cascade waterfall "$RIG" "$RUN" --channels xB --cascade
+# forward and backward whirl of station A: one frame near the first critical speed, and
+# the cascade of full spectra over the run-up
+P fullspectrum fullspectrum "$RIG" "$RUN" --channels A --speed 4200rpm
+P fullspectrum-cascade fullspectrum "$RIG" "$RUN" --channels A --cascade --fmax 250
+"$A" spectrum "$RIG" "$RUN" --full A --nfft 2048 --pad 4 --orders 1 > "$O/spectrum-full-A.txt"
+echo "  $O/spectrum-full-A.txt"
 P bode bode "$RIG" "$RUN" --channels xA,xB
 # the model over it with the log's controller settings and the identified bearing (Method 2)
 P bode-model bode "$RIG" "$RUN" --model-unbalance disk1:4g@60:35mm --model-unbalance disk2:3g@200:35mm \

@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "plot_test_util.h"
+#include "plot_palette.h"
 #include "plot_waterfall.h"
 
 #define NB 2501          /* 0 .. 250 Hz in 0.1 Hz bins: finer than a pixel row */
@@ -276,6 +277,71 @@ static void test_cascade(void **state)
     plot_waterfall_free(w);
 }
 
+/* Hidden lines in the oblique cascade: five spectra at 100, 125, ..., 200 rad/s (linear
+ * scale); the front one (100 rad/s) has a broad peak at 50 Hz as high as the headroom
+ * (four line spacings), the others are flat zero, so each sits on its baseline. The
+ * second line's baseline row, py(125), lies inside the front peak's filled outline at
+ * the peak's column: not a pixel of the line colour there (the later, nearer spectrum
+ * hides it); at a column right of the front spectrum's end, where no nearer spectrum
+ * reaches, the second line is drawn. The order line 1X is left out (norder 1, order 9:
+ * off the picture) so only spectra are measured. */
+static void test_cascade_hidden(void **state)
+{
+    (void)state;
+    static double a[NB];
+    plot_waterfall_spec s;
+    plot_waterfall_spec_init(&s);
+    s.channel = "xA";
+    s.style = PLOT_WF_CASCADE;
+    s.db = 0;
+    s.xmin = 100;
+    s.xmax = 200;
+    s.fmax = 250;
+    s.cascade_lines = 5;
+    s.norder = 1;
+    s.order[0] = 9;
+    plot_waterfall *w = NULL;
+    assert_int_equal(plot_waterfall_create(&s, NULL, &w), AMB_OK);
+    for (int j = 0; j < 5; j++) {
+        for (int k = 0; k < NB; k++) {
+            double f = k * DF;
+            a[k] = j == 0 && fabs(f - 50) < 10 ? 1e-5 * (1 - fabs(f - 50) / 10) : 0;
+        }
+        assert_int_equal(plot_waterfall_add(w, j, 100 + 25 * j, a, NB, DF), AMB_OK);
+    }
+    char png[600];
+    pt_path(png, sizeof png, "wf_cascade_hidden.png");
+    assert_int_equal(plot_waterfall_finish(w, png, NULL), AMB_OK);
+    assert_int_equal(pt_layout_violations(plot_waterfall_fig(w)), 0);
+    const plot_axes *ax = plot_waterfall_axes(w);
+    pt_image im;
+    assert_int_equal(pt_read(png, &im), AMB_OK);
+    plot_rgb col = plot_palette_series(0);
+    int row = (int)floor(plot_axes_py(ax, 125));
+    int xpk = (int)floor(plot_axes_px(ax, 50));
+    int hidden = 0, shown = 0;
+    for (int y = row - 2; y <= row + 2; y++) {   /* thin, anti-aliased: a loose colour */
+        for (int x = xpk - 3; x <= xpk + 3; x++)
+            hidden += pt_cdist(pt_px(&im, x, y), col) <= 110;
+        /* the front spectrum spans 1/1.25 of the area; the second, shifted right by
+         * 0.25 x 0.25 of it, a little further: 0.82 of the area is only the second's */
+        int xr = (int)(ax->area.x + 0.82 * ax->area.w);
+        for (int x = xr - 3; x <= xr + 3; x++)
+            shown += pt_cdist(pt_px(&im, x, y), col) <= 110;
+    }
+    printf("  row %d: %d line pixels behind the front peak (column %d), %d in the open\n", row,
+           hidden, xpk, shown);
+    assert_int_equal(hidden, 0);
+    assert_true(shown >= 5);
+    /* and the front peak itself is drawn there, above the second line's row */
+    int peak = 0;
+    for (int y = (int)ax->area.y; y < row - 2; y++)
+        peak += pt_cdist(pt_px(&im, xpk, y), col) <= 110;
+    assert_true(peak >= 1);
+    pt_release(&im);
+    plot_waterfall_free(w);
+}
+
 /* Awkward data: one spectrum, a constant speed on a speed axis, all zero, huge, dB and
  * linear, both styles, small and large pictures, Hershey. */
 static void test_awkward(void **state)
@@ -373,6 +439,7 @@ int main(void)
         cmocka_unit_test(test_ridge_time_constant_speed),
         cmocka_unit_test(test_order_lines),
         cmocka_unit_test(test_cascade),
+        cmocka_unit_test(test_cascade_hidden),
         cmocka_unit_test(test_awkward),
         cmocka_unit_test(test_bad_and_faults),
     };
