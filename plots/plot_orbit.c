@@ -304,6 +304,25 @@ static int check(const plot_orbit_data *d)
     return AMB_OK;
 }
 
+static const plot_rgb INK_LEG = { 34, 34, 34 };
+
+/* Rows and columns that give the largest square panels for n stations in all. */
+static void grid(size_t n, const canvas_box *all, int *ncol, int *nrow)
+{
+    *ncol = 1;
+    *nrow = (int)n;
+    double best = 0;
+    for (int c = 1; c <= (int)n; c++) {
+        int r = ((int)n + c - 1) / c;
+        double side = fmin(all->w / c, all->h / r);
+        if (side > best * 1.0001) {
+            best = side;
+            *ncol = c;
+            *nrow = r;
+        }
+    }
+}
+
 int plot_orbit_draw(plot_fig *f, const plot_orbit_data *d, const plot_opts *o)
 {
     int rc = check(d);
@@ -323,17 +342,25 @@ int plot_orbit_draw(plot_fig *f, const plot_orbit_data *d, const plot_opts *o)
     R = ceil(R * scale / step - 1e-9) * step / scale;
     double th = plot_fig_title_height(f, title), H = plot_fig_height(f), pad = st->pad;
     canvas_box all = { pad, 1.5 * pad + th, plot_fig_width(f) - 2 * pad, H - 2.5 * pad - th };
-    /* rows and columns that give the largest square panels */
-    int ncol = 1, nrow = (int)d->nstation;
-    double best = 0;
-    for (int c = 1; c <= (int)d->nstation; c++) {
-        int r = ((int)d->nstation + c - 1) / c;
-        double side = fmin(all.w / c, all.h / r);
-        if (side > best * 1.0001) {
-            best = side;
-            ncol = c;
-            nrow = r;
-        }
+    int ncol, nrow;
+    grid(d->nstation, &all, &ncol, &nrow);
+    /* panels that fill the grid and the height leave the legend no room: a column at the
+     * right for it (its widest form: all four entries), so that it covers no clearance
+     * circle; where the square panels leave height below them it goes there instead */
+    canvas_box strip = { 0, 0, 0, 0 };
+    double side = fmin(all.w / ncol, all.h / nrow);
+    if (d->nstation == (size_t)(nrow * ncol) && all.h - nrow * side < 8 * st->font_tick) {
+        plot_line ln = { INK_LEG, st->line, 0, 0 };
+        plot_legend_entry e[4] = { { "raw", PLOT_SW_LINE, ln, PLOT_MK_NONE },
+                                   { "1X", PLOT_SW_LINE, ln, PLOT_MK_NONE },
+                                   { "key", PLOT_SW_MARKER, ln, PLOT_MK_DOT },
+                                   { "clearance", PLOT_SW_LINE, ln, PLOT_MK_NONE } };
+        double lw, lh;
+        if ((rc = plot_legend_measure(f, e, 4, &lw, &lh)) != AMB_OK)
+            return rc;
+        all.w -= lw + 3 * pad;
+        strip = (canvas_box){ all.x + all.w + pad, all.y, lw + 2 * pad, all.h };
+        grid(d->nstation, &all, &ncol, &nrow);
     }
     canvas_box cells[PLOT_ORBIT_MAX * PLOT_ORBIT_MAX];
     plot_fig_cells(&all, nrow, ncol, pad, cells);
@@ -362,6 +389,8 @@ int plot_orbit_draw(plot_fig *f, const plot_orbit_data *d, const plot_opts *o)
             return rc;
     if (d->nstation < (size_t)(nrow * ncol))
         lg.empty = cells[d->nstation];
+    else if (strip.w > 0)
+        lg.empty = (canvas_box){ strip.x - pad, cells[0].y, strip.w, strip.h };
     return orbit_legend(f, &lg);
 }
 

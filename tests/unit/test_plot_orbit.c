@@ -172,23 +172,21 @@ static void test_stations_and_sizes(void **state)
     draw_check(&d, &op, "orbit_hershey.png");
 }
 
-/* The legend never covers the clearance circle: orbits of 120 um in a 400 um clearance
- * (as the shipped run-up at its critical speed), one to three stations, several sizes and
- * both fonts; the circle's radius in px comes from the data area (it spans +-R with
- * R = the axis range: the circle's px radius is clearance / R * half the area's width),
- * and no legend box may hold a point of it. Not asked: a grid the panels fill (three stations
- * in one row of a 1600 x 600 picture, four in 2 x 2), where the legend has no room
- * outside them (it then goes to the corner hiding the least data). */
+/* The legend never covers a clearance circle: orbits of 120 um in a 400 um clearance
+ * (as the shipped run-up at its critical speed), one to four stations, several sizes and
+ * both fonts, among them the grids the panels fill (three stations in one row of a
+ * 1600 x 600 picture, four in 2 x 2, where the legend gets a column of its own); each
+ * circle's radius in px comes from its data area (it spans +-R with R = the axis range:
+ * the circle's px radius is clearance / R * half the area's width), and no legend box
+ * may hold a point of any of them. */
 static void test_legend_clear_of_clearance(void **state)
 {
     (void)state;
     static orbit_set o;
     const int sz[][2] = { { 1200, 900 }, { 900, 900 }, { 1600, 600 }, { 640, 480 } };
-    for (int ns = 1; ns <= 3; ns++)
+    for (int ns = 1; ns <= 4; ns++)
         for (int k = 0; k < 4; k++)
             for (int font = 0; font < 2; font++) {
-                if (ns > 2 && sz[k][0] == 1600)
-                    continue;
                 for (int i = 0; i < ns; i++)
                     fill(&o, i, 120e-6, 1, 400e-6);
                 plot_orbit_data d = { 463, (size_t)ns, o.st };
@@ -201,11 +199,6 @@ static void test_legend_clear_of_clearance(void **state)
                 assert_true(plot_fig_create(&op, &f) >= 0);
                 assert_int_equal(plot_orbit_draw(f, &d, &op), AMB_OK);
                 assert_int_equal(pt_layout_violations(f), 0);
-                const plot_box *a = pt_box(f, PLOT_BOX_AREA, 0);
-                /* the axes show +-R, R = 1.08 x 400 um rounded up to a multiple of a nice
-                 * step (docs/plots.md): 500 um here */
-                double cx = a->b.x + a->b.w / 2, cy = a->b.y + a->b.h / 2;
-                double r = 400e-6 / 500e-6 * a->b.w / 2;
                 size_t nb;
                 const plot_box *b = plot_fig_boxes(f, &nb);
                 int legends = 0;
@@ -214,10 +207,17 @@ static void test_legend_clear_of_clearance(void **state)
                         continue;
                     legends++;
                     int hit = 0;
-                    for (int q = 0; q < 720 && !hit; q++) {
-                        double px = cx + r * cos(M_PI * q / 360), py = cy + r * sin(M_PI * q / 360);
-                        hit = px > b[i].b.x && px < b[i].b.x + b[i].b.w && py > b[i].b.y &&
-                              py < b[i].b.y + b[i].b.h;
+                    for (int pn = 0; pn < ns && !hit; pn++) {
+                        const plot_box *a = pt_box(f, PLOT_BOX_AREA, (size_t)pn);
+                        /* the axes show +-R, R = 1.08 x 400 um rounded up to a multiple
+                         * of a nice step (docs/plots.md): 500 um here */
+                        double cx = a->b.x + a->b.w / 2, cy = a->b.y + a->b.h / 2;
+                        double r = 400e-6 / 500e-6 * a->b.w / 2;
+                        for (int q = 0; q < 720 && !hit; q++) {
+                            double px = cx + r * cos(M_PI * q / 360), py = cy + r * sin(M_PI * q / 360);
+                            hit = px > b[i].b.x && px < b[i].b.x + b[i].b.w && py > b[i].b.y &&
+                                  py < b[i].b.y + b[i].b.h;
+                        }
                     }
                     if (hit)
                         printf("  %d stations %dx%d font %d: the legend covers the clearance circle\n",
