@@ -247,18 +247,24 @@ static void test_order_lines(void **state)
     plot_waterfall_free(w);
 }
 
+/* A cascade of xA from xmin to xmax rad/s up to 250 Hz with `lines` lines. */
+static void cascade_spec(plot_waterfall_spec *s, double xmin, double xmax, size_t lines)
+{
+    plot_waterfall_spec_init(s);
+    s->channel = "xA";
+    s->style = PLOT_WF_CASCADE;
+    s->xmin = xmin;
+    s->xmax = xmax;
+    s->fmax = 250;
+    s->cascade_lines = lines;
+}
+
 static void test_cascade(void **state)
 {
     (void)state;
     static double a[NB];
     plot_waterfall_spec s;
-    plot_waterfall_spec_init(&s);
-    s.channel = "xA";
-    s.style = PLOT_WF_CASCADE;
-    s.xmin = 200;
-    s.xmax = 600;
-    s.fmax = 250;
-    s.cascade_lines = 30;
+    cascade_spec(&s, 200, 600, 30);
     plot_waterfall *w = NULL;
     assert_int_equal(plot_waterfall_create(&s, NULL, &w), AMB_OK);
     size_t bytes0 = plot_waterfall_bytes(w);
@@ -290,14 +296,8 @@ static void test_cascade_hidden(void **state)
     (void)state;
     static double a[NB];
     plot_waterfall_spec s;
-    plot_waterfall_spec_init(&s);
-    s.channel = "xA";
-    s.style = PLOT_WF_CASCADE;
+    cascade_spec(&s, 100, 200, 5);
     s.db = 0;
-    s.xmin = 100;
-    s.xmax = 200;
-    s.fmax = 250;
-    s.cascade_lines = 5;
     s.norder = 1;
     s.order[0] = 9;
     plot_waterfall *w = NULL;

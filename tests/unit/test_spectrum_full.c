@@ -81,17 +81,20 @@ static void test_ellipse(void **state)
     }
 }
 
-/* |sum w(n) e^{-i 2 pi d n / N}| / sum w(n) for Hann: the response at d bins. */
+/* The Hann window's response at d bins, |W(d)| / W(0), in closed form: the periodic Hann
+ * window is 1/2 - (e^{i 2 pi n/N} + e^{-i 2 pi n/N})/4, so W(d) = S(d)/2 - S(d - 1)/4 -
+ * S(d + 1)/4 with the geometric sum S(u) = sum_n e^{-i 2 pi u n/N} =
+ * (1 - e^{-i 2 pi u}) / (1 - e^{-i 2 pi u/N}) (S(0) = N), and W(0) = N/2. */
+static double complex geo(size_t N, double u)
+{
+    if (fabs(u) < 1e-12)
+        return (double)N;
+    return (1 - cexp(-I * 2 * M_PI * u)) / (1 - cexp(-I * 2 * M_PI * u / (double)N));
+}
+
 static double hann_gain(size_t N, double d)
 {
-    double re = 0, im = 0, s = 0;
-    for (size_t n = 0; n < N; n++) {
-        double w = 0.5 - 0.5 * cos(2 * M_PI * (double)n / (double)N);
-        re += w * cos(2 * M_PI * d * (double)n / (double)N);
-        im -= w * sin(2 * M_PI * d * (double)n / (double)N);
-        s += w;
-    }
-    return hypot(re, im) / s;
+    return cabs(geo(N, d) / 2 - geo(N, d - 1) / 4 - geo(N, d + 1) / 4) / ((double)N / 2);
 }
 
 /* Zero padding: a sinusoid half a frame bin off reads A hann_gain(0.5) without padding
