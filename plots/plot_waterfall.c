@@ -16,8 +16,10 @@ static const plot_rgb WHITE = { 255, 255, 255 };
 static const plot_rgb INK = { 34, 34, 34 };
 
 /* The cascade in oblique 3-D: the back (last) spectrum is shifted right by this fraction
- * of the frequency span; the frequency axis reads for the front (first) one. */
-#define OBLIQUE 0.25
+ * of the frequency span; the frequency axis reads for the front (first) one. A two-sided
+ * (full spectrum) cascade is drawn straight, so that -nX mirrors +nX about 0 Hz. */
+#define OBLIQUE_1 0.25
+#define OBLIQUE(s) ((s)->fmin < 0 ? 0.0 : OBLIQUE_1)
 
 struct plot_waterfall {
     plot_waterfall_spec sp;
@@ -136,9 +138,9 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
     } else {
         /* headroom above the last line for its peaks: four line spacings */
         double sp = (hi - lo) / (w->sp.cascade_lines - 1);
-        plot_axis_set(&w->ax.x, s->fmin, s->fmax + OBLIQUE * (s->fmax - s->fmin), 1,
-                      s->fmin < 0 ? "Frequency of the front spectrum (\u2212 backward whirl, + "
-                      "forward)" : "Frequency of the front spectrum", "Hz", PLOT_AX_FIXED);
+        plot_axis_set(&w->ax.x, s->fmin, s->fmax + OBLIQUE(s) * (s->fmax - s->fmin), 1,
+                      s->fmin < 0 ? "Frequency (\u2212 backward whirl, + forward)" :
+                      "Frequency of the front spectrum", "Hz", PLOT_AX_FIXED);
         w->headroom = 4 * sp;
         plot_axis_set(&w->ax.y, lo, hi + w->headroom, xs, xt, xu, PLOT_AX_FIXED);
     }
@@ -159,7 +161,7 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
         /* no more lines than the height holds at a few pixels apart */
         size_t fit = (size_t)fmax(5, floor(w->ax.area.h / fmax(4, 6 * st->scale)));
         w->nline = w->sp.cascade_lines < fit ? w->sp.cascade_lines : fit;
-        w->lw = (int)lround(w->ax.area.w / (1 + OBLIQUE));
+        w->lw = (int)lround(w->ax.area.w / (1 + OBLIQUE(s)));
         w->line = amb_alloc(w->nline * (size_t)w->lw, sizeof *w->line);
         w->line_x = amb_calloc(w->nline, sizeof *w->line_x);
         w->line_dist = amb_alloc(w->nline, sizeof *w->line_dist);
@@ -268,7 +270,7 @@ int plot_waterfall_add(plot_waterfall *w, double t, double speed, const double *
 /* Cascade: the rightward shift (px) of the spectrum at x (speed or time). */
 static double oblique(const plot_waterfall *w, double x)
 {
-    return OBLIQUE * w->lw * (x - w->sp.xmin) / (w->sp.xmax - w->sp.xmin);
+    return OBLIQUE(&w->sp) * w->lw * (x - w->sp.xmin) / (w->sp.xmax - w->sp.xmin);
 }
 
 /* Display value of an amplitude: dB re db_ref, or linear in the display unit. */
