@@ -42,6 +42,7 @@ run sync "$R" "$S/excerpt-balance-ref-2400rpm.csv" --orders 1,2 --revs 2
 run sync "$R" "$S/runup-kp15900.amb" --slow-roll 250 --revs 20
 run critical "$R" "$S/runup-kp15900.amb" --operating 450:600
 run spectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channel xA --nfft 256
+run spectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --full A --nfft 256 --pad 2
 run identify --pairs 18400:9.19e5,15900:7.2e5 --axis r
 run identify "$R" "$S/runup-kp12400.amb" "$S/runup-kp15900.amb" "$S/runup-kp18400.amb"
 run modes "$R" --count 3 --shapes
@@ -54,6 +55,8 @@ run simulate "$S/heavy-rig.yaml" --speed 100 --duration 0.2 --gravity -90deg \
   --offset-um 20,-35,10,15 --glitch-um 50 --glitch-rate 1 -o "$TMP/sim2.amb"
 run plot orbit "$R" "$S/runup-kp15900.amb" --speed 400 -o "$TMP/orbit.png"
 run plot waterfall "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channel xA -o "$TMP/wf.png"
+run plot fullspectrum "$R" "$S/runup-kp15900.amb" --channels A --speed 400 -o "$TMP/fs.png" --size 400x300
+run plot fullspectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channels A --cascade -o "$TMP/fsc.png" --size 400x300
 run plot bode "$R" "$S/runup-kp15900.amb" -o "$TMP/bode.png" --size 400x300
 run plot polar "$R" "$S/runup-kp15900.amb" -o "$TMP/polar.png" --size 400x300
 run plot campbell "$R" --speeds 0:1000:50 --count 2 -o "$TMP/campbell.png" --size 400x300
