@@ -221,11 +221,11 @@ int response_out_plots(const response_result *r, const char *png_bode, const cha
     o.title = title;
     rc = AMB_OK;
     if (png_bode) {
-        plot_bode_data d = { ns, bs, 0, NULL, 0, 0 };
+        plot_bode_data d = { ns, bs, 0, NULL, 0, 0, NULL };
         rc = plot_bode_write(&d, &o, png_bode, NULL);
     }
     if (png_polar && rc >= 0) {
-        plot_polar_data d = { ns, ps, 0, 0 };
+        plot_polar_data d = { ns, ps, 0, 0, NULL };
         int rp = plot_polar_write(&d, &o, png_polar, NULL);
         if (rp != AMB_OK)
             rc = rp;

@@ -38,7 +38,15 @@ done
 # the table's numbers are identify's own: Method 2's ki of axis r as identify's text
 # report prints it (kept on the page, the same run) is in the results table
 ki=$(sed -n '/<pre class="report">/,/<\/pre>/p' "$P" | awk '$1 == "ki_r" {print $2; exit}')
-[ -n "$ki" ] && expect_grep "<td>$ki</td>" "$P" || fail "no ki_r in identify's text report"
+# (the table keeps 3 decimals, the text 4 significant digits: equal to the text's last
+# digit, compared as numbers)
+[ -n "$ki" ] && python3 - "$P" "$ki" <<'PY' && ok || fail "ki_r of identify's text report ($ki) not in the results table"
+import re, sys
+page, ki = open(sys.argv[1]).read(), sys.argv[2]
+half = 0.5 * 10 ** -(len(ki.split(".")[1]) if "." in ki else 0)
+cells = [float(c) for c in re.findall(r"<td>(-?[0-9]+\.?[0-9]*)</td>", page)]
+sys.exit(0 if any(abs(c - float(ki)) <= half + 1e-12 for c in cells) else 1)
+PY
 # one format per column in every table (no 847777 beside 1.17027e+06)
 python3 "$(dirname "$0")/report_columns.py" "$P" >&2 && ok || fail "identify page: mixed number formats"
 if [ -n "$BROWSER" ]; then

@@ -123,7 +123,7 @@ static void test_set_a(void **state)
     simset s = { { 95.0, 99.0 }, { 2.9e5, 3.2e5 }, 3,
                  { { 12400, 12400 }, { 15900, 15900 }, { 18400, 18400 } },
                  { { 1, 6e-3, 0.0017, 0.0 }, { 7, 4e-3, 0.0017, 1.2 }, { 13, 5e-3, 0.0017, 2.5 } },
-                 3, 1e-7, RUNUP, 0, 42, 5 };
+                 3, 1e-7, RUNUP, 0, 42, 5, 0, 0, 0 };
     outcome m1, m2;
     run_set("set A", &s, &m1, &m2);
     check("A match", &s, &m1);
@@ -136,7 +136,7 @@ static void test_set_b(void **state)
     simset s = { { 101.0, 96.0 }, { 3.3e5, 2.8e5 }, 3,
                  { { 11000, 12000 }, { 14500, 15000 }, { 17500, 19000 } },
                  { { 1, 8e-3, 0.0017, 2.0 }, { 13, 3e-3, 0.0017, -0.7 } },
-                 2, 2e-7, RUNUP, 0, 7, 5 };
+                 2, 2e-7, RUNUP, 0, 7, 5, 0, 0, 0 };
     outcome m1, m2;
     run_set("set B", &s, &m1, &m2);
     /* Method 1's ks here is noise-limited: the same data with three draws of the peak
@@ -154,7 +154,7 @@ static void test_set_c(void **state)
     simset s = { { 92.0, 94.0 }, { 2.7e5, 2.95e5 }, 4,
                  { { 10000, 10500 }, { 13000, 13500 }, { 16000, 16500 }, { 19000, 19500 } },
                  { { 7, 9e-3, 0.0017, 0.4 }, { 13, 4e-3, 0.0017, 3.0 } },
-                 2, 1e-7, RUNUP, 0, 99, 5 };
+                 2, 1e-7, RUNUP, 0, 99, 5, 0, 0, 0 };
     outcome m1, m2;
     run_set("set C", &s, &m1, &m2);
     /* Method 1 finds mostly one broad peak per axis per run here (station B; AF about
