@@ -243,8 +243,8 @@ static int run_residual(mctx *c, size_t j, const double ki[2], const double ke[2
              * model peak they stop the solver (docs/identify.md) */
             pk->used = !isnan(w) && !((pk->flags & IDENT_PEAK_PHASE) &&
                                       ident_sweep_cache_runup(c->sweep, j)) &&
-                       !(pk->flags & IDENT_PEAK_OUTLIER);
-            if (!pk->used)
+                       !(pk->flags & (IDENT_PEAK_OUTLIER | IDENT_PEAK_RINGING));
+            if (!pk->used && !(pk->flags & IDENT_PEAK_RINGING))
                 pk->flags |= IDENT_PEAK_NOMODEL;
             else
                 pk->flags &= ~(unsigned)IDENT_PEAK_NOMODEL;

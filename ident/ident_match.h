@@ -69,8 +69,10 @@ enum {
     IDENT_PEAK_PHASE = 1u << 1,     /* phase change < 60 deg across the peak */
     IDENT_PEAK_RS_CLOSE = 1u << 2,  /* an r and an s peak cannot be told apart */
     IDENT_PEAK_NOMODEL = 1u << 3,   /* the model has no peak near it: not used */
-    IDENT_PEAK_OUTLIER = 1u << 4    /* the run's other peaks of the axis contradict it
+    IDENT_PEAK_OUTLIER = 1u << 4,   /* the run's other peaks of the axis contradict it
                                        (ident_match_outlier.c): not used */
+    IDENT_PEAK_RINGING = 1u << 5    /* the ringing after a stronger peak of the same
+                                       component (ident_match_ringing.c): not used */
 };
 
 typedef struct ident_peak {

@@ -223,6 +223,7 @@ int ident_match_peaks_measure(mctx *c, amb_diag *diag)
                 if (fabs(a->nc - b->nc) < 2 * sqrt(a->u * a->u + b->u * b->u))
                     a->flags |= IDENT_PEAK_RS_CLOSE;
             }
+        ident_match_ringing(res, first);
     }
 done:
     amb_free(comp);

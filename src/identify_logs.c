@@ -81,8 +81,11 @@ static const char *flag_words(unsigned f, char *buf, size_t n)
         u += (size_t)snprintf(buf + u, n - u, "%sno model peak near it (not used)",
                               u ? "; " : "");
     if ((f & IDENT_PEAK_OUTLIER) && u < n)
-        snprintf(buf + u, n - u, "%sthe run's other peaks of the axis contradict it (not used)",
-                 u ? "; " : "");
+        u += (size_t)snprintf(buf + u, n - u,
+                              "%sthe run's other peaks of the axis contradict it (not used)",
+                              u ? "; " : "");
+    if ((f & IDENT_PEAK_RINGING) && u < n)
+        snprintf(buf + u, n - u, "%sringing after a stronger peak (not used)", u ? "; " : "");
     return buf;
 }
 
@@ -268,6 +271,8 @@ static json_t *report_json(const report *R)
             json_array_append_new(fl, json_string("no_model_peak"));
         if (pk->flags & IDENT_PEAK_OUTLIER)
             json_array_append_new(fl, json_string("contradicted"));
+        if (pk->flags & IDENT_PEAK_RINGING)
+            json_array_append_new(fl, json_string("ringing"));
         json_array_append_new(a, json_pack(
             "{s:I,s:s,s:s,s:f,s:f,s:f,s:f,s:f,s:o,s:o,s:o,s:o,s:b,s:o}", "run",
             (json_int_t)(pk->run + 1), "station", pb->station_name[pk->station], "axis",

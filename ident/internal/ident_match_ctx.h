@@ -55,6 +55,11 @@ int ident_match_peaks_measure(mctx *c, amb_diag *diag);
  * peaks set). Returns how many. */
 int ident_match_outliers(ident_match_result *res, size_t j, const double ke[2]);
 
+/* Flag (IDENT_PEAK_RINGING) the peaks res->peak[first..] that are the ringing after a
+ * stronger peak of the same run, station and axis (ident_match_ringing.c). Returns how
+ * many. */
+int ident_match_ringing(ident_match_result *res, size_t first);
+
 /* FNV-1a over the bytes of a series: a seed (or a sort key) that follows the data. */
 uint64_t ident_match_peaks_seed(const double complex *x, size_t n);
 
