@@ -63,38 +63,37 @@ static void test_heavy_ringing(void **state)
     assert_false(p[2].flags & IDENT_PEAK_RINGING);
 }
 
+/* how many of the pair (stronger peak a first) ident_match_ringing marks */
+static int marks(ident_peak a, ident_peak b)
+{
+    ident_peak p[2] = { a, b };
+    ident_match_result res;
+    memset(&res, 0, sizeof res);
+    res.peak = p;
+    res.npeak = 2;
+    return ident_match_ringing(&res, 0);
+}
+
 static void test_left_alone(void **state)
 {
     (void)state;
-    ident_match_result res;
-    memset(&res, 0, sizeof res);
-    res.npeak = 2;
+    const ident_peak top = pk(0, 1, 94.24, 25.5, 24, 1);   /* width 94.24/24 = 3.93 rad/s */
     /* a second mode: weaker, 4.5 rad/s on, but AF 30 = 1.25 x 24: kept */
-    ident_peak m2[2] = { pk(0, 1, 94.24, 25.5, 24, 1), pk(0, 1, 98.74, 10.3, 30, 1) };
-    res.peak = m2;
-    assert_int_equal(ident_match_ringing(&res, 0), 0);
-    /* AF 81 but 13 rad/s on (3.3 widths of 3.93): kept */
-    ident_peak far[2] = { pk(0, 1, 94.24, 25.5, 24, 1), pk(0, 1, 107.2, 10.3, 81, 1) };
-    res.peak = far;
-    assert_int_equal(ident_match_ringing(&res, 0), 0);
+    assert_int_equal(marks(top, pk(0, 1, 98.74, 10.3, 30, 1)), 0);
+    /* AF 81 but 13 rad/s on (3.3 widths): kept */
+    assert_int_equal(marks(top, pk(0, 1, 107.2, 10.3, 81, 1)), 0);
     /* before the stronger peak (earlier in the run-up): kept */
-    ident_peak before[2] = { pk(0, 1, 94.24, 25.5, 24, 1), pk(0, 1, 90.0, 10.3, 81, 1) };
-    res.peak = before;
-    assert_int_equal(ident_match_ringing(&res, 0), 0);
+    assert_int_equal(marks(top, pk(0, 1, 90.0, 10.3, 81, 1)), 0);
     /* the stronger one of the two is never marked; nor a peak without an AF */
-    ident_peak strong[2] = { pk(0, 1, 94.24, 25.5, 24, 1), pk(0, 1, 98.74, 30, 81, 1) };
-    res.peak = strong;
-    assert_int_equal(ident_match_ringing(&res, 0), 0);
-    ident_peak noaf[2] = { pk(0, 1, 94.24, 25.5, 24, 1), pk(0, 1, 98.74, 10.3, NAN, 0) };
-    res.peak = noaf;
-    assert_int_equal(ident_match_ringing(&res, 0), 0);
+    assert_int_equal(marks(top, pk(0, 1, 98.74, 30, 81, 1)), 0);
+    assert_int_equal(marks(top, pk(0, 1, 98.74, 10.3, NAN, 0)), 0);
     /* another station or another run: not compared */
-    ident_peak stn[2] = { pk(0, 1, 94.24, 25.5, 24, 1), pk(1, 1, 98.74, 10.3, 81, 1) };
-    res.peak = stn;
-    assert_int_equal(ident_match_ringing(&res, 0), 0);
-    stn[1].station = 0;
-    stn[1].run = 1;
-    assert_int_equal(ident_match_ringing(&res, 0), 0);
+    assert_int_equal(marks(top, pk(1, 1, 98.74, 10.3, 81, 1)), 0);
+    ident_peak run2 = pk(0, 1, 98.74, 10.3, 81, 1);
+    run2.run = 1;
+    assert_int_equal(marks(top, run2), 0);
+    /* the control: the same pair in one run, station and axis is marked */
+    assert_int_equal(marks(top, pk(0, 1, 98.74, 10.3, 81, 1)), 1);
 }
 
 static void test_rundown(void **state)
