@@ -47,7 +47,8 @@ static double half_range(const plot_centerline_data *d)
     return ceil(R * scale / step - 1e-9) * step / scale;
 }
 
-/* Speed labels at nice speeds along the path: a dot at each, the label beside it. */
+/* Speed labels at nice speeds along the path: a dot at each, the label beside it; one
+ * label with the speed range where the path stays within a marker (a shaft held still). */
 static int speed_labels(plot_fig *f, const plot_axes *a, const plot_centerline_data *d, size_t s,
                         const plot_xy *data)
 {
@@ -60,6 +61,24 @@ static int speed_labels(plot_fig *f, const plot_axes *a, const plot_centerline_d
         }
     if (!(s1 > s0))
         return AMB_OK;
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (size_t j = 0; j < d->n; j++) {             /* the path's extent on the picture */
+        double px = plot_axes_px(a, d->st[s].x[j]), py = plot_axes_py(a, d->st[s].y[j]);
+        if (isfinite(px) && isfinite(py)) {
+            x0 = fmin(x0, px), x1 = fmax(x1, px), y0 = fmin(y0, py), y1 = fmax(y1, py);
+        }
+    }
+    if (x1 - x0 < st->marker && y1 - y0 < st->marker) {   /* it stands still: one label */
+        double px = 0.5 * (x0 + x1), py = 0.5 * (y0 + y1), g = st->pad + st->marker;
+        char sl[64];
+        snprintf(sl, sizeof sl, "%.0f to %.0f rpm", s0 * PLOT_RPM_PER_RAD_S,
+                 s1 * PLOT_RPM_PER_RAD_S);
+        plot_anchor an[] = {
+            { px + g, py, CANVAS_LEFT, CANVAS_MIDDLE }, { px - g, py, CANVAS_RIGHT, CANVAS_MIDDLE },
+            { px, py - g, CANVAS_CENTER, CANVAS_BOTTOM }, { px, py + g, CANVAS_CENTER, CANVAS_TOP },
+        };
+        return plot_note_clear(f, a, sl, st->font_small, SPEED, an, 4, data, 1, NULL);
+    }
     double step = plot_ticks_step((s1 - s0) * PLOT_RPM_PER_RAD_S, 5);
     for (double v = ceil(s0 * PLOT_RPM_PER_RAD_S / step - 1e-9) * step;
          v <= s1 * PLOT_RPM_PER_RAD_S + 1e-9 * step; v += step) {
