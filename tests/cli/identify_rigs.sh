@@ -10,9 +10,10 @@
 #   suggestion followed: tests/cli/identify_suggest.sh);
 # - the overhung rotor: Method 2 ki within 1 %, ks within 3 %, intervals holding the
 #   truth.
-# The new run-ups here use the ideal keyphasor (--key ideal): at these sample rates the
-# step key's edges move by up to one sample (0.4-1 ms, 0.1-0.3 rad at the top speeds)
-# until the smoothed key angle is in; the shipped heavy samples carry the step key.
+# The heavy rotor's run-ups here carry the default step keyphasor (1 kHz), as the shipped
+# heavy samples do. The overhung rotor's use the ideal keyphasor (--key ideal) on purpose:
+# at its 2.5 kHz the step key's angle still leaves Method 2 a residual of 1.22 x the noise
+# (measured with the censored key fit), against the 1.1 this test asserts (issue 11).
 # Under AddressSanitizer only the shipped-sample part runs (the rest is the same code).
 set -u
 . "$(dirname "$0")/lib.bash"
@@ -57,7 +58,7 @@ HUNB="--unbalance disk1:10g@30 --unbalance disk2:8g@200"
 sim_heavy() {   # sim_heavy OUT SEED KP-ARGS...
   local out=$1 seed=$2; shift 2
   "$A" simulate "$HRIG" --runup 40:140 --duration 30 --fs 1000 "$@" $HTRUE $HUNB \
-     --noise-um 2 --seed "$seed" --key ideal --force -o "$out" >/dev/null 2>"$TMP/err" ||
+     --noise-um 2 --seed "$seed" --force -o "$out" >/dev/null 2>"$TMP/err" ||
     fail "simulate $out: $(head -3 "$TMP/err")"
 }
 seed=51
