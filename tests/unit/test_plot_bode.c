@@ -73,7 +73,7 @@ static void test_critical_line_and_peak(void **state)
     for (int i = 1; i < N; i++)
         if (amp[i] > amp[ip]) ip = i;
     plot_bode_critical c = { sp[ip], amp[ip], 1 / (2 * zeta), "1st critical" };
-    plot_bode_data d = { 2, s, 1, &c, 0, 0 };
+    plot_bode_data d = { 2, s, 1, &c, 0, 0, NULL };
     plot_fig *f = NULL;
     char png[600];
     assert_true(plot_fig_create(NULL, &f) >= 0);
@@ -157,7 +157,7 @@ static void test_sizes_fonts_awkward(void **state)
             o.height = sz[k][1];
             o.font = font ? "" : NULL;
             o.grid = k % 2;
-            plot_bode_data d = { 3, s, 2, c, k % 2, 0 };
+            plot_bode_data d = { 3, s, 2, c, k % 2, 0, NULL };
             plot_fig *f = NULL;
             assert_true(plot_fig_create(&o, &f) >= 0);
             assert_int_equal(plot_bode_draw(f, &d, &o), AMB_OK);
@@ -171,13 +171,13 @@ static void test_sizes_fonts_awkward(void **state)
         }
     /* awkward: a single point, a flat line without phase, tiny and huge amplitudes */
     plot_bode_series one = { "xA", 1, one_sp, one_a, one_p, 0 };
-    plot_bode_data d1 = { 1, &one, 0, NULL, 0, 0 };
+    plot_bode_data d1 = { 1, &one, 0, NULL, 0, 0, NULL };
     pt_path(png, sizeof png, "bode_one_point.png");
     snprintf(csv, sizeof csv, "%s.csv", png);
     assert_true(plot_bode_write(&d1, NULL, png, csv) >= 0);
     assert_int_equal(pt_lines(csv), 2);
     plot_bode_series fl = { "flat", N, sp, flat, NULL, 0 };
-    plot_bode_data d2 = { 1, &fl, 0, NULL, 0, 0 };
+    plot_bode_data d2 = { 1, &fl, 0, NULL, 0, 0, NULL };
     assert_true(plot_bode_write(&d2, NULL, pt_path(png, sizeof png, "bode_flat.png"), NULL) >= 0);
     for (int i = 0; i < N; i++)
         flat[i] = 1e-12 * (1 + sin(i * 0.1));
@@ -190,7 +190,7 @@ static void test_sizes_fonts_awkward(void **state)
     assert_int_equal(pt_layout_violations(f), 0);
     plot_fig_free(f);
     /* CSV rows: header, one per sample, one per critical speed */
-    plot_bode_data d = { 3, s, 2, c, 0, 0 };
+    plot_bode_data d = { 3, s, 2, c, 0, 0, NULL };
     pt_path(png, sizeof png, "bode_full.png");
     snprintf(csv, sizeof csv, "%s.csv", png);
     assert_true(plot_bode_write(&d, NULL, png, csv) >= 0);
@@ -298,7 +298,7 @@ static void test_bad_and_faults(void **state)
     make(400, 0.05, 10e-6);
     plot_fig *f = NULL;
     assert_true(plot_fig_create(NULL, &f) >= 0);
-    plot_bode_data d = { 0, NULL, 0, NULL, 0, 0 };
+    plot_bode_data d = { 0, NULL, 0, NULL, 0, 0, NULL };
     assert_int_equal(plot_bode_draw(f, &d, NULL), AMB_EINPUT);
     static double nan_a[N];
     for (int i = 0; i < N; i++)
@@ -310,7 +310,7 @@ static void test_bad_and_faults(void **state)
     plot_fig_free(f);
     plot_bode_series ok[2] = { { "xA", N, sp, amp, ph, 0 }, { "xA", N, sp, ampm, phm, 1 } };
     plot_bode_critical c = { 400, 1e-4, 10, NULL };
-    plot_bode_data g = { 2, ok, 1, &c, 0, 0 };
+    plot_bode_data g = { 2, ok, 1, &c, 0, 0, NULL };
     plot_opts o;
     plot_opts_init(&o);
     o.width = 400;

@@ -55,7 +55,7 @@ static void test_radius_and_sense(void **state)
     (void)state;
     circle(75e-6);
     plot_polar_series s = { "xA", N, sp, amp, ph, 0 };
-    plot_polar_data d = { 1, &s, 0, 0 };
+    plot_polar_data d = { 1, &s, 0, 0, NULL };
     plot_fig *f = NULL;
     char png[600];
     assert_true(plot_fig_create(NULL, &f) >= 0);
@@ -89,7 +89,7 @@ static void test_radius_and_sense(void **state)
             amp[i] = 50e-6;
             ph[i] = M_PI / 2 + 0.6 * (i - N / 2) / N;   /* +-17 deg around 90 */
         }
-        plot_polar_data e = { 1, &s, lag, 0 };
+        plot_polar_data e = { 1, &s, lag, 0, NULL };
         assert_true(plot_fig_create(NULL, &f) >= 0);
         assert_int_equal(plot_polar_draw(f, &e, NULL), AMB_OK);
         assert_int_equal(plot_fig_write_png(f, pt_path(png, sizeof png, "polar_90.png")), AMB_OK);
@@ -135,7 +135,7 @@ static void test_layout_and_awkward(void **state)
             o.width = sz[k][0];
             o.height = sz[k][1];
             o.font = font ? "" : NULL;
-            plot_polar_data d = { 2, s, font, 0 };
+            plot_polar_data d = { 2, s, font, 0, NULL };
             plot_fig *f = NULL;
             assert_true(plot_fig_create(&o, &f) >= 0);
             assert_int_equal(plot_polar_draw(f, &d, &o), AMB_OK);
@@ -151,7 +151,7 @@ static void test_layout_and_awkward(void **state)
         }
     /* one point, a still vector (constant speed), zero amplitude, huge amplitude */
     plot_polar_series one = { "xA", 1, sp, amp, ph, 0 };
-    plot_polar_data d1 = { 1, &one, 0, 0 };
+    plot_polar_data d1 = { 1, &one, 0, 0, NULL };
     pt_path(png, sizeof png, "polar_one.png");
     snprintf(csv, sizeof csv, "%s.csv", png);
     assert_true(plot_polar_write(&d1, NULL, png, csv) >= 0);
@@ -163,7 +163,7 @@ static void test_layout_and_awkward(void **state)
     }
     plot_polar_series z[2] = { { "still", N, sp, amp, ph, 0 }, { "huge", N, sp, a2, p2, 0 } };
     for (int k = 0; k < 2; k++) {
-        plot_polar_data dz = { 1, &z[k], 0, 0 };
+        plot_polar_data dz = { 1, &z[k], 0, 0, NULL };
         plot_fig *f = NULL;
         assert_true(plot_fig_create(NULL, &f) >= 0);
         assert_int_equal(plot_polar_draw(f, &dz, NULL), AMB_OK);
@@ -235,7 +235,7 @@ static void test_bad_and_faults(void **state)
     (void)state;
     plot_fig *f = NULL;
     assert_true(plot_fig_create(NULL, &f) >= 0);
-    plot_polar_data d = { 0, NULL, 0, 0 };
+    plot_polar_data d = { 0, NULL, 0, 0, NULL };
     assert_int_equal(plot_polar_draw(f, &d, NULL), AMB_EINPUT);
     circle(1e-5);
     plot_polar_series s = { "xA", N, sp, amp, NULL, 0 };
