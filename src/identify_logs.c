@@ -422,6 +422,7 @@ typedef struct ilog {
     ident_problem pb;
     ident_resp *resp;
     ident_match_params mp;
+    size_t threads;               /* AMBKIT_THREADS' worker count asked for; 0: one a core */
     int m1_values;                /* 1: Method 1 gave separable, finite values on both axes */
     double ki1[2], ks1[2];        /* A/m, N/m: Method 1's values */
 } ilog;
@@ -446,7 +447,8 @@ static int ilog_read(ilog *L)
     if (!L->R.lg || !L->runs)
         return EXIT_INTERNAL;
     double t0 = now_s(), c0 = cpu_s();
-    size_t nw = workers_count(workers_parse(getenv("AMBKIT_THREADS")), o->nrun);
+    L->threads = workers_parse(getenv("AMBKIT_THREADS"));   /* docs/performance.md */
+    size_t nw = workers_count(L->threads, o->nrun);
     if ((rc = identify_read_par(o, r, L->R.lg, nw, &L->d)) != AMB_OK)
         return amb_env_fail(L->env, rc, &L->d);
     for (size_t j = 0; j < o->nrun; j++) {
@@ -526,8 +528,7 @@ static int ilog_method1(ilog *L)
     memset(&L->mp, 0, sizeof L->mp);
     L->mp.fit.kp_lo = o->kp_lo;
     L->mp.fit.kp_hi = o->kp_hi;
-    const char *th = getenv("AMBKIT_THREADS");   /* Method 1's workers (docs/performance.md) */
-    L->mp.threads = workers_parse(th);
+    L->mp.threads = L->threads;                 /* Method 1's workers: the same count asked */
     if (o->method & IDENTIFY_MATCH) {
         R->rc_m1 = ident_match_solve(&L->mp, &L->pb, L->resp, &R->m1, &L->d);
         R->have_m1 = R->rc_m1 >= 0;
