@@ -6,6 +6,7 @@
 
 #include "ident_ci.h"
 #include "ident_fit.h"
+#include "ident_noise.h"
 #include "ident_sweep.h"
 #include "stat_t.h"
 
@@ -29,20 +30,6 @@ typedef struct ctx {
     double theta0[NPAR];      /* scales */
     int nfev;
 } ctx;
-
-double ident_fit_noise(const ident_run *run, size_t nout)
-{
-    double s = 0;
-    size_t m = 0;
-    for (size_t i = 1; i + 1 < run->n; i++)
-        for (size_t c = 0; c < nout; c++) {
-            double complex e = run->X[(i - 1) * nout + c] - 2.0 * run->X[i * nout + c] +
-                               run->X[(i + 1) * nout + c];
-            s += creal(e) * creal(e) + cimag(e) * cimag(e);
-            m++;
-        }
-    return m ? sqrt(s / (12.0 * m)) : NAN;   /* 6 sigma^2 per component, 2 components */
-}
 
 void ident_fit_result_release(ident_fit_result *r)
 {
@@ -299,7 +286,6 @@ static int fill_stats(ctx *c, const double *r, ident_fit_result *res)
     if (!res->run_rms || !res->run_amp || !res->group || !res->run_treat)
         return AMB_ENOMEM;
     size_t off = 0;
-    double ns = 0, nw = 0;
     for (size_t j = 0; j < pb->nrun; j++) {
         const ident_run *run = &pb->run[j];
         size_t nj = run->n * c->nout;
@@ -308,14 +294,11 @@ static int fill_stats(ctx *c, const double *r, ident_fit_result *res)
         for (size_t m = 0; m < nj; m++)
             a += creal(run->X[m]) * creal(run->X[m]) + cimag(run->X[m]) * cimag(run->X[m]);
         res->run_amp[j] = sqrt(a / (2.0 * nj));
-        double nz = ident_fit_noise(run, c->nout);
-        ns += nz * nz * (double)nj;
-        nw += (double)nj;
         res->group[j] = c->group[j];
         res->run_treat[j] = c->treat[j];
         off += nj;
     }
-    res->noise = sqrt(ns / nw);
+    res->noise = ident_noise_runs(pb->run, pb->nrun, c->nout, NULL, NULL);
     return AMB_OK;
 }
 

@@ -24,10 +24,8 @@
  * marginal covariance of the nonlinear parameters), s^2 = |r|^2 / (N - 4 - 2 P G),
  * N real residuals, P planes, G builds; and jackknives over blocks of revolutions and
  * over runs; the intervals are the widest (ident_ci.h).
- * Noise level of the data, independent of any model: the vectors of consecutive
- * revolutions differ by noise only (the response changes little in one revolution), so
- * sigma_noise^2 = mean |X_{i-1} - 2 X_i + X_{i+1}|^2 / 12 per real component (a second
- * difference of white noise has variance 6 sigma^2 per component).
+ * Noise level of the data, independent of any model: differences of consecutive
+ * revolutions' vectors, of an order chosen from the data (ident_noise.h).
  */
 #ifndef IDENT_FIT_H
 #define IDENT_FIT_H
@@ -110,9 +108,6 @@ int ident_fit_solve(const ident_fit_params *p, const ident_problem *pb,
 int ident_fit_eval(const ident_fit_params *p, const ident_problem *pb,
                    const ident_resp *resp, const double ki[2], const double ks[2],
                    ident_fit_result *res);
-
-/* Noise level (m per real component) of run j's vectors, from second differences. */
-double ident_fit_noise(const ident_run *run, size_t nout);
 
 #ifdef __cplusplus
 }

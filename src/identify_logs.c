@@ -16,6 +16,7 @@
 #include "identify_rigout.h"
 #include "identify_view.h"
 #include "ident_fit.h"
+#include "ident_noise.h"
 #include "ident_sweep.h"
 #include "ident_match.h"
 #include "ident_resp.h"
@@ -451,10 +452,11 @@ static int ilog_read(ilog *L)
     size_t nw = workers_count(L->threads, o->nrun);
     if ((rc = identify_read_par(o, r, L->R.lg, nw, &L->d)) != AMB_OK)
         return amb_env_fail(L->env, rc, &L->d);
-    for (size_t j = 0; j < o->nrun; j++) {
+    for (size_t j = 0; j < o->nrun; j++)
         L->runs[j] = L->R.lg[j].run;
-        L->R.lg[j].noise = ident_fit_noise(&L->runs[j], 2 * r->map.nstation);
-    }
+    int korder = ident_noise_order(L->runs, o->nrun, 2 * r->map.nstation);   /* ident_noise.h */
+    for (size_t j = 0; j < o->nrun; j++)
+        L->R.lg[j].noise = ident_noise_run(&L->runs[j], 2 * r->map.nstation, korder);
     L->R.t_read = now_s() - t0;
     L->R.c_read = cpu_s() - c0;
     return EXIT_DONE;
