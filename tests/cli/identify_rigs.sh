@@ -14,9 +14,12 @@
 # heavy samples do. The overhung rotor's use the ideal keyphasor (--key ideal) on purpose:
 # at its 2.5 kHz the step key's angle still leaves Method 2 a residual of 1.22 x the noise
 # (measured with the censored key fit), against the 1.1 this test asserts (issue 11).
+# On both, the fit's own noise estimate within 5 % of the simulator's (noise_ref.bash;
+# measured 0.99-1.00).
 # Under AddressSanitizer only the shipped-sample part runs (the rest is the same code).
 set -u
 . "$(dirname "$0")/lib.bash"
+. "$(dirname "$0")/noise_ref.bash"
 A="$AMBKIT"; S="$AMBKIT_SAMPLES"
 asan=0; ldd "$A" 2>/dev/null | grep -q libasan && asan=1
 
@@ -48,6 +51,7 @@ expect_status 0 "$A" identify "$HRIG" "$S"/heavy-runup-kp9000.amb "$S"/heavy-run
   "$S"/heavy-runup-kp13000.amb --method fit --json
 cp "$TMP/out" "$TMP/heavy.json"
 check_fit "$TMP/heavy.json" 95 0.22e6 105 0.18e6 0.005 0.02 || fail "heavy samples: Method 2"
+check_noise "$TMP/heavy.json" 40 140 1000 2 0.05 || fail "heavy samples: noise estimate"
 jq -e '[.fit.runs[].sweep_model] | all(. == "run-up")' "$TMP/heavy.json" >/dev/null && ok ||
   fail "heavy samples: not modelled as run-ups"
 if [ $asan = 1 ]; then echo "AddressSanitizer build: the simulated part is left out"; finish; exit; fi
@@ -93,4 +97,5 @@ expect_status 0 "$A" identify "$ORIG" "$TMP"/o12000.amb "$TMP"/o15300.amb "$TMP"
   --method fit --json
 cp "$TMP/out" "$TMP/over.json"
 check_fit "$TMP/over.json" 93 0.28e6 102 0.32e6 0.01 0.03 || fail "overhung: Method 2"
+check_noise "$TMP/over.json" 200 850 2500 1.5 0.05 || fail "overhung: noise estimate"
 finish

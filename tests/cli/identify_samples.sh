@@ -8,6 +8,7 @@
 # widths under 3% and 3 deg: an interval of any width would always hold it).
 set -u
 . "$(dirname "$0")/lib.bash"
+. "$(dirname "$0")/noise_ref.bash"
 A="$AMBKIT"; S="$AMBKIT_SAMPLES"
 [ -f "$S/runup-kp18400.amb" ] || { echo "no run-up samples"; fail "samples missing"; finish; exit; }
 expect_status 0 "$A" identify "$S/bath-rig.yaml" "$S/runup-kp12400.amb" "$S/runup-kp15900.amb" \
@@ -39,4 +40,8 @@ for pk in d["peaks"]:
         assert abs(pk["model_m2_rad_per_s"] - pk["speed_rad_per_s"]) < 4 * pk["u_rad_per_s"] + 0.3, pk
 PY
 ok
+# the fit's own noise estimate against the simulator's 1.5 um at 5 kHz, 200 -> 600 rad/s
+# (noise_ref.bash; measured 0.986: the extractor's kernel correlates neighbouring
+# revolutions' noise a little)
+check_noise "$TMP/out" 200 600 5000 1.5 0.05 && ok || fail "samples: noise estimate"
 finish

@@ -4,19 +4,25 @@
 # AF = 1/(2 zeta) of its first two modes 21-32 as `campbell` computes them from the
 # closed-loop poles (checked below, not assumed), swept 40 -> 140 rad/s in 5 s
 # (20 rad/s^2: the speed moves by about one peak width per revolution). Run-ups by
-# `ambkit simulate` with 2 um noise and the ideal key (the model error alone; the step
-# key's angle error is another issue, docs/identify.md). Truth: the simulator's input.
-# Acceptance: ki within 0.5 %, ks within 2 %, 95 % intervals holding the truth, every run
-# modelled as a run-up, and the residual at most 1.1 x the noise. The noise is not the
-# fit's own second-difference estimate (noise_m: on these runs the response changes so
-# fast from one revolution to the next that the estimate is inflated about 2.6 times) but
-# computed from the simulator's noise: a 1X vector of one revolution of N samples has
-# 2 sigma^2 / N per real component, N = 2 pi fs / w, averaged over the revolutions of a
-# linear 40 -> 140 rad/s ramp (mean w over revolutions = int w^2 dt / int w dt).
+# `ambkit simulate` as the rig records them: the sampled step key (the heavy rig's
+# default keyphasor), 2 um noise and the heavy samples' sensor offsets. Truth: the
+# simulator's input. Acceptance: ki within 0.5 %, ks within 2 %, 95 % intervals holding
+# the truth, every run modelled as a run-up, and the residual at most 1.1 x the noise.
+# The noise reference is not the fit's own estimate but computed from the simulator's
+# noise: a 1X vector of one revolution of N samples has 2 sigma^2 / N per real component,
+# N = 2 pi fs / w, averaged over the revolutions of a linear 40 -> 140 rad/s ramp (mean w
+# over revolutions = int w^2 dt / int w dt). The fit's own model-free estimate (noise_m,
+# ident_noise.h) must agree with it within 15 % (its own standard error here is about 4 %:
+# 72 revolutions per run, differences of order 16; the second differences it used before
+# read 2.6 times the noise on these runs, because the response changes so fast from one
+# revolution to the next).
+# Measured (this build): ki -0.20 / +0.32 %, ks -1.27 / +1.16 % (r / s); residual 0.994 x
+# noise_m, noise_m 1.02 x the reference.
 # Cost: about 10 s. Under AddressSanitizer it is left out (the same code runs under it in
 # tests/unit/test_ident_sweep.c, with fault injection).
 set -u
 . "$(dirname "$0")/lib.bash"
+. "$(dirname "$0")/noise_ref.bash"
 A="$AMBKIT"; S="$AMBKIT_SAMPLES"
 if ldd "$A" 2>/dev/null | grep -q libasan; then
   echo "AddressSanitizer build: left out (tests/unit/test_ident_sweep.c runs the code)"; finish; exit
@@ -39,7 +45,7 @@ seed=81
 for kp in 9000 10000 11000; do
   "$A" simulate "$RIG" --runup 40:140 --duration 5 --fs 1000 --kp $kp --kd 8 $TRUE \
      --unbalance disk1:10g@30 --unbalance disk2:8g@200 --noise-um 2 --seed $seed \
-     --key ideal --force -o "$TMP/h$kp.amb" >/dev/null 2>"$TMP/err" ||
+     --offset-um -22,14,30,-8 --force -o "$TMP/h$kp.amb" >/dev/null 2>"$TMP/err" ||
     fail "simulate kp $kp: $(head -3 "$TMP/err")"
   seed=$((seed + 1))
 done
@@ -66,5 +72,7 @@ ratio = f["sigma_m"] / expect
 print(f"  residual {1e6 * f['sigma_m']:.4f} um, noise of a 1X vector {1e6 * expect:.4f} um: "
       f"{ratio:.3f} (the fit's own noise estimate {1e6 * f['noise_m']:.3f} um)")
 assert ratio <= 1.1, ratio
+print(f"  its residual / its own noise estimate {f['sigma_m'] / f['noise_m']:.3f}")
 PY
+check_noise "$TMP/fit.json" 40 140 1000 2 0.15 || fail "AF 30, 20 rad/s^2: the noise estimate"
 finish
