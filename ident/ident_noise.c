@@ -6,12 +6,18 @@
 
 #define DROP_MIN 0.10   /* a higher order must lower s^2 by more than this fraction */
 #define DROP_SE 2.0     /* and by more than this many of its relative standard errors */
-#define MARGIN 8        /* vector sets beyond 2k a run needs for order k */
 
 /* binomial coefficient C(n, m) in double (n <= 4 IDENT_NOISE_KMAX) */
 static double binom(int n, int m)
 {
     return exp(lgamma(n + 1.0) - lgamma(m + 1.0) - lgamma(n - m + 1.0));
+}
+
+/* the weights of D_k into w[0..k] (exact integers: C(32, 16) < 2^53) */
+static void weights(int k, double *w)
+{
+    for (int j = 0; j <= k; j++)
+        w[j] = ((k - j) % 2 ? -1.0 : 1.0) * round(binom(k, j));
 }
 
 /* sum over run j's channels and outputs of |D_k X|^2 (m^2), their count into *cnt */
@@ -21,8 +27,7 @@ static double dsum(const ident_run *run, size_t nout, int k, size_t *cnt)
     *cnt = 0;
     if (run->n <= (size_t)k)
         return 0;
-    for (int j = 0; j <= k; j++)   /* the weights of D_k, exact integers (C(32, 16) < 2^53) */
-        w[j] = ((k - j) % 2 ? -1.0 : 1.0) * round(binom(k, j));
+    weights(k, w);
     for (size_t i = 0; i + (size_t)k < run->n; i++)
         for (size_t c = 0; c < nout; c++) {
             double re = 0, im = 0;
@@ -46,17 +51,36 @@ double ident_noise_run(const ident_run *run, size_t nout, int k)
     return cnt ? sqrt(s / (2.0 * binom(2 * k, k) * (double)cnt)) : NAN;
 }
 
-/* pooled s^2 of order k over the runs with at least 3 sets, and its relative standard
- * error; 0 if some such run is shorter than 2k + MARGIN */
+/* sum over the lags l of r(l)^2, r(l) = sum_m h_m g_(m+l) / (|h| |g|), h and g the
+ * weights of D_k1 and D_k2: M times the covariance of their normalised estimates of s^2
+ * from M outputs of white noise (complex Gaussian: cov(|a|^2, |b|^2) = |E a conj(b)|^2) */
+static double xcorr2(int k1, int k2)
+{
+    double h[IDENT_NOISE_KMAX + 1], g[IDENT_NOISE_KMAX + 1], s = 0;
+    weights(k1, h);
+    weights(k2, g);
+    for (int l = -k1; l <= k2; l++) {
+        double r = 0;
+        for (int m = 0; m <= k1; m++)
+            if (m + l >= 0 && m + l <= k2)
+                r += h[m] * g[m + l];
+        s += r * r;
+    }
+    return s / (binom(2 * k1, k1) * binom(2 * k2, k2));
+}
+
+/* pooled s^2 of order k over the runs with at least 3 sets, and the number of outputs;
+ * 0 if some such run has fewer than 3k sets (at least 2k outputs: a higher order's
+ * estimate from fewer is too uncertain to be chosen on) */
 static int pooled(const ident_run *run, size_t nrun, size_t nout, int k, double *v,
-                  double *rse)
+                  size_t *m_out)
 {
     double s = 0;
     size_t m = 0;
     for (size_t j = 0; j < nrun; j++) {
         if (run[j].n < 3)
             continue;
-        if (run[j].n < 2 * (size_t)k + MARGIN)
+        if (run[j].n < 3 * (size_t)k)
             return 0;
         size_t cnt;
         s += dsum(&run[j], nout, k, &cnt);
@@ -64,23 +88,26 @@ static int pooled(const ident_run *run, size_t nrun, size_t nout, int k, double 
     }
     if (!m)
         return 0;
-    double c = binom(2 * k, k);
-    *v = s / (2.0 * c * (double)m);
-    *rse = sqrt(binom(4 * k, 2 * k) / (c * c) / (double)m);
+    *v = s / (2.0 * binom(2 * k, k) * (double)m);
+    *m_out = m;
     return 1;
 }
 
 int ident_noise_order(const ident_run *run, size_t nrun, size_t nout)
 {
-    double vb, rb;
+    double vb;
+    size_t mb;
     int kb = 2;
-    if (!pooled(run, nrun, nout, kb, &vb, &rb))
+    if (!pooled(run, nrun, nout, kb, &vb, &mb))
         return kb;
     for (int k = 4; k <= IDENT_NOISE_KMAX; k *= 2) {
-        double v, r;
-        if (!pooled(run, nrun, nout, k, &v, &r))
+        double v;
+        size_t m;
+        if (!pooled(run, nrun, nout, k, &v, &m))
             break;
-        if (v < vb * (1 - fmax(DROP_SE * r, DROP_MIN))) {
+        /* the relative standard error of v / vb - 1 for white noise */
+        double se = sqrt(fmax(xcorr2(k, k) + xcorr2(kb, kb) - 2 * xcorr2(kb, k), 0) / (double)m);
+        if (v < vb * (1 - fmax(DROP_SE * se, DROP_MIN))) {
             kb = k;
             vb = v;
         }
