@@ -298,7 +298,7 @@ static int fill_stats(ctx *c, const double *r, ident_fit_result *res)
         res->run_treat[j] = c->treat[j];
         off += nj;
     }
-    res->noise = ident_noise_runs(pb->run, pb->nrun, c->nout, NULL, NULL);
+    res->noise = ident_noise_runs(pb->run, pb->nrun, c->nout, NULL, &res->noise_order);
     return AMB_OK;
 }
 

@@ -60,6 +60,7 @@ typedef struct ident_fit_result {
     double cov[16];               /* 4 x 4 covariance of (ki_r, ks_r, ki_s, ks_s), SI */
     double sigma;                 /* m, residual standard deviation per real component */
     double noise;                 /* m, noise level of the data (see above) */
+    int noise_order;              /* the order of the differences it comes from */
     size_t nres;                  /* real residuals N */
     long dof;                     /* N - 4 - 2 P G */
     int iter, nfev, stop;         /* iterations, model evaluations, IDENT_FIT_* */

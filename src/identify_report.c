@@ -313,8 +313,9 @@ void identify_report_fit(FILE *f, const ident_fit_result *m, const ident_problem
     double c01 = m->cov[1] / sqrt(m->cov[0] * m->cov[5]);
     double c23 = m->cov[11] / sqrt(m->cov[10] * m->cov[15]);
     fprintf(f, "  correlation ki-ks: r %.4f, s %.4f; residual %.4g um vs noise %.4g um per "
-            "component (ratio %.3f), %zu residuals, %ld dof\n", c01, c23, m->sigma * 1e6,
-            m->noise * 1e6, m->sigma / m->noise, m->nres, m->dof);
+            "component (ratio %.3f; the noise from differences of order %d of consecutive "
+            "vectors), %zu residuals, %ld dof\n", c01, c23, m->sigma * 1e6, m->noise * 1e6,
+            m->sigma / m->noise, m->noise_order, m->nres, m->dof);
     fprintf(f, "  run  rms residual [um]  rms vector [um]  ke_r [N/m]  ke_s [N/m]  sweep model\n");
     for (size_t j = 0; j < pb->nrun; j++)
         fprintf(f, "  %3zu  %17.4g  %15.4g  %10.6g  %10.6g  %s\n", j + 1, m->run_rms[j] * 1e6,
