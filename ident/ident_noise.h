@@ -15,22 +15,25 @@
  * only high orders reach the noise.
  *
  * So the order is chosen from the data: over k = 2, 4, 8, 16, 32 (each while every run has
- * at least 2k + 8 vector sets), pooled over all runs and channels, a higher order is
- * taken where its estimate of s^2 is lower than the best so far by more than 10 % and by
- * more than 2 of its relative standard errors. The standard error: D_k of white noise is
- * correlated over 2k + 1 outputs with correlations (-1)^m C(2k, k + m) / C(2k, k), so
- * the relative variance of the mean of M outputs' |D_k X|^2 is C(4k, 2k) / (C(2k, k)^2 M)
- * (complex Gaussian). The 10 % allows for noise that is not quite white along the
+ * at least 3k vector sets: a higher order's estimate from fewer outputs is too uncertain
+ * to choose on), pooled over all runs and channels, a higher order is taken where its
+ * estimate of s^2 is lower than the best so far by more than 10 % and by more than 2
+ * standard errors of that relative drop. The two estimates share the noise: with h, g the
+ * weights of the two differences and r(l) = sum_m h_m g_(m+l) / (|h| |g|), M outputs of
+ * white noise give their normalised estimates the covariance sum_l r(l)^2 / M (complex
+ * Gaussian: cov(|a|^2, |b|^2) = |E a conj(b)|^2), and the drop the variance
+ * (S_kk + S_bb - 2 S_kb) / M. The 10 % allows for noise that is not quite white along the
  * revolutions: the extractor's interpolation kernel reaches into the neighbouring
  * revolutions (correlation 0.01-0.05 between consecutive vectors measured on the three
  * sample rigs), which lowers the noise near phi = pi, and with it the high orders'
- * estimate, by up to 10 % in s^2; on slow sweeps the test keeps k = 2. Every run's noise
+ * estimate, by up to 5 % in s^2; on slow sweeps the test keeps k = 2. Every run's noise
  * is then its own estimate at that common order.
  *
- * Measured against the noise the vectors actually carry (the same simulated run-ups
- * with and without noise, docs/identify.md): 0.99-1.03 on slow sweeps of the three rigs
- * (k = 2), 1.05 pooled (0.94-1.13 per run of 72 revolutions) on the heavy rotor at AF 30
- * and 20 rad/s^2 (k = 16), where the second difference read 2.6.
+ * Measured against the simulator's noise and the noise the vectors actually carry (the
+ * same simulated run-ups with and without noise, docs/identify.md): 0.99-1.01 on slow
+ * sweeps of the three rigs (k = 2, as before), 1.02 pooled on the heavy rotor at AF 30 and
+ * 20 rad/s^2 (k = 16; 0.96-1.12 over five sets of seeds), where the second difference
+ * read 2.6.
  */
 #ifndef IDENT_NOISE_H
 #define IDENT_NOISE_H

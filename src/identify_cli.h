@@ -58,7 +58,7 @@ typedef struct identify_log {
     double fs_hz;
     long long nsamp;
     int no_key;                 /* 1: phases arbitrary (no keyphasor): own unbalance */
-    double noise;               /* m, noise level of the vectors (ident_fit_noise) */
+    double noise;               /* m, noise level of the vectors (ident_noise.h) */
     double read_s;              /* s, wall time spent reading and extracting */
     key_faults kf;              /* the log's key faults and scatter (owned) */
 } identify_log;
