@@ -8,9 +8,7 @@
 #include "ident_sweep.h"
 #include "zdense.h"
 
-#define DENSE 3             /* model points per measured vector set */
 #define RELAX 0.6           /* under-relaxation of the ki fixed point */
-#define FD_REL 1e-3         /* relative ke step of the forward-difference Jacobian */
 
 void ident_match_result_release(ident_match_result *r)
 {
@@ -51,120 +49,8 @@ static int ctx_cp(mctx *c)
     return AMB_OK;
 }
 
-static void set_axes(mctx *c, size_t j, const double ki[2], const double ke[2])
-{
-    const ident_run *run = &c->pb->run[j];
-    double ks[2];
-    for (int a = 0; a < 2; a++)
-        ks[a] = run->pid[a].kp * ki[a] - ke[a];     /* thesis eq. 5.1 */
-    ident_run_axes(c->pb->desc, run, ki, ks, c->ax);
-}
 
-/* Unbalance of run j from its own vectors with the current axes (complex LS; the run's
- * grid must be made). */
-static int estimate_unbalance(mctx *c, size_t j, double complex *U)
-{
-    const ident_run *run = &c->pb->run[j];
-    size_t np = c->nplane, no = c->nout, n = run->n;
-    /* every dec-th vector set: the unbalance has 2 np real unknowns, a few hundred
-     * speeds determine it to well inside what moves a peak */
-    size_t dec = (n + UNB_MAXPTS - 1) / UNB_MAXPTS, nd = 0;
-    for (size_t i = 0; i < n; i += dec) {
-        c->wsub[nd] = run->speed[i];
-        c->asub[nd] = c->acc[j] ? c->acc[j][i] : 0;
-        nd++;
-    }
-    double pos[UNB_MAXPTS] = { 0 };
-    for (size_t id = 0; id < nd; id++)
-        pos[id] = (double)(id * dec);
-    ident_sweep_cache_eval(c->sweep, c->grid, pos, c->wsub, c->acc[j] ? c->asub : NULL, nd,
-                           NULL, np * no, c->Qrun);
-    /* least squares by QR (zdense.h): min || Q U - x || over the decimated vector sets */
-    size_t m = nd * no;
-    double complex *A = amb_alloc(m * (np + 1), sizeof *A), *x = A ? A + m * np : NULL;
-    if (!A)
-        return AMB_ENOMEM;
-    for (size_t id = 0; id < nd; id++)
-        for (size_t o = 0; o < no; o++) {
-            x[id * no + o] = run->X[id * dec * no + o];
-            for (size_t p = 0; p < np; p++)
-                A[p * m + id * no + o] = c->Qrun[(id * np + p) * no + o];
-        }
-    int rc = zdense_lstsq(m, np, 1, A, x);
-    if (rc == AMB_OK)
-        memcpy(U, x, np * sizeof *U);
-    amb_free(A);
-    return rc;
-}
 
-/* The model's peak for measured peak pk (axes set, grid made, unbalance U): the model's
- * vectors over the peak's window through the same peak finder, at the run's speeds and
- * DENSE - 1 more between each pair (speed, time and acceleration interpolated): the
- * finder's choice of points then moves in steps DENSE times finer as ke changes, so the
- * matched peak is a near-continuous function of ke, while the estimator (its smoothing
- * in rad/s, its 0.9 region) stays the one applied to the measurement. NaN if it finds
- * none there. */
-static int model_peak(mctx *c, const ident_peak *pk, const double complex *U, double *out)
-{
-    const ident_run *run = &c->pb->run[pk->run];
-    size_t np = c->nplane, no = c->nout, i0 = pk->mi0, m0 = pk->mi1 - pk->mi0;
-    *out = NAN;
-    if (m0 < 8)
-        return AMB_OK;
-    size_t m = (m0 - 1) * DENSE + 1;
-    if (m > c->gcap) {
-        amb_free(c->Qg);
-        amb_free(c->cv);
-        amb_free(c->wd);
-        c->Qg = amb_alloc(m * np * no, sizeof *c->Qg);
-        c->cv = amb_alloc(m, sizeof *c->cv);
-        c->wd = amb_alloc(4 * m, sizeof *c->wd);
-        c->gcap = c->Qg && c->cv && c->wd ? m : 0;
-        if (!c->gcap)
-            return AMB_ENOMEM;
-    }
-    double *wd = c->wd, *td = wd + m, *ad = td + m, *pd = ad + m;
-    const double *acc = c->acc[pk->run];
-    for (size_t g = 0; g < m; g++) {
-        size_t i = i0 + g / DENSE, k = g % DENSE;
-        double f = (double)k / DENSE;
-        size_t i2 = k ? i + 1 : i;
-        wd[g] = (1 - f) * run->speed[i] + f * run->speed[i2];
-        td[g] = (1 - f) * run->t[i] + f * run->t[i2];
-        ad[g] = acc ? (1 - f) * acc[i] + f * acc[i2] : 0;
-        pd[g] = (double)i + (k ? f : 0);
-    }
-    size_t cols[16];                  /* x, y of the peak's station, every plane */
-    for (size_t p = 0; p < np; p++)
-        for (size_t d = 0; d < 2; d++)
-            cols[2 * p + d] = p * no + 2 * pk->station + d;
-    ident_sweep_cache_eval(c->sweep, c->grid, pd, wd, acc ? ad : NULL, m, cols, 2 * np, c->Qg);
-    double beta = c->pb->desc->amb[0].axis_angle;
-    for (size_t g = 0; g < m; g++) {
-        double complex xy[2] = { 0, 0 };
-        for (size_t p = 0; p < np; p++)
-            for (int d = 0; d < 2; d++)
-                xy[d] += c->Qg[g * 2 * np + 2 * p + d] * U[p];
-        c->cv[g] = axis_comp(xy, beta, pk->axis);
-    }
-    critspeed_peak *p2 = NULL;
-    size_t n2 = 0;
-    critspeed_params cp = c->cp[pk->run];
-    cp.min_prominence = 1e-3;         /* the peak exists: only its place is wanted */
-    int rc = critspeed_find(&cp, wd, td, c->cv, 1, m, &p2, &n2, NULL);
-    if (rc != AMB_OK) {
-        amb_free(p2);
-        return rc;
-    }
-    for (size_t q = 0; q < n2; q++)
-        if (p2[q].dir == pk->m.dir && (isnan(*out) || fabs(p2[q].speed - pk->nc) <
-                                                       fabs(*out - pk->nc)))
-            *out = p2[q].speed;
-    amb_free(p2);
-    if (!isnan(*out) && fabs(*out - pk->nc) > 0.2 * pk->nc)
-        *out = NAN;
-    return AMB_OK;
-}
 /* The runs sorted by (kp_r, kp_s, a hash of their vectors): the order in which the ke
  * fit sums them, so that the result does not depend on the order of the arguments. */
 static int canonical_order(mctx *c)
@@ -197,333 +83,13 @@ static int canonical_order(mctx *c)
     return AMB_OK;
 }
 
-/* The model of run j at the current axes on a grid covering its speeds */
-static int run_grid(mctx *c, size_t j)
-{
-    const ident_run *run = &c->pb->run[j];
-    double lo = INFINITY, hi = 0;
-    for (size_t i = 0; i < run->n; i++) {
-        lo = fmin(lo, run->speed[i]);
-        hi = fmax(hi, run->speed[i]);
-    }
-    c->grid = ident_resp_grid_free(c->grid);
-    c->nfev++;
-    int rc = ident_resp_grid_create(c->resp, c->ax, lo, hi, &c->grid);
-    return rc == AMB_OK ? ident_sweep_cache_update(&c->sweep, c->resp, c->ax, c->pb, j,
-                                                   c->acc[j]) : rc;
-}
 
-/* weighted residuals e_k = (model_k - Nc_k)/u_k of run j's used peaks */
-static int run_residual(mctx *c, size_t j, const double ki[2], const double ke[2],
-                        double complex *U, double *e, size_t *ne, int mark)
-{
-    ident_match_result *res = c->res;
-    set_axes(c, j, ki, ke);
-    int rg = run_grid(c, j);
-    if (rg != AMB_OK)
-        return rg;
-    /* the unbalance that fits the run best at these ke (profiled out, so the peaks are
-     * a function of ke alone) */
-    if ((rg = estimate_unbalance(c, j, U)) != AMB_OK)
-        return rg;
-    size_t m = 0;
-    for (size_t q = 0; q < res->npeak; q++) {
-        ident_peak *pk = &res->peak[q];
-        if (pk->run != j || (pk->flags & IDENT_PEAK_EDGE))
-            continue;
-        if (!mark && !pk->used)
-            continue;
-        double w;
-        int rc = model_peak(c, pk, U, &w);
-        if (rc != AMB_OK)
-            return rc;
-        if (mark) {
-            /* on a fast-swept sharp peak the ringing after it makes further maxima
-             * with little phase change: not resonances, and matched to the wrong
-             * model peak they stop the solver (docs/identify.md) */
-            pk->used = !isnan(w) && !((pk->flags & IDENT_PEAK_PHASE) &&
-                                      ident_sweep_cache_runup(c->sweep, j)) &&
-                       !(pk->flags & (IDENT_PEAK_OUTLIER | IDENT_PEAK_RINGING));
-            if (!pk->used && !(pk->flags & IDENT_PEAK_RINGING))
-                pk->flags |= IDENT_PEAK_NOMODEL;
-            else
-                pk->flags &= ~(unsigned)IDENT_PEAK_NOMODEL;
-        }
-        pk->model = w;
-        if (!pk->used)
-            continue;
-        if (isnan(w))
-            return AMB_ESINGULAR;     /* a used peak lost: the step went too far */
-        e[m++] = (w - pk->nc) / pk->u;
-    }
-    *ne = m;
-    return AMB_OK;
-}
 
-static double norm2(const double *e, size_t n)
-{
-    double s = 0;
-    for (size_t i = 0; i < n; i++)
-        s += e[i] * e[i];
-    return s;
-}
 
-/* A first step for run j before any Jacobian is known: a rigid-body mode's speed goes
- * with sqrt(ke), so each axis's ke scaled by the mean (measured / model)^2 of its used
- * peaks. Needed where the start is degenerate: at the design values ke_r = ke_s, the r
- * and s modes coincide, and a finite-difference Jacobian there mixes the two peaks (its
- * signs can be wrong). Taken if it lowers the residual: ke, e, *f updated. */
-static int scale_start(mctx *c, size_t j, const double ki[2], double ke[2],
-                       double complex *U, double *e, double *et, size_t ne, double *f)
-{
-    const ident_match_result *res = c->res;
-    double sr[2] = { 0, 0 }, kt[2] = { ke[0], ke[1] };
-    int cnt[2] = { 0, 0 };
-    for (size_t q = 0; q < res->npeak; q++) {
-        const ident_peak *pk = &res->peak[q];
-        if (pk->run != j || !pk->used || !(pk->model > 0))
-            continue;
-        sr[pk->axis] += (pk->nc / pk->model) * (pk->nc / pk->model);
-        cnt[pk->axis]++;
-    }
-    for (int a = 0; a < 2; a++)
-        if (cnt[a])
-            kt[a] *= fmin(fmax(sr[a] / cnt[a], 0.7), 1.4);
-    size_t nt;
-    int rc = run_residual(c, j, ki, kt, U, et, &nt, 0);
-    if (rc == AMB_ESINGULAR || (rc == AMB_OK && norm2(et, nt) >= *f))
-        return run_residual(c, j, ki, ke, U, e, &nt, 0);   /* back to the start */
-    if (rc != AMB_OK)
-        return rc;
-    (void)ne;
-    memcpy(e, et, nt * sizeof *e);
-    *f = norm2(et, nt);
-    ke[0] = kt[0];
-    ke[1] = kt[1];
-    return AMB_OK;
-}
 
-/* One column of the weighted Jacobian de/dke_a of run j at ke (e its residuals there),
- * by a forward difference. The matched model peak is continuous in ke only piecewise:
- * where two modes of the run lie close (r and s peaks a rad/s or two apart) the
- * finder's vertex can jump from one hump of the component to the other between ke and
- * ke + h, and a difference across that jump is a slope many times any real one (a
- * Jacobian that then makes the Gauss-Newton crawl: steps of 0.1% of ke towards a
- * minimum 4% away). A mode's speed moves at most as sqrt of a stiffness,
- * |dNc/dke| <= Nc / (2 ke); an entry above twice that, u |de/dke| > Nc / ke, is taken
- * for a jump: the column is formed backwards too and each entry is the smaller of the
- * two (a jump lies on one side). AMB_OK or run_residual's error. */
-static int fd_column(mctx *c, size_t j, const double ki[2], const double ke[2], int a,
-                     double complex *U, const double *e, double *et, size_t ne, double *Jc)
-{
-    double kt[2] = { ke[0], ke[1] }, h = FD_REL * ke[a];
-    size_t nt;
-    kt[a] += h;
-    int rc = run_residual(c, j, ki, kt, U, et, &nt, 0);
-    if (rc != AMB_OK)
-        return rc;
-    for (size_t m = 0; m < ne; m++)
-        Jc[m] = (et[m] - e[m]) / h;
-    int jump = 0;
-    size_t m = 0;
-    for (size_t q = 0; q < c->res->npeak && m < ne; q++) {
-        const ident_peak *pk = &c->res->peak[q];
-        if (pk->run != j || (pk->flags & IDENT_PEAK_EDGE) || !pk->used)
-            continue;
-        jump |= pk->u * fabs(Jc[m]) > pk->nc / ke[a];
-        m++;
-    }
-    if (!jump)
-        return AMB_OK;
-    kt[a] = ke[a] - h;
-    rc = run_residual(c, j, ki, kt, U, et, &nt, 0);
-    if (rc == AMB_ESINGULAR)
-        return AMB_OK;                /* a peak lost below: the forward column stays */
-    if (rc != AMB_OK)
-        return rc;
-    for (m = 0; m < ne; m++) {
-        double b = (e[m] - et[m]) / h;
-        if (fabs(b) < fabs(Jc[m]))
-            Jc[m] = b;
-    }
-    return AMB_OK;
-}
 
-/* The Gauss-Newton step d = -H^-1 g for nf (1 or 2) unknowns, the condition of H, and
- * *small = 1 when the step is below 0.05 of the standard uncertainty it would change
- * (sqrt of the diagonal of H^-1): the finder's own jitter is about that size. 0, or -1
- * if H is singular. */
-static int gn_step(const double *H, const double *g, int nf, double d[2], double *cond,
-                   int *small)
-{
-    double det = nf == 2 ? H[0] * H[3] - H[1] * H[2] : H[0];
-    if (!(fabs(det) > 0) || (nf == 1 && !(H[0] > 0)))
-        return -1;
-    if (nf == 1) {
-        d[0] = -g[0] / H[0];
-        *cond = 1;
-    } else {
-        d[0] = -(H[3] * g[0] - H[1] * g[1]) / det;
-        d[1] = -(-H[2] * g[0] + H[0] * g[1]) / det;
-        double tr = H[0] + H[3], disc = sqrt(fmax(tr * tr / 4 - det, 0));
-        *cond = (tr / 2 + disc) / fmax(tr / 2 - disc, 1e-300);
-    }
-    double sd0 = nf == 2 ? sqrt(H[3] / det) : 1 / sqrt(H[0]);
-    double sd1 = nf == 2 ? sqrt(H[0] / det) : 0;
-    *small = fabs(d[0]) < 0.05 * sd0 && (nf == 1 || fabs(d[1]) < 0.05 * sd1);
-    return 0;
-}
 
-/* u(ke) = sqrt diag (J^T J)^-1 (J weighted by 1/u(Nc)); with more peaks than unknowns
- * that scatter more than their u(Nc) allow, scaled up by the Birge ratio
- * sqrt(chi2 / dof) (never down) */
-static void run_sd(ident_match_run *mr, const double *H, int nf, const int *free_ax,
-                   double chi2, size_t ne)
-{
-    for (int a = 0; a < 2; a++)
-        mr->ke_sd[a] = NAN;
-    if (nf == 1)
-        mr->ke_sd[free_ax[0]] = 1 / sqrt(H[0]);
-    else {
-        double det = H[0] * H[3] - H[1] * H[2];
-        mr->ke_sd[0] = sqrt(H[3] / det);
-        mr->ke_sd[1] = sqrt(H[0] / det);
-    }
-    if (ne > (size_t)nf) {
-        double birge = sqrt(chi2 / (double)(ne - (size_t)nf));
-        if (birge > 1)
-            for (int a = 0; a < 2; a++)
-                mr->ke_sd[a] *= birge;
-    }
-}
 
-/* Gauss-Newton for ke of run j (axes with peaks); U ends as the run's unbalance */
-static int solve_run(mctx *c, size_t j, const double ki[2], double ke[2],
-                     double complex *U, ident_match_run *mr)
-{
-    ident_match_result *res = c->res;
-    size_t cnt = 0;
-    for (size_t q = 0; q < res->npeak; q++)
-        cnt += res->peak[q].run == j;
-    double *e = amb_alloc(cnt + 1, sizeof *e), *et = amb_alloc(cnt + 1, sizeof *et);
-    double *J = amb_alloc(2 * (cnt + 1), sizeof *J);
-    int rc = AMB_ENOMEM;
-    if (!e || !et || !J)
-        goto done;
-    size_t ne, nt;
-    if ((rc = run_residual(c, j, ki, ke, U, e, &ne, 1)) != AMB_OK)
-        goto done;
-    int has[2] = { 0, 0 };
-    for (size_t q = 0; q < res->npeak; q++)
-        if (res->peak[q].run == j && res->peak[q].used)
-            has[res->peak[q].axis] = 1;
-    mr->solved[0] = has[0];
-    mr->solved[1] = has[1];
-    mr->nused = ne;
-    int free_ax[2], nf = 0;
-    for (int a = 0; a < 2; a++)
-        if (has[a])
-            free_ax[nf++] = a;
-    if (nf == 0) {
-        rc = AMB_OK;
-        goto done;
-    }
-    double f = norm2(e, ne), H[4], g[2];
-    int it, fresh = 0, last_is_current = 1;
-    /* Gauss-Newton with a forward-difference Jacobian, kept from one pass to the next
-     * (the peaks move almost linearly with ke) and refreshed when a step fails */
-    double *Jk = c->jac + j * 2 * c->jcap;
-    int have = c->jn[j] == ne && c->jnf[j] == nf;
-    if (c->jn[j] == 0 && (rc = scale_start(c, j, ki, ke, U, e, et, ne, &f)) != AMB_OK)
-        goto done;
-    for (it = 0; it < 30; it++) {
-        if (have)
-            memcpy(J, Jk, (size_t)nf * ne * sizeof *J);
-        if (!have) {
-            fresh = 1;
-            for (int k = 0; k < nf; k++)
-                if ((rc = fd_column(c, j, ki, ke, free_ax[k], U, e, et, ne, J + k * ne)) !=
-                    AMB_OK)
-                    goto done;
-            memcpy(Jk, J, (size_t)nf * ne * sizeof *J);
-            c->jn[j] = ne;
-            c->jnf[j] = nf;
-            have = 1;
-        }
-        for (int a = 0; a < nf; a++)
-            for (int b = 0; b < nf; b++) {
-                double s = 0;
-                for (size_t m = 0; m < ne; m++)
-                    s += J[a * ne + m] * J[b * ne + m];
-                H[a * 2 + b] = s;
-            }
-        for (int a = 0; a < nf; a++) {
-            g[a] = 0;
-            for (size_t m = 0; m < ne; m++)
-                g[a] += J[a * ne + m] * e[m];
-        }
-        double d[2] = { 0, 0 };
-        int small;
-        if (gn_step(H, g, nf, d, &mr->cond, &small) != 0) {
-            rc = AMB_ESINGULAR;
-            goto done;
-        }
-        if (small)
-            break;
-        /* keep a step within 20% of ke; halve until the residual falls */
-        double scale = 1;
-        for (int k = 0; k < nf; k++)
-            if (fabs(d[k]) > 0.2 * ke[free_ax[k]])
-                scale = fmin(scale, 0.2 * ke[free_ax[k]] / fabs(d[k]));
-        int ok = 0;
-        double kt[2];
-        for (int half = 0; half < 2 && !ok; half++, scale *= 0.5) {
-            kt[0] = ke[0];
-            kt[1] = ke[1];
-            for (int k = 0; k < nf; k++)
-                kt[free_ax[k]] += scale * d[k];
-            int r2 = run_residual(c, j, ki, kt, U, et, &nt, 0);
-            last_is_current = 0;
-            if (r2 == AMB_ESINGULAR)
-                continue;
-            if (r2 != AMB_OK) {
-                rc = r2;
-                goto done;
-            }
-            double ft = norm2(et, nt);
-            if (ft <= f) {
-                ok = 1;
-                f = ft;
-                memcpy(e, et, ne * sizeof *e);
-                last_is_current = 1;
-            }
-        }
-        if (!ok && !fresh) {
-            have = 0;                    /* a stale Jacobian: refresh and try again */
-            c->jn[j] = 0;
-            continue;
-        }
-        if (!ok)
-            break;                       /* at the floor: no smaller residual */
-        double rel = 0;
-        for (int k = 0; k < nf; k++)
-            rel = fmax(rel, fabs(kt[free_ax[k]] - ke[free_ax[k]]) / ke[free_ax[k]]);
-        ke[0] = kt[0];
-        ke[1] = kt[1];
-        if (rel < 1e-6)
-            break;
-    }
-    mr->iter = it;
-    mr->chi2 = f;
-    run_sd(mr, H, nf, free_ax, f, ne);
-    /* leave the model peaks (and U) at the solution */
-    rc = last_is_current ? AMB_OK : run_residual(c, j, ki, ke, U, e, &ne, 0);
-done:
-    amb_free(e);
-    amb_free(et);
-    amb_free(J);
-    return rc;
-}
 
 /* An axis the runs cannot separate keeps the assumed (design) ki, and each run's ke
  * holds only for it: ke_given_ki marks it, and dke_dki says how far ke moves per N/A of
@@ -549,7 +115,7 @@ static int assumed_ki(mctx *c, const double ki[2])
             if (!saved)
                 return AMB_ENOMEM;
             memcpy(saved, res->peak, res->npeak * sizeof *saved);
-            int rc = solve_run(ident_match_par_ctx(c, j), j, kit, tmp.ke, U, &tmp);
+            int rc = ident_match_gn_solve(ident_match_par_ctx(c, j), j, kit, tmp.ke, U, &tmp);
             memcpy(res->peak, saved, res->npeak * sizeof *saved);   /* flags, model peaks */
             amb_free(saved);
             c->jn[j] = 0;                 /* the kept Jacobian was for another ki */
@@ -581,12 +147,12 @@ static int pass_run(mctx *c, size_t j, void *arg)
         for (int a = 0; a < 2; a++)
             if (isnan(mr->ke[a]))
                 mr->ke[a] = prev[a] = c->pb->run[j].pid[a].kp * pa->ki[a] - pa->ks0[a];
-    int rc = solve_run(c, j, pa->ki, mr->ke, c->res->unb + j * c->nplane, mr);
+    int rc = ident_match_gn_solve(c, j, pa->ki, mr->ke, c->res->unb + j * c->nplane, mr);
     /* a peak the run's others contradict: solved again without it, from where the
      * others point (ident_match_outlier.c) */
     if (rc == AMB_OK && ident_match_outliers(c->res, j, mr->ke) > 0) {
         c->jn[j] = 0;
-        rc = solve_run(c, j, pa->ki, mr->ke, c->res->unb + j * c->nplane, mr);
+        rc = ident_match_gn_solve(c, j, pa->ki, mr->ke, c->res->unb + j * c->nplane, mr);
     }
     return rc;
 }
@@ -840,10 +406,10 @@ int ident_match_predict(const ident_match_params *p, const ident_problem *pb,
     }
     ident_run_axes(pb->desc, &pb->run[j], ki, ks, c.ax);
     c.res = (ident_match_result *)res;    /* read only here */
-    if ((rc = run_grid(&c, j)) != AMB_OK)
+    if ((rc = ident_match_model_grid(&c, j)) != AMB_OK)
         goto done;
     if (!U) {
-        if ((rc = estimate_unbalance(&c, j, Uest)) != AMB_OK)
+        if ((rc = ident_match_model_unbalance(&c, j, Uest)) != AMB_OK)
             goto done;
         U = Uest;
     }
@@ -851,7 +417,7 @@ int ident_match_predict(const ident_match_params *p, const ident_problem *pb,
         const ident_peak *pk = &res->peak[q];
         if (pk->run != j)
             continue;
-        if ((rc = model_peak(&c, pk, U, &model[q])) != AMB_OK)
+        if ((rc = ident_match_model_peak(&c, pk, U, &model[q])) != AMB_OK)
             goto done;
     }
     rc = AMB_OK;

@@ -1,4 +1,4 @@
-/* ident_match_ctx.h - internal to Method 1 (ident_match.c, ident_match_peaks.c): the
+/* ident_match_ctx.h - internal to Method 1 (ident_match*.c): the
  * solver's working context and the step-(1) peak measurement (ident_match.h). Not a
  * public interface. */
 #ifndef IDENT_MATCH_CTX_H
@@ -59,6 +59,28 @@ int ident_match_outliers(ident_match_result *res, size_t j, const double ke[2]);
  * stronger peak of the same run, station and axis (ident_match_ringing.c). Returns how
  * many. */
 int ident_match_ringing(ident_match_result *res, size_t first);
+
+/* The model of run j (ident_match_model.c). Set the axes of run j at ki, ke first
+ * (ident_match_model_residual does) and make its grid (ident_match_model_grid):
+ * AMB_OK or the model's error. */
+int ident_match_model_grid(mctx *c, size_t j);
+/* Unbalance of run j (nplane) from its own vectors with the current axes and grid
+ * (complex least squares). AMB_OK, AMB_ENOMEM, AMB_ESINGULAR. */
+int ident_match_model_unbalance(mctx *c, size_t j, double complex *U);
+/* The model's peak (rad/s, NaN if none near) for measured peak pk with unbalance U. */
+int ident_match_model_peak(mctx *c, const ident_peak *pk, const double complex *U,
+                           double *out);
+/* Weighted residuals e[m] = (model - nc)/u of run j's used peaks at ki, ke (per axis),
+ * *ne of them, the unbalance U re-estimated; mark: also set the peaks' used flags.
+ * AMB_ESINGULAR: a used peak has no model peak. */
+int ident_match_model_residual(mctx *c, size_t j, const double ki[2], const double ke[2],
+                               double complex *U, double *e, size_t *ne, int mark);
+
+/* Gauss-Newton for ke of run j at ki (the axes with usable peaks; from ke, which it
+ * updates); U ends as the run's unbalance, mr gets ke_sd, chi2, iterations, condition
+ * (ident_match_gn.c). */
+int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
+                         double complex *U, ident_match_run *mr);
 
 /* FNV-1a over the bytes of a series: a seed (or a sort key) that follows the data. */
 uint64_t ident_match_peaks_seed(const double complex *x, size_t n);
