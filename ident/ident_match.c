@@ -8,7 +8,6 @@
 #include "ident_sweep.h"
 #include "zdense.h"
 
-#define RELAX 0.6           /* under-relaxation of the ki fixed point */
 
 void ident_match_result_release(ident_match_result *r)
 {
@@ -118,7 +117,7 @@ static int assumed_ki(mctx *c, const double ki[2])
             int rc = ident_match_gn_solve(ident_match_par_ctx(c, j), j, kit, tmp.ke, U, &tmp);
             memcpy(res->peak, saved, res->npeak * sizeof *saved);   /* flags, model peaks */
             amb_free(saved);
-            c->jn[j] = 0;                 /* the kept Jacobian was for another ki */
+            c->jn[j] = 0;
             if (rc == AMB_ENOMEM)
                 return rc;                /* else: a failed solve leaves dke_dki NaN */
             mr->ke_given_ki[a] = 1;
@@ -171,7 +170,8 @@ static int fit_axes(mctx *c, const double ki[2], double *change, double *kirel)
             size_t j = c->ord[jj];
             if (res->run[j].solved[a]) {
                 res->pairs[a][n] = (kefit_run){ pb->run[j].pid[a].kp, res->run[j].ke[a],
-                                                res->run[j].ke_sd[a] };
+                                                res->run[j].ke_sd[a],
+                                                res->run[j].sens[a][a] };
                 res->pair_run[a][n] = j;
                 n++;
             }
@@ -251,14 +251,11 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
     if ((rc = ctx_cp(&c)) != AMB_OK || (rc = ident_match_peaks_measure(&c, diag)) != AMB_OK ||
         (rc = canonical_order(&c)) != AMB_OK)
         goto done;
-    c.jcap = res->npeak + 1;
-    c.jac = amb_alloc(pb->nrun * 2 * c.jcap, sizeof *c.jac);
     c.jn = amb_calloc(pb->nrun, sizeof *c.jn);
-    c.jnf = amb_calloc(pb->nrun, sizeof *c.jnf);
     c.prun = amb_alloc(2 * pb->nrun, sizeof *c.prun);
     c.rrun = amb_alloc(pb->nrun, sizeof *c.rrun);
     rc = AMB_ENOMEM;
-    if (!c.jac || !c.jn || !c.jnf || !c.prun || !c.rrun ||
+    if (!c.jn || !c.prun || !c.rrun ||
         ident_match_par_create(&c, ident_match_par_count(p->threads, pb->nrun)) != AMB_OK)
         goto done;
 
@@ -296,17 +293,20 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
         double kirel = 0;      /* largest relative change of ki */
         if ((rc = fit_axes(&c, ki, &change, &kirel)) != AMB_OK)
             goto done;
-        /* next ki: towards the fit's, under-relaxed (the map ki -> fitted ki has a slope
-         * near -0.5 on the thesis rig: a larger ki damps the modes more, the matched ke
-         * move, the fitted ki drops; 0.6 of the step cancels most of that). Un-separable
-         * axes keep the start ki (ks is then what ke per run implies). */
-        for (int a = 0; a < 2; a++) {
-            if (res->fit[a].separable && res->fit[a].ki > 0) {
-                ki[a] += RELAX * (res->fit[a].ki - ki[a]);
-            } else
+        /* next ki: a Newton step on the fixed point ki = F(ki) (ident_match_fixed.c).
+         * Un-separable axes keep the start ki (ks is then what ke per run implies). */
+        for (int a = 0; a < 2; a++)
+            if (!(res->fit[a].separable && res->fit[a].ki > 0))
                 wcond = 1;
-        }
-        if ((change < 0.25 || kirel < 1e-5) && kechange < 0.25 && res->outer > 1) {
+        double step[2];
+        ident_match_fixed_step(&c, ki, step);
+        double stepse = 0;     /* largest |step of ki| / se(ki) */
+        for (int a = 0; a < 2; a++)
+            if (step[a] != 0)
+                stepse = fmax(stepse, fabs(step[a]) / fmax(fmax(res->fit[a].se_ki,
+                                                                res->fit[a].se_ki_prop),
+                                                           1e-5 * ki[a]));
+        if (stepse < 0.1 && kechange < 0.5 && res->outer > 1) {
             res->converged = 1;
             break;
         }
@@ -336,9 +336,7 @@ done:
     amb_free(c.cv);
     amb_free(c.wd);
     amb_free(c.cp);
-    amb_free(c.jac);
     amb_free(c.jn);
-    amb_free(c.jnf);
     amb_free(c.ord);
     ident_resp_grid_free(c.grid);
     ident_sweep_cache_free(c.sweep);

@@ -104,6 +104,9 @@ typedef struct ident_match_run {
     double ki_assumed[2];   /* N/A, that ki */
     double dke_dki[2];      /* N/m per N/A: how the matched ke moves with the assumed ki
                                (where ke_given_ki; else 0) */
+    double sens[2][2];      /* N/m per N/A: d ke_a / d ki_b of the run's solution at the
+                               ki it was solved at (ident_match_gn.c); NaN where axis a
+                               was not solved */
 } ident_match_run;
 
 typedef struct ident_match_params {

@@ -6,6 +6,7 @@
 #include "ident_match_ctx.h"
 
 #define FD_REL 1e-3         /* relative ke step of the forward-difference Jacobian */
+#define KI_REL 5e-3         /* relative ki step of the sensitivity d ke / d ki */
 
 static double norm2(const double *e, size_t n)
 {
@@ -144,18 +145,72 @@ static void run_sd(ident_match_run *mr, const double *H, int nf, const int *free
     }
 }
 
-/* Gauss-Newton for ke of run j (axes with peaks); U ends as the run's unbalance */
+/* The sensitivity of run j's solution to the ki it is solved at (the damping ki kd and
+ * the dynamic terms of the PID move the model's peaks at a fixed ke): by the implicit
+ * function theorem on the stationarity J^T e = 0, d ke / d ki_b = -H^-1 J^T (de/dki_b),
+ * de/dki_b by a forward difference of KI_REL ki_b at the solution's ke (ks = kp ki - ke
+ * moving with it). mr->sens[a][b] for the free axes a; the run's model peaks and U are
+ * left at the solution (e there, ne entries). AMB_OK, or the model's error (then sens
+ * stays NaN: AMB_ESINGULAR is no failure of the run). */
+static int ki_sens(mctx *c, size_t j, const double ki[2], const double ke[2],
+                   double complex *U, const double *e, size_t ne, const double *J,
+                   const double *H, int nf, const int *free_ax, double *et, double *mod,
+                   ident_match_run *mr)
+{
+    ident_match_result *res = c->res;
+    double complex U0[8];
+    memcpy(U0, U, c->nplane * sizeof *U);
+    size_t nm = 0;
+    for (size_t q = 0; q < res->npeak; q++)
+        if (res->peak[q].run == j)
+            mod[nm++] = res->peak[q].model;
+    int rc = AMB_OK;
+    for (int b = 0; b < 2 && rc == AMB_OK; b++) {
+        double kit[2] = { ki[0], ki[1] }, h = KI_REL * ki[b];
+        kit[b] += h;
+        size_t nt;
+        rc = ident_match_model_residual(c, j, kit, ke, U, et, &nt, 0);
+        if (rc != AMB_OK || nt != ne)
+            break;
+        double g[2] = { 0, 0 };
+        for (int k = 0; k < nf; k++)
+            for (size_t m = 0; m < ne; m++)
+                g[k] += J[k * ne + m] * (et[m] - e[m]) / h;
+        if (nf == 1)
+            mr->sens[free_ax[0]][b] = -g[0] / H[0];
+        else {
+            double det = H[0] * H[3] - H[1] * H[2];
+            mr->sens[0][b] = -(H[3] * g[0] - H[1] * g[1]) / det;
+            mr->sens[1][b] = -(-H[2] * g[0] + H[0] * g[1]) / det;
+        }
+    }
+    memcpy(U, U0, c->nplane * sizeof *U);
+    nm = 0;
+    for (size_t q = 0; q < res->npeak; q++)
+        if (res->peak[q].run == j)
+            res->peak[q].model = mod[nm++];
+    return rc == AMB_ESINGULAR ? AMB_OK : rc;
+}
+
+/* Gauss-Newton for ke of run j (axes with peaks); U ends as the run's unbalance. The
+ * Jacobian is formed afresh at the start of every call (a Jacobian kept from an earlier
+ * pass, at another ki and ke, makes the iteration stop where the stale J^T e vanishes:
+ * a fraction of u(ke) off, and different from pass to pass) and refreshed when a step
+ * fails. */
 int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
-                     double complex *U, ident_match_run *mr)
+                         double complex *U, ident_match_run *mr)
 {
     ident_match_result *res = c->res;
     size_t cnt = 0;
     for (size_t q = 0; q < res->npeak; q++)
         cnt += res->peak[q].run == j;
-    double *e = amb_alloc(cnt + 1, sizeof *e), *et = amb_alloc(cnt + 1, sizeof *et);
+    double *e = amb_alloc(3 * (cnt + 1), sizeof *e), *et = e ? e + cnt + 1 : NULL;
+    double *mod = e ? et + cnt + 1 : NULL;
     double *J = amb_alloc(2 * (cnt + 1), sizeof *J);
     int rc = AMB_ENOMEM;
-    if (!e || !et || !J)
+    for (int a = 0; a < 2; a++)
+        mr->sens[a][0] = mr->sens[a][1] = NAN;
+    if (!e || !J)
         goto done;
     size_t ne, nt;
     if ((rc = ident_match_model_residual(c, j, ki, ke, U, e, &ne, 1)) != AMB_OK)
@@ -176,25 +231,16 @@ int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
         goto done;
     }
     double f = norm2(e, ne), H[4], g[2];
-    int it, fresh = 0, last_is_current = 1;
-    /* Gauss-Newton with a forward-difference Jacobian, kept from one pass to the next
-     * (the peaks move almost linearly with ke) and refreshed when a step fails */
-    double *Jk = c->jac + j * 2 * c->jcap;
-    int have = c->jn[j] == ne && c->jnf[j] == nf;
-    if (c->jn[j] == 0 && (rc = scale_start(c, j, ki, ke, U, e, et, ne, &f)) != AMB_OK)
+    int it, have = 0, last_is_current = 1;
+    if (!c->jn[j] && (rc = scale_start(c, j, ki, ke, U, e, et, ne, &f)) != AMB_OK)
         goto done;
+    c->jn[j] = 1;
     for (it = 0; it < 30; it++) {
-        if (have)
-            memcpy(J, Jk, (size_t)nf * ne * sizeof *J);
         if (!have) {
-            fresh = 1;
             for (int k = 0; k < nf; k++)
                 if ((rc = fd_column(c, j, ki, ke, free_ax[k], U, e, et, ne, J + k * ne)) !=
                     AMB_OK)
                     goto done;
-            memcpy(Jk, J, (size_t)nf * ne * sizeof *J);
-            c->jn[j] = ne;
-            c->jnf[j] = nf;
             have = 1;
         }
         for (int a = 0; a < nf; a++)
@@ -245,11 +291,6 @@ int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
                 last_is_current = 1;
             }
         }
-        if (!ok && !fresh) {
-            have = 0;                    /* a stale Jacobian: refresh and try again */
-            c->jn[j] = 0;
-            continue;
-        }
         if (!ok)
             break;                       /* at the floor: no smaller residual */
         double rel = 0;
@@ -264,10 +305,12 @@ int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
     mr->chi2 = f;
     run_sd(mr, H, nf, free_ax, f, ne);
     /* leave the model peaks (and U) at the solution */
-    rc = last_is_current ? AMB_OK : ident_match_model_residual(c, j, ki, ke, U, e, &ne, 0);
+    if (!last_is_current &&
+        (rc = ident_match_model_residual(c, j, ki, ke, U, e, &ne, 0)) != AMB_OK)
+        goto done;
+    rc = ki_sens(c, j, ki, ke, U, e, ne, J, H, nf, free_ax, et, mod, mr);
 done:
     amb_free(e);
-    amb_free(et);
     amb_free(J);
     return rc;
 }

@@ -27,6 +27,7 @@ static void result_reset(const kefit_params *p, kefit_result *res)
     res->quantile = res->sigma = res->se_ki_prop = res->se_ks_prop = res->chi2 = NAN;
     res->cond = res->rel_se_ki = res->suggest_rel_se_ki = NAN;
     res->ci_source = KEFIT_CI_NONE;
+    res->fp_gain = 1.0;
     res->ki_design = p->ki_design > 0.0 ? p->ki_design : NAN;
     res->ks_design = p->ks_design > 0.0 ? p->ks_design : NAN;
     res->suggest_target = p->target_rel_se_ki > 0.0 ? p->target_rel_se_ki : 0.005;
@@ -38,7 +39,27 @@ static void result_reset(const kefit_params *p, kefit_result *res)
 typedef struct line_sums {
     double m, my, sxx, sxy, skp2;   /* A/m, N/m, (A/m)^2, A/m N/m, (A/m)^2 */
     int all_sd;                     /* every run has its ke uncertainty */
+    double fa, fb;                  /* the fixed point's weights (kefit.h): ki's
+                                       a_j fa, ks's b_j + fb a_j (1, N/m per N/A) */
 } line_sums;
+
+/* the fixed point's factors fa = 1/(1 - A), fb = B/(1 - A) (kefit.h); 1, 0 without S_j */
+static void fixed_point(const kefit_run *runs, size_t n, line_sums *L)
+{
+    double A = 0.0, B = 0.0;
+    L->fa = 1.0;
+    L->fb = 0.0;
+    if (L->sxx > 0.0)
+        for (size_t j = 0; j < n; j++) {
+            double S = isfinite(runs[j].dke_dki) ? runs[j].dke_dki : 0.0;
+            double a = (runs[j].kp - L->m) / L->sxx, b = L->m * a - 1.0 / n;
+            A += a * S;
+            B += b * S;
+        }
+    double den = fmax(1.0 - A, 0.05);
+    L->fa = 1.0 / den;
+    L->fb = B / den;
+}
 
 static void line_sums_get(const kefit_run *runs, size_t n, kefit_result *res, double *lev,
                           line_sums *L)
@@ -78,15 +99,19 @@ static void line_sums_get(const kefit_run *runs, size_t n, kefit_result *res, do
         if (h > res->leverage_max)
             res->leverage_max = h;
     }
+    fixed_point(runs, n, L);
+    res->fp_gain = L->fa;
 }
 
 /* the propagated standard errors (every run's ke_sd known) */
 static void propagated(const kefit_run *runs, size_t n, const line_sums *L, kefit_result *res)
 {
-    /* ki = sum a_j ke_j, ks = sum b_j ke_j: a_j = (kp_j - m)/Sxx, b_j = m a_j - 1/n */
+    /* ki = sum a_j ke_j, ks = sum b_j ke_j: a_j = (kp_j - m)/Sxx, b_j = m a_j - 1/n, at
+     * the fixed point a_j fa and b_j + fb a_j (kefit.h) */
     double vki = 0.0, vks = 0.0, cv = 0.0;
     for (size_t j = 0; j < n; j++) {
-        double a = (runs[j].kp - L->m) / L->sxx, b = L->m * a - 1.0 / n;
+        double a0 = (runs[j].kp - L->m) / L->sxx;
+        double a = L->fa * a0, b = L->m * a0 - 1.0 / n + L->fb * a0;
         double u2 = runs[j].ke_sd * runs[j].ke_sd;
         vki += a * a * u2;
         vks += b * b * u2;
@@ -142,11 +167,15 @@ static void fit_line(const kefit_run *runs, size_t n, const line_sums *L, kefit_
         propagated(runs, n, L, res);
     }
     if (res->dof > 0) {
-        double m = L->m, sxx = L->sxx;
+        /* sums of the weights' squares and products (kefit.h, fixed point): sum a_j^2 =
+         * 1/Sxx, sum a_j b_j = m/Sxx, sum b_j^2 = 1/n + m^2/Sxx, times fa and with fb */
+        double m = L->m, sxx = L->sxx, fa = L->fa, fb = L->fb;
+        double saa = fa * fa / sxx, sab = fa * (m + fb) / sxx;
+        double sbb = 1.0 / n + (m * m + 2.0 * m * fb + fb * fb) / sxx;
         res->sigma = sqrt(rss / res->dof);
-        res->se_ki = res->sigma / sqrt(sxx);
-        res->se_ks = res->sigma * sqrt(1.0 / n + m * m / sxx);
-        res->corr = (m / sxx) / (sqrt(1.0 / sxx) * sqrt(1.0 / n + m * m / sxx));
+        res->se_ki = res->sigma * sqrt(saa);
+        res->se_ks = res->sigma * sqrt(sbb);
+        res->corr = sab / sqrt(saa * sbb);
         res->ci_source = KEFIT_CI_SCATTER;
         res->quantile = stat_t_quantile(0.5 + 0.5 * res->level, res->dof);
     }
@@ -166,8 +195,8 @@ static double ke_uncertainty(const kefit_run *runs, size_t n, const line_sums *L
          * dof s falls below a fifth of sigma one time in six), their own ke uncertainty
          * cannot; the larger decides (propagated: the equal ke uncertainty that gives
          * the propagated se of ki) */
-        if (res->se_ki_prop > 0.0 && res->se_ki_prop * sqrt(L->sxx) > u_ke) {
-            u_ke = res->se_ki_prop * sqrt(L->sxx);
+        if (res->se_ki_prop > 0.0 && res->se_ki_prop * sqrt(L->sxx) / L->fa > u_ke) {
+            u_ke = res->se_ki_prop * sqrt(L->sxx) / L->fa;
             *from = "the runs' ke uncertainty";
         }
     } else if (L->all_sd) {
@@ -258,7 +287,8 @@ int kefit_solve(const kefit_params *p, const kefit_run *runs, size_t n,
     const char *u_from;
     double u_ke = ke_uncertainty(runs, n, &L, res, rel_ke, &u_from);
     if (res->nkp >= 2)
-        res->rel_se_ki = u_ke / ((ki_guess > 0.0 ? ki_guess : fabs(res->ki)) * sqrt(L.sxx));
+        res->rel_se_ki = L.fa * u_ke / ((ki_guess > 0.0 ? ki_guess : fabs(res->ki)) *
+                                        sqrt(L.sxx));
     /* the suggestion's line: the fit's where it separates, else the design values (a line
      * through runs too close says nothing about ki), else the fit's if positive */
     if (!(res->rel_se_ki <= max_rel) && res->ki_design > 0.0 && res->ks_design > 0.0) {

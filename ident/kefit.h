@@ -38,6 +38,17 @@
  * where even the whole range misses the target, d spans it. The smallest spread keeps the
  * new runs' peaks near the ones already measured (inside the run-up), where the model was
  * shown to match.
+ * Fixed point. Where each ke_j was identified at an assumed ki and moves with it,
+ * ke_j(ki) = ke_j + S_j (ki - ki_0) (S_j = dke_dki), the caller iterates ki = fitted ki to
+ * its fixed point; ki and ks above are then that point, but their errors are not those
+ * of fixed ke_j: with a_j = (kp_j - m)/Sxx and b_j = m a_j - 1/n the weights of ki and ks
+ * in ke_j, A = sum a_j S_j, B = sum b_j S_j, a noise d_j in ke_j moves the fixed point by
+ *     d ki = sum a_j d_j / (1 - A),     d ks = sum b_j d_j + B d ki,
+ * so every standard error (scatter and propagated), the correlation and the relative
+ * error of ki in the separability test are formed with the weights a_j / (1 - A) and
+ * b_j + B a_j / (1 - A) instead (1 - A at least 0.05: a fixed point the line's slope
+ * follows that closely is not determined by the data). With every S_j = 0 nothing
+ * changes.
  * Leverage h_j = 1/n + (kp_j - m)^2 / Sxx: a run with h_j near 1 fixes the line by itself
  * and its residual checks nothing.
  */
@@ -55,6 +66,9 @@ typedef struct kefit_run {
     double ke;          /* N/m, effective stiffness identified from the run */
     double ke_sd;       /* N/m, standard uncertainty of ke from the run alone;
                            0 or NaN: not known */
+    double dke_dki;     /* N/m per N/A (= A/m): how the run's ke moves with the ki it was
+                           identified at (Method 1: the damping ki kd of the model); 0 or
+                           NaN: it does not (see "Fixed point" above) */
 } kefit_run;
 
 typedef struct kefit_params {
@@ -104,6 +118,7 @@ typedef struct kefit_result {
     double suggest_rel_se_ki; /* relative se of ki those three runs would give */
     double suggest_target;  /* the target_rel_se_ki used */
     double ki_design, ks_design; /* N/A, N/m, the params' design values; NaN if not known */
+    double fp_gain;         /* 1 / (1 - A) of the fixed point (see above); 1 if no S_j */
 } kefit_result;
 
 /* Fit one axis. runs: n >= 1 entries with finite kp > 0 and finite ke. resid (NULL or n

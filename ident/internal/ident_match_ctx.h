@@ -29,10 +29,8 @@ typedef struct mctx {
     double complex *Qg;      /* model responses in a peak's window */
     double complex *cv;      /* the axis component there */
     double *wd;              /* 3 x gcap: the model's speeds, times, accelerations */
-    double *jac;             /* nrun x 2 jcap: each run's last Jacobian */
-    size_t jcap;             /* peaks of the run with the most */
-    size_t *jn;              /* nrun: rows of the kept Jacobian (0: none) */
-    int *jnf;                /* nrun: its columns */
+    size_t *jn;              /* nrun: 1 once the run was solved (0: its next solve
+                                starts with the sqrt(ke) scaling, ident_match_gn.c) */
     size_t gcap;
     critspeed_params *cp;    /* per run: the peak finder's parameters */
     double complex *Qrun;    /* UNB_MAXPTS * nplane * nout */
@@ -81,6 +79,12 @@ int ident_match_model_residual(mctx *c, size_t j, const double ki[2], const doub
  * (ident_match_gn.c). */
 int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
                          double complex *U, ident_match_run *mr);
+
+/* The next ki of the outer fixed point (ident_match_fixed.c): from the pass's fit
+ * (c->res->fit, pairs) and the runs' sensitivities, ki += step (per axis, 0 where the
+ * axis is not separable), each run's ke moved to where the next pass will find it.
+ * Returns 1 for a Newton step, 0 for the under-relaxed fallback. */
+int ident_match_fixed_step(mctx *c, double ki[2], double step[2]);
 
 /* FNV-1a over the bytes of a series: a seed (or a sort key) that follows the data. */
 uint64_t ident_match_peaks_seed(const double complex *x, size_t n);

@@ -35,7 +35,7 @@ static void test_exact(void **state)
     const double kp[3] = { 12400, 15900, 18400 };   /* the thesis's runs, A/m */
     kefit_run r[3];
     for (int j = 0; j < 3; j++)
-        r[j] = (kefit_run){ kp[j], kp[j] * KI - KS, 0 };
+        r[j] = (kefit_run){ kp[j], kp[j] * KI - KS, 0, 0 };
     kefit_result res;
     double resid[3], lev[3];
     assert_int_equal(kefit_solve(NULL, r, 3, &res, resid, lev), AMB_OK);
@@ -66,7 +66,7 @@ static void test_two_runs(void **state)
 {
     (void)state;
     /* ki = (ke2 - ke1)/(kp2 - kp1), ks = kp1 ki - ke1: by hand */
-    kefit_run r[2] = { { 15900, 7.2e5, 0 }, { 18400, 9.19e5, 0 } };
+    kefit_run r[2] = { { 15900, 7.2e5, 0, 0 }, { 18400, 9.19e5, 0, 0 } };
     kefit_result res;
     assert_int_equal(kefit_solve(NULL, r, 2, &res, NULL, NULL), AMB_OK);
     assert_true(fabs(res.ki - 1.99e5 / 2500) < 1e-9);
@@ -98,7 +98,7 @@ static void coverage(int n, double sd, int use_sd, uint64_t seed)
         kefit_run r[8];
         for (int j = 0; j < n; j++) {
             double kp = 12000 + 7000.0 * j / (n - 1);
-            r[j] = (kefit_run){ kp, kp * KI - KS + sd * rng_normal(&s), use_sd ? sd : 0 };
+            r[j] = (kefit_run){ kp, kp * KI - KS + sd * rng_normal(&s), use_sd ? sd : 0, 0 };
         }
         kefit_result res;
         int rc = kefit_solve(NULL, r, (size_t)n, &res, NULL, NULL);
@@ -121,11 +121,67 @@ static void test_coverage(void **state)
     coverage(2, 5000, 1, 0x5eed5eedULL);    /* two runs, propagated */
 }
 
+/* The fixed point (kefit.h): each run's ke moves with the ki it was identified at,
+ * ke_j(ki) = kp_j KI - KS + S_j (ki - KI) + noise, S_j as Method 1 measures them on the
+ * thesis rig (about -1.2e4 N/m per N/A, dS/dkp about -0.2: ident_match_gn.c); ki is
+ * iterated to ki = fitted ki as Method 1 does (Newton on the linear map: exact in two
+ * steps), and the intervals formed with dke_dki = S_j must hold the truth 95% of the time
+ * within 2 points. Formed without (as if ke_j were fixed), ks's interval is about 1.5
+ * times too narrow and holds the truth 81-88% of the time (checked below 90%: the
+ * correction is what makes it hold). */
+static void fixed_coverage(int n, double sd, int use_sd, uint64_t seed)
+{
+    const int trials = 1000;
+    int in_ki = 0, in_ks = 0, in_ks_naive = 0;
+    uint64_t s = seed;
+    for (int t = 0; t < trials; t++) {
+        kefit_run r[8];
+        double ke0[8], S[8];
+        for (int j = 0; j < n; j++) {
+            double kp = 12000 + 7000.0 * j / (n - 1);
+            S[j] = -1.2e4 - 0.2 * (kp - 15500);
+            ke0[j] = kp * KI - KS + sd * rng_normal(&s);
+            r[j] = (kefit_run){ kp, ke0[j], use_sd ? sd : 0, S[j] };
+        }
+        kefit_result res;
+        double ki = 1.05 * KI, F0 = 0, ki0 = 0;
+        for (int it = 0; it < 3; it++) {        /* secant on G(ki) = F(ki) - ki */
+            for (int j = 0; j < n; j++)
+                r[j].ke = ke0[j] + S[j] * (ki - KI);
+            assert_true(kefit_solve(NULL, r, (size_t)n, &res, NULL, NULL) >= 0);
+            double G = res.ki - ki, kn = it ? ki - G * (ki - ki0) / (G - F0) : res.ki;
+            ki0 = ki;
+            F0 = G;
+            ki = kn;
+        }
+        in_ki += res.ci_ki[0] <= KI && KI <= res.ci_ki[1];
+        in_ks += res.ci_ks[0] <= KS && KS <= res.ci_ks[1];
+        for (int j = 0; j < n; j++)
+            r[j].dke_dki = 0;
+        assert_true(kefit_solve(NULL, r, (size_t)n, &res, NULL, NULL) >= 0);
+        in_ks_naive += res.ci_ks[0] <= KS && KS <= res.ci_ks[1];
+    }
+    double fki = (double)in_ki / trials, fks = (double)in_ks / trials;
+    double fnaive = (double)in_ks_naive / trials;
+    print_message("fixed point n=%d %s: coverage ki %.3f ks %.3f (ks without the "
+                  "correction %.3f)\n", n, use_sd ? "propagated" : "scatter", fki, fks, fnaive);
+    assert_true(fabs(fki - 0.95) <= 0.02);
+    assert_true(fabs(fks - 0.95) <= 0.02);
+    assert_true(fnaive < 0.90);
+}
+
+static void test_fixed_point(void **state)
+{
+    (void)state;
+    fixed_coverage(6, 5000, 0, 0x7777ULL);      /* scatter, 4 dof */
+    fixed_coverage(2, 5000, 1, 0x8888ULL);      /* two runs, propagated */
+}
+
 static void test_not_separable(void **state)
 {
     (void)state;
     kefit_result res;
-    kefit_run one = { 15900, 15900 * KI - KS, 0 };
+    kefit_run one = { 15900, 15900 * KI - KS, 0, 0 };
     /* the rig's design values; a 1% target (the default, 0.5%, checked below) */
     const kefit_params design = { .ki_design = KI, .ks_design = KS, .target_rel_se_ki = 0.01 };
     assert_int_equal(kefit_solve(&design, &one, 1, &res, NULL, NULL), AMB_WCOND);
@@ -149,12 +205,13 @@ static void test_not_separable(void **state)
     assert_true(isnan(res.suggest_rel_se_ki));
     assert_true(res.suggest_target == 0.005);         /* the default target */
 
-    kefit_run same[2] = { { 15900, 15900 * KI - KS, 0 }, { 15900, 15900 * KI - KS + 10, 0 } };
+    kefit_run same[2] = { { 15900, 15900 * KI - KS, 0, 0 },
+                          { 15900, 15900 * KI - KS + 10, 0, 0 } };
     assert_int_equal(kefit_solve(NULL, same, 2, &res, NULL, NULL), AMB_WCOND);
     assert_int_equal(res.nkp, 1);
 
     /* 1% apart with 0.5% assumed ke uncertainty: ki uncertain by far more than 5% */
-    kefit_run close[2] = { { 15900, 15900 * KI - KS, 0 }, { 16059, 16059 * KI - KS, 0 } };
+    kefit_run close[2] = { { 15900, 15900 * KI - KS, 0, 0 }, { 16059, 16059 * KI - KS, 0, 0 } };
     assert_int_equal(kefit_solve(&design, close, 2, &res, NULL, NULL), AMB_WCOND);
     assert_int_equal(res.nkp, 2);
     assert_true(res.rel_se_ki > 0.05);
@@ -186,7 +243,7 @@ static void test_not_separable(void **state)
     const double off[3] = { 10, -20, 10 };
     for (int j = 0; j < 3; j++) {
         double kp = 10500 + 500 * j;
-        chance[j] = (kefit_run){ kp, kp * KI - KS + off[j], 5000 };
+        chance[j] = (kefit_run){ kp, kp * KI - KS + off[j], 5000, 0 };
     }
     assert_int_equal(kefit_solve(NULL, chance, 3, &res, NULL, NULL), AMB_WCOND);
     assert_false(res.separable);
@@ -196,7 +253,7 @@ static void test_not_separable(void **state)
     assert_int_equal(kefit_solve(NULL, chance, 3, &res, NULL, NULL), AMB_OK);
     assert_true(res.separable);
 
-    kefit_run bad = { -1, 1e5, 0 };
+    kefit_run bad = { -1, 1e5, 0, 0 };
     assert_int_equal(kefit_solve(NULL, &bad, 1, &res, NULL, NULL), AMB_EINPUT);
     assert_int_equal(kefit_solve(NULL, NULL, 0, &res, NULL, NULL), AMB_EINPUT);
 }
@@ -207,6 +264,7 @@ int main(void)
         cmocka_unit_test(test_exact),
         cmocka_unit_test(test_two_runs),
         cmocka_unit_test(test_coverage),
+        cmocka_unit_test(test_fixed_point),
         cmocka_unit_test(test_not_separable),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
