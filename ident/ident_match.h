@@ -28,10 +28,10 @@
  *     +-25%,
  *     located with the same estimator (parabola through the points above 0.9 of the
  *     peak, on a 0.25 rad/s grid). Gauss-Newton on the peak-speed residuals weighted by
- *     1/u(Nc), with a 2-column forward-difference Jacobian (kept from pass to pass and
- *     refreshed when a step fails), a step halved at most twice until the residual
- *     falls, stopped when
- *     the step is below 0.05 u(ke).
+ *     1/u(Nc), with a 2-column forward-difference Jacobian (formed afresh in every
+ *     pass and refreshed when a step fails), a step halved at most twice until the
+ *     residual falls, stopped when the step is below 0.05 u(ke). At the solution, the
+ *     run's sensitivity d ke / d ki (ident_match_gn.c, ident_match_run.sens).
  *     The unbalance of the run is estimated from its own vectors by complex least squares
  *     over the balancing planes (the model's response columns; at most 400 vector sets
  *     of the run, evenly spread) at every trial ke, so
@@ -41,13 +41,12 @@
  *     u(ke) = sqrt(diag (J^T W J)^-1), times the Birge ratio sqrt(chi2 / (peaks - 2))
  *     when the run has more peaks than unknowns and they disagree more than u(Nc) says.
  * (3) Across runs, ke = kp ki - ks per axis by kefit.h. Since the damping ki kd and the
- *     dynamic terms depend on ki, (2) and (3) alternate (the next ki 0.6 of the way to
- *     the fitted one: the iteration's own slope is near -0.5) until, from one pass to the
- *     next, ki changes by less than 0.25 of its standard error (or 1e-5 relative) and
- *     every ke by less than 0.25 of its u(ke) (or 1e-5 relative): a statistical stopping
- *     rule, the iterate is then fixed well inside what the data can tell (the peak
- *     estimator's own jitter is about that size); at most max_outer passes, each solving
- *     every run once.
+ *     dynamic terms depend on ki, (2) and (3) alternate until ki is at the fixed point
+ *     ki = fitted ki: Newton steps with the derivative of the fitted ki from the runs'
+ *     sensitivities (ident_match_fixed.c), stopped when the step is below 0.1 of ki's
+ *     standard error and no run's ke moved by more than 0.5 of its u(ke) in the pass;
+ *     at most max_outer passes. The intervals are the fixed point's (kefit.h, the runs'
+ *     dke_dki).
  */
 #ifndef IDENT_MATCH_H
 #define IDENT_MATCH_H
