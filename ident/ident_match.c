@@ -156,6 +156,80 @@ static int pass_run(mctx *c, size_t j, void *arg)
     return rc;
 }
 
+/* the joint fit's stop: a step of ki below this many standard errors. The per-run
+ * solves jitter (the peak finder's choice of points moves in steps as ke changes, a
+ * peak's use can flip between passes), and that moves the joint ki by 0.2-0.7 standard
+ * errors from pass to pass at the same data, in 2-cycles on the overhung rotor
+ * (measured): from the third step on each step is halved, and a finer stop is never
+ * met. */
+#define JOINT_TOL 0.5
+
+/* Method 1 joint (ident_match_joint.c): steps from the runs' linearisations, the runs
+ * solved again at each new ki from ke = kp ki - ks, at most 8 passes; the runs, peaks
+ * and unbalances of the line's fixed point are restored afterwards (they are what the
+ * report shows per run). A joint fit that cannot be formed leaves joint.ok 0. */
+static int joint_passes(mctx *c, const double *ks0)
+{
+    ident_match_result *res = c->res;
+    size_t nrun = c->pb->nrun;
+    ident_match_run *srun = amb_alloc(nrun, sizeof *srun);
+    ident_peak *speak = amb_alloc(res->npeak + 1, sizeof *speak);
+    double complex *sunb = amb_alloc(nrun * c->nplane + 1, sizeof *sunb);
+    int rc = AMB_ENOMEM;
+    if (!srun || !speak || !sunb)
+        goto done;
+    memcpy(srun, res->run, nrun * sizeof *srun);
+    memcpy(speak, res->peak, res->npeak * sizeof *speak);
+    memcpy(sunb, res->unb, nrun * c->nplane * sizeof *sunb);
+    ident_match_joint *jr = &res->joint;
+    memset(jr, 0, sizeof *jr);
+    rc = AMB_OK;
+    for (jr->passes = 0; jr->passes < 8; jr->passes++) {
+        double prev[2] = { jr->ki[0], jr->ki[1] }, prks[2] = { jr->ks[0], jr->ks[1] };
+        if (ident_match_joint_step(c, jr) != AMB_OK || !(jr->ki[0] > 0 && jr->ki[1] > 0)) {
+            jr->ok = 0;
+            break;
+        }
+        if (jr->passes >= 2)             /* halved steps: the jitter's 2-cycles damped */
+            for (int a = 0; a < 2; a++) {
+                double dki = 0.5 * (prev[a] - jr->ki[a]), dks = 0.5 * (prks[a] - jr->ks[a]);
+                jr->ki[a] += dki;
+                jr->ks[a] += dks;
+                for (int k = 0; k < 2; k++) {
+                    jr->ci_ki[a][k] += dki;
+                    jr->ci_ks[a][k] += dks;
+                }
+            }
+        if (jr->passes > 0 && fabs(jr->ki[0] - prev[0]) < JOINT_TOL * jr->se_ki[0] &&
+            fabs(jr->ki[1] - prev[1]) < JOINT_TOL * jr->se_ki[1]) {
+            jr->converged = 1;
+            break;
+        }
+        for (size_t j = 0; j < nrun; j++)
+            for (int a = 0; a < 2; a++)
+                res->run[j].ke[a] = c->pb->run[j].pid[a].kp * jr->ki[a] - jr->ks[a];
+        pass_arg pa = { jr->ki, ks0, c->prun };
+        ident_match_par_runs(c, pass_run, &pa, c->rrun);
+        for (size_t j = 0; j < nrun && rc == AMB_OK; j++)
+            rc = c->rrun[j];
+        if (rc == AMB_ESINGULAR) {
+            rc = AMB_OK;
+            jr->ok = 0;
+            break;
+        }
+        if (rc != AMB_OK)
+            break;
+    }
+    memcpy(res->run, srun, nrun * sizeof *srun);
+    memcpy(res->peak, speak, res->npeak * sizeof *speak);
+    memcpy(res->unb, sunb, nrun * c->nplane * sizeof *sunb);
+done:
+    amb_free(srun);
+    amb_free(speak);
+    amb_free(sunb);
+    return rc;
+}
+
 /* (3) ke = kp ki - ks per axis over the runs that solved it, summed in the canonical
  * order (to the last bit independent of the argument order); the largest change of ki
  * over its standard error and relative, against the current ki. AMB_OK or kefit's
@@ -313,7 +387,7 @@ int ident_match_solve(const ident_match_params *p, const ident_problem *pb,
     }
     if (res->outer > max_outer)
         res->outer = max_outer;
-    if ((rc = assumed_ki(&c, ki)) != AMB_OK)
+    if ((rc = joint_passes(&c, ks0)) != AMB_OK || (rc = assumed_ki(&c, ki)) != AMB_OK)
         goto done;
     for (size_t j = 0; j < pb->nrun; j++)
         for (int a = 0; a < 2; a++)

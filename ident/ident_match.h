@@ -106,7 +106,27 @@ typedef struct ident_match_run {
     double sens[2][2];      /* N/m per N/A: d ke_a / d ki_b of the run's solution at the
                                ki it was solved at (ident_match_gn.c); NaN where axis a
                                was not solved */
+    double jtj[4][4], jte[4]; /* the run's normal equations at its solution in the local
+                               unknowns (ke_r, ke_s, ki_r, ki_s) (N/m, N/A), J weighted
+                               by 1/u(Nc): J^T J and J^T e (ident_match_gn.c) */
+    double x0[4];           /* N/m, N/A: the point (ke_r, ke_s, ki_r, ki_s) they hold at */
+    int jok;                /* 1: jtj, jte, x0 set */
 } ident_match_run;
+
+/* Method 1 joint (ident_match_joint.c): ki and ks of both axes fitted to every run's
+ * peaks at once, ke_j = kp_j ki - ks inside the model, so the ki of the damping ki kd is
+ * the ki of the slope. */
+typedef struct ident_match_joint {
+    int ok;                 /* 1: estimated */
+    double ki[2], ks[2];    /* N/A, N/m per axis r, s */
+    double se_ki[2], se_ks[2]; /* N/A, N/m, standard errors (Birge-scaled where chi2 > dof) */
+    double ci_ki[2][2], ci_ks[2][2]; /* N/A, N/m, 95 % intervals (lower, upper) */
+    double chi2;            /* sum ((model - measured)/u)^2 over every used peak */
+    int dof;                /* used peaks - 4 */
+    double quantile;        /* the interval's Student t quantile (dof) */
+    int passes;             /* per-run solves of all runs it took */
+    int converged;          /* 1: the last step was below 0.5 standard error */
+} ident_match_joint;
 
 typedef struct ident_match_params {
     critspeed_params crit;  /* peak detection (critspeed.h); zeros: its defaults */
@@ -135,6 +155,7 @@ typedef struct ident_match_result {
     int outer;              /* outer iterations */
     int converged;          /* 1: ki settled */
     int nfev;               /* response evaluations (cost) */
+    ident_match_joint joint; /* Method 1 joint (ok 0 if it could not be formed) */
 } ident_match_result;
 
 void ident_match_result_release(ident_match_result *r);

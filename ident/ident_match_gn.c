@@ -145,6 +145,34 @@ static void run_sd(ident_match_run *mr, const double *H, int nf, const int *free
     }
 }
 
+/* The run's normal equations in its local unknowns x = (ke_r, ke_s, ki_r, ki_s) at its
+ * solution (ident_match_run.jtj, jte; the columns of an axis without peaks zero): what
+ * the joint fit (ident_match_joint.c) assembles. */
+static void local_normal(const double *e, size_t ne, const double *J, int nf,
+                         const int *free_ax, const double *jk, const double ki[2],
+                         const double ke[2], ident_match_run *mr)
+{
+    mr->x0[0] = ke[0];
+    mr->x0[1] = ke[1];
+    mr->x0[2] = ki[0];
+    mr->x0[3] = ki[1];
+    const double *col[4] = { NULL, NULL, jk, jk + ne };
+    for (int k = 0; k < nf; k++)
+        col[free_ax[k]] = J + k * ne;
+    for (int a = 0; a < 4; a++) {
+        mr->jte[a] = 0;
+        for (size_t m = 0; col[a] && m < ne; m++)
+            mr->jte[a] += col[a][m] * e[m];
+        for (int b = 0; b < 4; b++) {
+            double s = 0;
+            for (size_t m = 0; col[a] && col[b] && m < ne; m++)
+                s += col[a][m] * col[b][m];
+            mr->jtj[a][b] = s;
+        }
+    }
+    mr->jok = 1;
+}
+
 /* The sensitivity of run j's solution to the ki it is solved at (the damping ki kd and
  * the dynamic terms of the PID move the model's peaks at a fixed ke): by the implicit
  * function theorem on the stationarity J^T e = 0, d ke / d ki_b = -H^-1 J^T (de/dki_b),
@@ -155,7 +183,7 @@ static void run_sd(ident_match_run *mr, const double *H, int nf, const int *free
 static int ki_sens(mctx *c, size_t j, const double ki[2], const double ke[2],
                    double complex *U, const double *e, size_t ne, const double *J,
                    const double *H, int nf, const int *free_ax, double *et, double *mod,
-                   ident_match_run *mr)
+                   double *jk, ident_match_run *mr)
 {
     ident_match_result *res = c->res;
     double complex U0[8];
@@ -173,9 +201,11 @@ static int ki_sens(mctx *c, size_t j, const double ki[2], const double ke[2],
         if (rc != AMB_OK || nt != ne)
             break;
         double g[2] = { 0, 0 };
+        for (size_t m = 0; m < ne; m++)
+            jk[b * ne + m] = (et[m] - e[m]) / h;
         for (int k = 0; k < nf; k++)
             for (size_t m = 0; m < ne; m++)
-                g[k] += J[k * ne + m] * (et[m] - e[m]) / h;
+                g[k] += J[k * ne + m] * jk[b * ne + m];
         if (nf == 1)
             mr->sens[free_ax[0]][b] = -g[0] / H[0];
         else {
@@ -184,6 +214,8 @@ static int ki_sens(mctx *c, size_t j, const double ki[2], const double ke[2],
             mr->sens[1][b] = -(-H[2] * g[0] + H[0] * g[1]) / det;
         }
     }
+    if (rc == AMB_OK)
+        local_normal(e, ne, J, nf, free_ax, jk, ki, ke, mr);
     memcpy(U, U0, c->nplane * sizeof *U);
     nm = 0;
     for (size_t q = 0; q < res->npeak; q++)
@@ -204,12 +236,13 @@ int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
     size_t cnt = 0;
     for (size_t q = 0; q < res->npeak; q++)
         cnt += res->peak[q].run == j;
-    double *e = amb_alloc(3 * (cnt + 1), sizeof *e), *et = e ? e + cnt + 1 : NULL;
-    double *mod = e ? et + cnt + 1 : NULL;
+    double *e = amb_alloc(5 * (cnt + 1), sizeof *e), *et = e ? e + cnt + 1 : NULL;
+    double *mod = e ? et + cnt + 1 : NULL, *jk = e ? mod + cnt + 1 : NULL;
     double *J = amb_alloc(2 * (cnt + 1), sizeof *J);
     int rc = AMB_ENOMEM;
     for (int a = 0; a < 2; a++)
         mr->sens[a][0] = mr->sens[a][1] = NAN;
+    mr->jok = 0;
     if (!e || !J)
         goto done;
     size_t ne, nt;
@@ -308,7 +341,7 @@ int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
     if (!last_is_current &&
         (rc = ident_match_model_residual(c, j, ki, ke, U, e, &ne, 0)) != AMB_OK)
         goto done;
-    rc = ki_sens(c, j, ki, ke, U, e, ne, J, H, nf, free_ax, et, mod, mr);
+    rc = ki_sens(c, j, ki, ke, U, e, ne, J, H, nf, free_ax, et, mod, jk, mr);
 done:
     amb_free(e);
     amb_free(J);

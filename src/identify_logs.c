@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "cli_text.h"
+#include "identify_joint.h"
 #include "identify_cli.h"
 #include "identify_read_par.h"
 #include "workers.h"
@@ -205,6 +206,7 @@ notes_done:
                         : o->kp_lo > 0 ? "--kp-range" : "0.6..1.4 x the runs' kp, ke >= ks/2 "
                                                         "(a rule of thumb)");
         }
+        identify_joint_print(f, &m->joint, o->axes);
     } else if ((o->method & IDENTIFY_MATCH) && R->rc_m1 < 0) {
         fprintf(f, "\nMethod 1 failed: %s\n", amb_status_str(R->rc_m1));
     }
@@ -303,6 +305,7 @@ static json_t *report_json(const report *R)
                                              m->resid[ax], m->lev[ax])
                 : json_null());
         }
+        json_object_set_new(o, "joint", identify_joint_json(&m->joint));
         json_object_set_new(doc, "match", o);
     }
     if (R->have_m2) {

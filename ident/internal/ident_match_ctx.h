@@ -86,6 +86,11 @@ int ident_match_gn_solve(mctx *c, size_t j, const double ki[2], double ke[2],
  * Returns 1 for a Newton step, 0 for the under-relaxed fallback. */
 int ident_match_fixed_step(mctx *c, double ki[2], double step[2]);
 
+/* One step of the joint fit (ident_match_joint.c) from the runs' linearisations (every
+ * run's jok set): jr's values, errors and intervals. AMB_OK; AMB_ESINGULAR if the runs'
+ * peaks do not determine the four unknowns. */
+int ident_match_joint_step(const mctx *c, ident_match_joint *jr);
+
 /* FNV-1a over the bytes of a series: a seed (or a sort key) that follows the data. */
 uint64_t ident_match_peaks_seed(const double complex *x, size_t n);
 

@@ -9,7 +9,7 @@
 # - Method 1 on kp 9000/11000/13000: ki within 2 % (its verdict on close kp and its
 #   suggestion followed: tests/cli/identify_suggest.sh);
 # - the overhung rotor: Method 2 ki within 1 %, ks within 3 %, intervals holding the
-#   truth.
+#   truth; Method 1 joint ki within 2 %, ks within 5 %, intervals holding the truth.
 # The heavy rotor's run-ups here carry the default step keyphasor (1 kHz), as the shipped
 # heavy samples do. The overhung rotor's use the ideal keyphasor (--key ideal) on purpose:
 # at its 2.5 kHz the step key's angle still leaves Method 2 a residual of 1.22 x the noise
@@ -90,7 +90,29 @@ for kp in 12000 15300 18600; do
   seed=$((seed + 1))
 done
 expect_status 0 "$A" identify "$ORIG" "$TMP"/o12000.amb "$TMP"/o15300.amb "$TMP"/o18600.amb \
-  --method fit --json
+  --method both --json
 cp "$TMP/out" "$TMP/over.json"
 check_fit "$TMP/over.json" 93 0.28e6 102 0.32e6 0.01 0.03 || fail "overhung: Method 2"
+# Method 1 on the overhung rotor: its peaks are well damped (AF 2-6), each run's u(ke)
+# is about 1 % of ke and the ke line alone cannot separate ki from ks on these kp (its
+# verdict, asserted); Method 1 joint (both axes' ki, ks from every run's peaks at once,
+# the damping ki kd and ke = kp ki - ks in one model: docs/identify.md) gets ki within
+# 2 % and ks within 5 % (measured: ki +0.36 / +0.04 %, ks +1.1 / +1.5 %), its 95 %
+# intervals holding the truth. Before, Method 1 had only the line, and following its
+# suggestion it got ki_r -12 %, ki_s -26 %.
+python3 - "$TMP/over.json" <<'PY' && ok || fail "overhung: Method 1 joint"
+import json, sys
+m = json.load(open(sys.argv[1]))["match"]
+j = m["joint"]
+print(f"  Method 1 joint: {j['passes']} passes, converged {j['converged']}, chi2 {j['chi2']:.2f} "
+      f"on {j['dof']} dof")
+for ax, ki, ks in (("r", 93.0, 0.28e6), ("s", 102.0, 0.32e6)):
+    assert not m[ax]["separable"], (ax, "the line separated")
+    eki, eks = j["ki_N_per_A"][ax] / ki - 1, j["ks_N_per_m"][ax] / ks - 1
+    print(f"  {ax}: ki {100 * eki:+.2f} % {j['ci_ki_N_per_A'][ax]}, ks {100 * eks:+.2f} % "
+          f"{j['ci_ks_N_per_m'][ax]}")
+    assert abs(eki) < 0.02 and abs(eks) < 0.05, (ax, eki, eks)
+    assert j["ci_ki_N_per_A"][ax][0] <= ki <= j["ci_ki_N_per_A"][ax][1], ax
+    assert j["ci_ks_N_per_m"][ax][0] <= ks <= j["ci_ks_N_per_m"][ax][1], ax
+PY
 finish

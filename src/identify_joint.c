@@ -1,0 +1,54 @@
+/* identify_joint.c - Method 1 joint in `ambkit identify`'s report (identify_joint.h). */
+#include <math.h>
+
+#include "identify_joint.h"
+
+static const char *const axn[2] = { "r", "s" };
+
+void identify_joint_print(FILE *f, const ident_match_joint *jr, unsigned axes)
+{
+    if (!jr->ok) {
+        fprintf(f, "\nMethod 1 joint (ki, ks of both axes from every run's peaks at once): not "
+                   "formed (the runs' peaks do not determine the four unknowns)\n");
+        return;
+    }
+    fprintf(f, "\nMethod 1 joint: ki, ks of both axes from every run's peaks at once "
+               "(ke = kp ki - ks and the damping ki kd in the model), %d pass%s%s\n",
+            jr->passes, jr->passes == 1 ? "" : "es", jr->converged ? "" : " (NOT converged)");
+    fprintf(f, "           estimate   std. error   95%% interval\n");
+    for (int a = 0; a < 2; a++) {
+        if (!(axes & (1u << a)))
+            continue;
+        fprintf(f, "  ki_%s  %9.5g N/A %8.3g N/A   [%.5g, %.5g] N/A\n", axn[a], jr->ki[a],
+                jr->se_ki[a], jr->ci_ki[a][0], jr->ci_ki[a][1]);
+        fprintf(f, "  ks_%s %8.5g MN/m %7.3g MN/m  [%.5g, %.5g] MN/m\n", axn[a],
+                jr->ks[a] * 1e-6, jr->se_ks[a] * 1e-6, jr->ci_ks[a][0] * 1e-6,
+                jr->ci_ks[a][1] * 1e-6);
+    }
+    fprintf(f, "  chi2 %.3g on %d degrees of freedom (peaks - 4); intervals Student t "
+               "(quantile %.3g)%s\n", jr->chi2, jr->dof, jr->quantile,
+            jr->chi2 > jr->dof ? ", the errors scaled by sqrt(chi2/dof)" : "");
+}
+
+json_t *identify_joint_json(const ident_match_joint *jr)
+{
+    if (!jr->ok)
+        return json_null();
+    json_t *o = json_object();
+    const char *keys[4] = { "ki_N_per_A", "ks_N_per_m", "se_ki_N_per_A", "se_ks_N_per_m" };
+    const double *vals[4] = { jr->ki, jr->ks, jr->se_ki, jr->se_ks };
+    for (int k = 0; k < 4; k++)
+        json_object_set_new(o, keys[k], json_pack("{s:f, s:f}", "r", vals[k][0], "s",
+                                                  vals[k][1]));
+    json_object_set_new(o, "ci_ki_N_per_A",
+                        json_pack("{s:[f,f], s:[f,f]}", "r", jr->ci_ki[0][0], jr->ci_ki[0][1],
+                                  "s", jr->ci_ki[1][0], jr->ci_ki[1][1]));
+    json_object_set_new(o, "ci_ks_N_per_m",
+                        json_pack("{s:[f,f], s:[f,f]}", "r", jr->ci_ks[0][0], jr->ci_ks[0][1],
+                                  "s", jr->ci_ks[1][0], jr->ci_ks[1][1]));
+    json_object_set_new(o, "chi2", json_real(jr->chi2));
+    json_object_set_new(o, "dof", json_integer(jr->dof));
+    json_object_set_new(o, "passes", json_integer(jr->passes));
+    json_object_set_new(o, "converged", json_boolean(jr->converged));
+    return o;
+}
