@@ -48,6 +48,7 @@ typedef struct tally {
     int hit[2][2][2];     /* [method][axis][ki, ks] */
     int white[2][2];      /* Method 2's white (Birge-scaled) interval alone: [axis][ki, ks] */
     int unb[3][2];        /* Method 2's unbalance intervals: [plane][amplitude, angle] */
+    int joint[2][2];      /* Method 1 joint's intervals: [axis][ki, ks] (measured, shown) */
     double ratio_max;     /* largest whole-response residual / noise */
     int n;
 } tally;
@@ -109,6 +110,11 @@ static void test_coverage(void **state)
             t.hit[0][a][1] += inside(mr.fit[a].ci_ks, set.ks[a]);
             t.hit[1][a][0] += inside(fr.ci_ki[a], set.ki[a]);
             t.hit[1][a][1] += inside(fr.ci_ks[a], set.ks[a]);
+            t.joint[a][0] += mr.joint.ok && inside(mr.joint.ci_ki[a], set.ki[a]);
+            t.joint[a][1] += mr.joint.ok && inside(mr.joint.ci_ks[a], set.ks[a]);
+            print_message("rep %2d %s: M1 joint ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g]\n",
+                          k, ax[a], mr.joint.ki[a], mr.joint.ci_ki[a][0], mr.joint.ci_ki[a][1],
+                          mr.joint.ks[a], mr.joint.ci_ks[a][0], mr.joint.ci_ks[a][1]);
             t.white[a][0] += inside_se(fr.ki[a], fr.quantile_white, fr.se_ki_white[a], set.ki[a]);
             t.white[a][1] += inside_se(fr.ks[a], fr.quantile_white, fr.se_ks_white[a], set.ks[a]);
             print_message("rep %2d %s: M1 ki %7.3f [%7.3f, %7.3f] ks %.5g [%.5g, %.5g] | "
@@ -136,6 +142,10 @@ static void test_coverage(void **state)
         print_message("Method 2 axis %s, the white interval alone: ki %d/%d, ks %d/%d\n", ax[a],
                       t.white[a][0], t.n, t.white[a][1], t.n);
     print_message("largest residual / noise %.3f\n", t.ratio_max);
+    /* Method 1 joint (docs/identify.md): measured and shown, not yet asserted */
+    for (int a = 0; a < 2; a++)
+        print_message("coverage Method 1 joint axis %s: ki %d/%d, ks %d/%d\n", ax[a],
+                      t.joint[a][0], t.n, t.joint[a][1], t.n);
     for (int p = 0; p < 3; p++) {
         print_message("coverage Method 2 unbalance plane %d: amplitude %d/%d, angle %d/%d\n",
                       p + 1, t.unb[p][0], t.n, t.unb[p][1], t.n);
