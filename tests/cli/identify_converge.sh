@@ -17,11 +17,8 @@
 # the other identify tests).
 set -u
 . "$(dirname "$0")/lib.bash"
-A="$AMBKIT"; S="$AMBKIT_SAMPLES"
-if ldd "$A" 2>/dev/null | grep -q libasan; then
-  echo "AddressSanitizer build: left out (simulated run-ups)"; finish; exit
-fi
-R=$S/bath-rig.yaml
+skip_under_asan "simulated run-ups"
+A="$AMBKIT"; R="$AMBKIT_SAMPLES/bath-rig.yaml"
 for kp in 12400 15900 18400; do
   "$A" simulate "$R" --runup 200:600 --duration 10 --fs 5000 --kp "$kp" --ki-r 95 --ki-s 99 \
     --ks-r 2.9e5 --ks-s 3.2e5 --unbalance disk1:0.3g@0 --unbalance disk2:0.2g@70 \

@@ -14,3 +14,9 @@ expect_status() {
 # expect_grep PATTERN FILE: FILE contains PATTERN (extended regex).
 expect_grep() { if grep -Eq -- "$1" "$2"; then ok; else fail "'$1' not in $2"; head -20 "$2" | sed 's/^/  /' >&2; fi; }
 finish() { echo "$_pass passed, $_fail failed"; [ "$_fail" -eq 0 ]; }
+# skip_under_asan WHY: under the AddressSanitizer build, say what is left out and why, and end.
+skip_under_asan() {
+  if ldd "$AMBKIT" 2>/dev/null | grep -q libasan; then
+    echo "AddressSanitizer build: left out ($1)"; finish; exit
+  fi
+}
