@@ -48,7 +48,7 @@ typedef struct tally {
     int hit[2][2][2];     /* [method][axis][ki, ks] */
     int white[2][2];      /* Method 2's white (Birge-scaled) interval alone: [axis][ki, ks] */
     int unb[3][2];        /* Method 2's unbalance intervals: [plane][amplitude, angle] */
-    int joint[2][2];      /* Method 1 joint's intervals: [axis][ki, ks] (measured, shown) */
+    int joint[2][2];      /* Method 1 joint's intervals: [axis][ki, ks] */
     double ratio_max;     /* largest whole-response residual / noise */
     int n;
 } tally;
@@ -142,10 +142,12 @@ static void test_coverage(void **state)
         print_message("Method 2 axis %s, the white interval alone: ki %d/%d, ks %d/%d\n", ax[a],
                       t.white[a][0], t.n, t.white[a][1], t.n);
     print_message("largest residual / noise %.3f\n", t.ratio_max);
-    /* Method 1 joint (docs/identify.md): measured and shown, not yet asserted */
-    for (int a = 0; a < 2; a++)
+    /* Method 1 joint (docs/identify.md; measured 19-20 of 20) */
+    for (int a = 0; a < 2; a++) {
         print_message("coverage Method 1 joint axis %s: ki %d/%d, ks %d/%d\n", ax[a],
                       t.joint[a][0], t.n, t.joint[a][1], t.n);
+        assert_true(t.joint[a][0] >= need && t.joint[a][1] >= need);
+    }
     for (int p = 0; p < 3; p++) {
         print_message("coverage Method 2 unbalance plane %d: amplitude %d/%d, angle %d/%d\n",
                       p + 1, t.unb[p][0], t.n, t.unb[p][1], t.n);
