@@ -3,7 +3,7 @@
  *
  * A pass solves every run's ke at the current ki (the damping ki kd and the PID's
  * dynamic terms in the model depend on it), the ke line then gives F(ki), the fitted
- * ki. Plain iteration ki <- F(ki) oscillates (dF/dki about -0.3 on the thesis rig: a
+ * ki. Plain iteration ki <- F(ki) oscillates (dF/dki -0.1 to -0.5 on the thesis rig: a
  * larger ki damps the modes more, the matched ke move and the fitted slope drops), and
  * under-relaxed it crawls: 15 passes were not enough on three 25 s run-ups, and the
  * per-run solve's jitter then decides when it stops. Each run's solve gives its
