@@ -9,7 +9,8 @@
 # - Method 1 on kp 9000/11000/13000: ki within 2 % (its verdict on close kp and its
 #   suggestion followed: tests/cli/identify_suggest.sh);
 # - the overhung rotor: Method 2 ki within 1 %, ks within 3 %, intervals holding the
-#   truth; Method 1 joint ki within 2 %, ks within 5 %, intervals holding the truth.
+#   truth; Method 1 joint ki within 2 %, ks within 5 %, intervals holding the truth
+#   (ideal key, and again on run-ups with the default step key).
 # The heavy rotor's run-ups here carry the default step keyphasor (1 kHz), as the shipped
 # heavy samples do. The overhung rotor's use the ideal keyphasor (--key ideal) on purpose:
 # at its 2.5 kHz the step key's angle still leaves Method 2 a residual of 1.22 x the noise
@@ -100,7 +101,22 @@ check_fit "$TMP/over.json" 93 0.28e6 102 0.32e6 0.01 0.03 || fail "overhung: Met
 # 2 % and ks within 5 % (measured: ki +0.36 / +0.04 %, ks +1.1 / +1.5 %), its 95 %
 # intervals holding the truth. Before, Method 1 had only the line, and following its
 # suggestion it got ki_r -12 %, ki_s -26 %.
-python3 - "$TMP/over.json" <<'PY' && ok || fail "overhung: Method 1 joint"
+# The same with the default step keyphasor (as the rig records; Method 1 matches peak
+# speeds of |X|, which the key's angle does not move): measured ki +0.41 / +0.04 %,
+# ks +2.9 / -0.27 %.
+seed=71
+for kp in 12000 15300 18600; do
+  "$A" simulate "$ORIG" --runup 200:850 --duration 10 --fs 2500 --kp $kp \
+     --ki-r 93 --ks-r 0.28e6 --ki-s 102 --ks-s 0.32e6 \
+     --unbalance disk:2g@45 --unbalance mid:3g@250 --noise-um 1.5 --seed $seed \
+     --force -o "$TMP/ok$kp.amb" >/dev/null 2>"$TMP/err" || fail "simulate overhung: $(head -3 "$TMP/err")"
+  seed=$((seed + 1))
+done
+expect_status 0 "$A" identify "$ORIG" "$TMP"/ok12000.amb "$TMP"/ok15300.amb "$TMP"/ok18600.amb \
+  --method match --json
+cp "$TMP/out" "$TMP/overk.json"
+for f in "$TMP/over.json" "$TMP/overk.json"; do
+python3 - "$f" <<'PY' && ok || fail "overhung: Method 1 joint ($f)"
 import json, sys
 m = json.load(open(sys.argv[1]))["match"]
 j = m["joint"]
@@ -115,4 +131,5 @@ for ax, ki, ks in (("r", 93.0, 0.28e6), ("s", 102.0, 0.32e6)):
     assert j["ci_ki_N_per_A"][ax][0] <= ki <= j["ci_ki_N_per_A"][ax][1], ax
     assert j["ci_ks_N_per_m"][ax][0] <= ks <= j["ci_ks_N_per_m"][ax][1], ax
 PY
+done
 finish
