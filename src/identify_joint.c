@@ -15,13 +15,13 @@ void identify_joint_print(FILE *f, const ident_match_joint *jr, unsigned axes)
     fprintf(f, "\nMethod 1 joint: ki, ks of both axes from every run's peaks at once "
                "(ke = kp ki - ks and the damping ki kd in the model), %d pass%s%s\n",
             jr->passes, jr->passes == 1 ? "" : "es", jr->converged ? "" : " (NOT converged)");
-    fprintf(f, "           estimate   std. error   95%% interval\n");
+    fprintf(f, "  axis            estimate   std. error   95%% interval\n");
     for (int a = 0; a < 2; a++) {
         if (!(axes & (1u << a)))
             continue;
-        fprintf(f, "  ki_%s  %9.5g N/A %8.3g N/A   [%.5g, %.5g] N/A\n", axn[a], jr->ki[a],
+        fprintf(f, "  %s     ki   %9.5g N/A %8.3g N/A   [%.5g, %.5g] N/A\n", axn[a], jr->ki[a],
                 jr->se_ki[a], jr->ci_ki[a][0], jr->ci_ki[a][1]);
-        fprintf(f, "  ks_%s %8.5g MN/m %7.3g MN/m  [%.5g, %.5g] MN/m\n", axn[a],
+        fprintf(f, "  %s     ks  %8.5g MN/m %7.3g MN/m  [%.5g, %.5g] MN/m\n", axn[a],
                 jr->ks[a] * 1e-6, jr->se_ks[a] * 1e-6, jr->ci_ks[a][0] * 1e-6,
                 jr->ci_ks[a][1] * 1e-6);
     }
