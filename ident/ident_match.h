@@ -28,10 +28,10 @@
  *     +-25%,
  *     located with the same estimator (parabola through the points above 0.9 of the
  *     peak, on a 0.25 rad/s grid). Gauss-Newton on the peak-speed residuals weighted by
- *     1/u(Nc), with a 2-column forward-difference Jacobian (kept from pass to pass and
- *     refreshed when a step fails), a step halved at most twice until the residual
- *     falls, stopped when
- *     the step is below 0.05 u(ke).
+ *     1/u(Nc), with a 2-column forward-difference Jacobian (formed afresh in every
+ *     pass and refreshed when a step fails), a step halved at most twice until the
+ *     residual falls, stopped when the step is below 0.05 u(ke). At the solution, the
+ *     run's sensitivity d ke / d ki (ident_match_gn.c, ident_match_run.sens).
  *     The unbalance of the run is estimated from its own vectors by complex least squares
  *     over the balancing planes (the model's response columns; at most 400 vector sets
  *     of the run, evenly spread) at every trial ke, so
@@ -41,13 +41,12 @@
  *     u(ke) = sqrt(diag (J^T W J)^-1), times the Birge ratio sqrt(chi2 / (peaks - 2))
  *     when the run has more peaks than unknowns and they disagree more than u(Nc) says.
  * (3) Across runs, ke = kp ki - ks per axis by kefit.h. Since the damping ki kd and the
- *     dynamic terms depend on ki, (2) and (3) alternate (the next ki 0.6 of the way to
- *     the fitted one: the iteration's own slope is near -0.5) until, from one pass to the
- *     next, ki changes by less than 0.25 of its standard error (or 1e-5 relative) and
- *     every ke by less than 0.25 of its u(ke) (or 1e-5 relative): a statistical stopping
- *     rule, the iterate is then fixed well inside what the data can tell (the peak
- *     estimator's own jitter is about that size); at most max_outer passes, each solving
- *     every run once.
+ *     dynamic terms depend on ki, (2) and (3) alternate until ki is at the fixed point
+ *     ki = fitted ki: Newton steps with the derivative of the fitted ki from the runs'
+ *     sensitivities (ident_match_fixed.c), stopped when the step is below 0.1 of ki's
+ *     standard error and no run's ke moved by more than 0.5 of its u(ke) in the pass;
+ *     at most max_outer passes. The intervals are the fixed point's (kefit.h, the runs'
+ *     dke_dki).
  */
 #ifndef IDENT_MATCH_H
 #define IDENT_MATCH_H
@@ -104,7 +103,30 @@ typedef struct ident_match_run {
     double ki_assumed[2];   /* N/A, that ki */
     double dke_dki[2];      /* N/m per N/A: how the matched ke moves with the assumed ki
                                (where ke_given_ki; else 0) */
+    double sens[2][2];      /* N/m per N/A: d ke_a / d ki_b of the run's solution at the
+                               ki it was solved at (ident_match_gn.c); NaN where axis a
+                               was not solved */
+    double jtj[4][4], jte[4]; /* the run's normal equations at its solution in the local
+                               unknowns (ke_r, ke_s, ki_r, ki_s) (N/m, N/A), J weighted
+                               by 1/u(Nc): J^T J and J^T e (ident_match_gn.c) */
+    double x0[4];           /* N/m, N/A: the point (ke_r, ke_s, ki_r, ki_s) they hold at */
+    int jok;                /* 1: jtj, jte, x0 set */
 } ident_match_run;
+
+/* Method 1 joint (ident_match_joint.c): ki and ks of both axes fitted to every run's
+ * peaks at once, ke_j = kp_j ki - ks inside the model, so the ki of the damping ki kd is
+ * the ki of the slope. */
+typedef struct ident_match_joint {
+    int ok;                 /* 1: estimated */
+    double ki[2], ks[2];    /* N/A, N/m per axis r, s */
+    double se_ki[2], se_ks[2]; /* N/A, N/m, standard errors (Birge-scaled where chi2 > dof) */
+    double ci_ki[2][2], ci_ks[2][2]; /* N/A, N/m, 95 % intervals (lower, upper) */
+    double chi2;            /* sum ((model - measured)/u)^2 over every used peak */
+    int dof;                /* used peaks - 4 */
+    double quantile;        /* the interval's Student t quantile (dof) */
+    int passes;             /* per-run solves of all runs it took */
+    int converged;          /* 1: the last step was below 0.5 standard error */
+} ident_match_joint;
 
 typedef struct ident_match_params {
     critspeed_params crit;  /* peak detection (critspeed.h); zeros: its defaults */
@@ -133,6 +155,7 @@ typedef struct ident_match_result {
     int outer;              /* outer iterations */
     int converged;          /* 1: ki settled */
     int nfev;               /* response evaluations (cost) */
+    ident_match_joint joint; /* Method 1 joint (ok 0 if it could not be formed) */
 } ident_match_result;
 
 void ident_match_result_release(ident_match_result *r);
