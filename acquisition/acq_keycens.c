@@ -10,6 +10,7 @@
 #define MAXIT 30           /* Newton steps at most */
 #define NBIN 64            /* bins of the place within a sample (the gap's resolution) */
 #define HF 1.02            /* the centre's intervals: h HF (a strictly feasible start) */
+#define TOLT 1e-4          /* samples: the centre's mark time is found to this */
 
 
 /* The normal equations A c = b, A_rs = S[r + s] (r, s <= deg), by Cholesky; *h00 =
@@ -94,40 +95,63 @@ static double loss(const double *u, const double *y, size_t m, double h, const d
 /* The centre's Newton system at c, in revolutions: edge i's residual e_i = y_i - p(u_i)
  * must lie strictly inside +-hd_i (its interval, H times the slope p' there); with the
  * barrier's derivatives g, hh in e (de/dc_j = -u^j) the step's normal equations
- * (H'' dc = -grad) have the moments S_j = sum hh u^j and rhs_j = sum g u^j. The
- * residuals in *e. 0, or -1 if an edge is not strictly inside. */
+ * (H'' dc = -grad) have the moments S_j = sum hh u^j and rhs_j = sum g u^j. *slack: the
+ * least distance of a residual from its interval's ends (revolutions). 0, or -1 if an
+ * edge is not strictly inside. */
 static int newton_system(const double *u, const double *y, const double *hd, size_t m,
-                         const double c[4], double *e, double S[7], double rhs[4])
+                         const double c[4], double S[7], double rhs[4], double *slack)
 {
     double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
-    double r0 = 0, r1 = 0, r2 = 0, r3 = 0, slack = INFINITY;
+    double r0 = 0, r1 = 0, r2 = 0, r3 = 0, sm = INFINITY;
     for (size_t i = 0; i < m; i++) {
         const double x = u[i], ei = y[i] - pval(c, x), a = hd[i] - ei, b = hd[i] + ei;
         const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
         const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
         const double sl = a < b ? a : b;
-        e[i] = ei;
-        slack = sl < slack ? sl : slack;
+        sm = sl < sm ? sl : sm;
         s0 += w, s1 += w * x, s2 += w * x2, s3 += w * x3;
         s4 += w * x2 * x2, s5 += w * x2 * x3, s6 += w * x3 * x3;
         r0 += g, r1 += g * x, r2 += g * x2, r3 += g * x3;
     }
     S[0] = s0, S[1] = s1, S[2] = s2, S[3] = s3, S[4] = s4, S[5] = s5, S[6] = s6;
     rhs[0] = r0, rhs[1] = r1, rhs[2] = r2, rhs[3] = r3;
-    return slack > 0 && isfinite(s0) ? 0 : -1;
+    *slack = sm;
+    return sm > 0 && isfinite(s0) ? 0 : -1;
+}
+
+/* 1 if the Newton step dc from c (decrement lam, [H''^-1]_00 = h00) leaves the mark's
+ * time, the root of p near u = 0, within tol (u units) of the centre's, so that no
+ * further evaluation is needed: the barrier is self-concordant, so after a full step the
+ * decrement is at most q = (lam / (1 - lam))^2 and the distance to the centre in the
+ * Hessian's norm at most q / (1 - q); c0 moves by at most that times sqrt(h00), the root
+ * by that over the slope c1 (a factor 2 for the Hessian's change over the step and the
+ * root's place next to u = 0). And the step must keep every edge strictly inside: its
+ * largest change of a residual, sum |dc_j| umax^j (umax the largest |u_i|), below the
+ * least slack. */
+static int step_is_last(const double c[4], const double dc[4], double lam, double h00,
+                        double umax, double slack, double tol)
+{
+    if (!(lam < 0.25) || !(c[1] > 0))
+        return 0;
+    double q = lam / (1.0 - lam);
+    q *= q;
+    double de = fabs(dc[0]) + umax * (fabs(dc[1]) + umax * (fabs(dc[2]) + umax * fabs(dc[3])));
+    return 2.0 * q / (1.0 - q) * sqrt(fabs(h00)) < tol * c[1] && de < 0.5 * slack;
 }
 
 /* The analytic centre of {|e_i| < hd_i}: the minimum of the barrier
  * -sum_i log(hd_i - e_i) + log(hd_i + e_i), from the strictly feasible c, by Newton
  * damped as for a self-concordant barrier (step 1 / (1 + lambda) while the Newton
- * decrement lambda >= 1/4), halved if an edge would leave its interval; until lambda^2 <
- * 1e-10 (quadratic convergence: what is left after the last step is of the order of its
- * square). 0 with the residuals e at the result, or -1 if c is not strictly feasible. */
+ * decrement lambda >= 1/4), halved if an edge would leave its interval; until the
+ * mark's time is known to tol (u units, step_is_last: the last step is taken without
+ * evaluating the system after it), or lambda^2 < 1e-10. 0, or -1 if c is not strictly
+ * feasible. */
 static int centre(const double *u, const double *y, const double *hd, size_t m, int deg,
-                  double c[4], double *e)
+                  double tol, double c[4])
 {
-    double S[7], rhs[4];
-    if (newton_system(u, y, hd, m, c, e, S, rhs) != 0)
+    double S[7], rhs[4], slack;
+    const double umax = m ? fmax(fabs(u[0]), fabs(u[m - 1])) : 0.0;
+    if (newton_system(u, y, hd, m, c, S, rhs, &slack) != 0)
         return -1;
     for (int it = 0; it < MAXIT; it++) {
         double dc[4], h00, cn[4], lam2 = 0;
@@ -135,15 +159,20 @@ static int centre(const double *u, const double *y, const double *hd, size_t m, 
             break;
         for (int j = 0; j < 4; j++)                /* dc' H'' dc = dc' rhs */
             lam2 += dc[j] * rhs[j];
+        if (step_is_last(c, dc, sqrt(fmax(lam2, 0.0)), h00, umax, slack, tol)) {
+            for (int j = 0; j < 4; j++)
+                c[j] += dc[j];
+            return 0;
+        }
         double step = lam2 >= 0.0625 ? 1.0 / (1.0 + sqrt(lam2)) : 1.0;
         int ok = 0;
         for (int ls = 0; ls < 40 && !ok; ls++, step *= 0.5) {
             for (int j = 0; j < 4; j++)
                 cn[j] = c[j] + step * dc[j];
-            ok = newton_system(u, y, hd, m, cn, e, S, rhs) == 0;
+            ok = newton_system(u, y, hd, m, cn, S, rhs, &slack) == 0;
         }
         if (!ok)
-            return newton_system(u, y, hd, m, c, e, S, rhs) == 0 ? 0 : -1;
+            return newton_system(u, y, hd, m, c, S, rhs, &slack) == 0 ? 0 : -1;
         memcpy(c, cn, sizeof cn);
         if (lam2 < 1e-10)
             break;
@@ -207,6 +236,7 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
     double *delta = work, *d = work + m, *hd = work + 2 * m, *wt = work + 3 * m, cc[4];
     if (!(h > 0))
         return -1;
+    const double tol = TOLT * 2.0 * h;
     for (size_t i = 0; i < m; i++) {                /* the intervals in revolutions */
         hd[i] = HF * h * pder(c, u[i]);
         if (!(hd[i] > 0))
@@ -216,7 +246,7 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
     if (acq_keycens_polyfit(u, y, NULL, m, 1, ls, &h00) != 0 || !(ls[1] > 0))
         memcpy(ls, c, sizeof ls);
     memcpy(cc, start ? start : c, sizeof cc);
-    if (!(start && centre(u, y, hd, m, deg, cc, delta) == 0)) {
+    if (!(start && centre(u, y, hd, m, deg, tol, cc) == 0)) {
         memcpy(cc, start ? start : c, sizeof cc);
         if (flat_bottom(u, y, m, deg, h, cc, delta, d, wt) != 0) {
             memcpy(cc, c, sizeof cc);                 /* a start that did not rise */
@@ -225,7 +255,7 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
         }
         double cf[4];                               /* exact edges: the centre */
         memcpy(cf, cc, sizeof cf);
-        if (centre(u, y, hd, m, deg, cf, delta) == 0)
+        if (centre(u, y, hd, m, deg, tol, cf) == 0)
             memcpy(cc, cf, sizeof cc);
     }
     memcpy(c, cc, sizeof cc);
