@@ -65,6 +65,39 @@ int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_
     return solve_normal(S, b, deg, c, h00);
 }
 
+int acq_keycens_solve(const double S[7], const double b[4], int deg, double c[4],
+                      double *h00)
+{
+    return solve_normal(S, b, deg, c, h00);
+}
+
+double acq_keycens_leverage(const double S[7], int deg, double x)
+{
+    const int nc = deg + 1;
+    double L[4][4] = { { 0 } }, z[4], p = 1.0, lev = 0.0;
+    for (int r = 0; r < nc; r++)                   /* Cholesky A = L L', as solve_normal */
+        for (int s = 0; s <= r; s++) {
+            double v = S[r + s];
+            for (int j = 0; j < s; j++)
+                v -= L[r][j] * L[s][j];
+            if (r == s) {
+                if (!(v > 1e-12 * S[2 * r]))
+                    return NAN;
+                L[r][r] = sqrt(v);
+            } else {
+                L[r][s] = v / L[s][s];
+            }
+        }
+    for (int r = 0; r < nc; r++, p *= x) {         /* x' A^-1 x = |L^-1 x|^2 */
+        double v = p;
+        for (int j = 0; j < r; j++)
+            v -= L[r][j] * z[j];
+        z[r] = v / L[r][r];
+        lev += z[r] * z[r];
+    }
+    return lev;
+}
+
 static double pval(const double c[4], double u)
 {
     return c[0] + u * (c[1] + u * (c[2] + u * c[3]));

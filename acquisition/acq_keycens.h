@@ -49,6 +49,16 @@ extern "C" {
 int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_t m,
                         int deg, double c[4], double *h00);
 
+/* The same fit from the moments of acq_polysum (S[7], b[4], unit weights as there): the
+ * same numbers as acq_keycens_polyfit of those points. 0, or -1 if singular. */
+int acq_keycens_solve(const double S[7], const double b[4], int deg, double c[4],
+                      double *h00);
+
+/* The leverage x' A^-1 x of a point at u = x in the fit of moments S (A_rs = S[r + s]),
+ * degree deg: the share of that point's own value in the fit's value there. NaN if A is
+ * singular. */
+double acq_keycens_leverage(const double S[7], int deg, double x);
+
 /* The censored fit above of the m edges (u_i, y_i), intervals u_i +- h (h > 0), degree
  * deg; c holds the least-squares fit on entry and the censored one on return. Where the
  * edges are consistent with exact ones (the loss's minimum leaves none of them more

@@ -2,6 +2,7 @@
 #include "acq_keyfit.h"
 
 #include "acq_keycens.h"
+#include "acq_polysum.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -19,6 +20,12 @@
 #define DOUBLE_F 0.05      /* an extra edge this close (fraction of a period) is a double */
 #define MAXMISS 3          /* most consecutive missed pulses repaired */
 #define GRID_TOL 1e-6      /* samples: an edge this near the first's offset is on its grid */
+#ifndef STRIDE
+#define STRIDE 4           /* a full window's fit gives this many marks (its own and the next) */
+#endif
+#ifndef HSTRIDE
+#define HSTRIDE 30         /* revolutions each side at least, for a window to be reused */
+#endif
 
 struct acq_keyfit {
     acq_keyfit_params p;
@@ -43,6 +50,13 @@ struct acq_keyfit {
     double ws_c[4];        /*   its polynomial, about */
     long long ws_k;        /*   revolution ws_k at */
     double ws_tc, ws_P;    /*   s, time ws_tc, u in periods of ws_P s */
+    int sv_ok;             /* the last mark's fit, of a full symmetric window (STRIDE): */
+    long long sv_k;        /*   its revolution */
+    double sv_tc, sv_P;    /*   s, its time and period (u = (t - sv_tc) / sv_P) */
+    double sv_c[4];        /*   revolutions, the fit (censored for a sampled step key) */
+    double sv_cls[4];      /*   revolutions, its least-squares fit */
+    double sv_S[7];        /*   the least-squares fit's moments (leverages) */
+    double sv_shift;       /*   s, the shift its marks' time is left open by */
     double grid;           /* samples, the first edge's offset from the sample grid */
     long long offgrid;     /* edges not at that offset (a key with sub-sample edges) */
 };
@@ -178,19 +192,31 @@ static int window(const acq_keyfit *f, long long kc, double tc, long long ka, lo
     return *lo < *hi ? 0 : -1;
 }
 
-/* Fit the window lo..hi around (kc, tc); the residual variance (s^2) in *s2 (NaN if
- * the fit has fewer than 3 degrees of freedom). 0, or -1 if singular. */
+/* A window's least-squares fit about its mark. */
+typedef struct wfit {
+    double c[4];           /* revolutions, k - kc against u = (t - tc) / Pc */
+    double S[7];           /* its moments sum u^j (acq_polysum): A_rs = S[r + s] */
+    double h00;            /* [A^-1]_00: the leverage of an edge at u = 0 */
+    double s2;             /* s^2, the residual variance in time; NaN: too few edges */
+    size_t lo, hi;         /* the buffer edges fitted */
+    int deg;
+} wfit;
+
+/* Fit buffer edges lo..hi (hi > lo) with u = (t - tc)/Pc, y = k - kc: the degree from
+ * their number, the residual variance (in time, at each edge's own speed). 0, or -1. */
 static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
-                      size_t hi, double c[4], double *h00, int *deg, double *s2)
+                      size_t hi, wfit *w)
 {
-    double u[BUFN], y[BUFN];
+    double u[BUFN], y[BUFN], b[4], *c = w->c;
     const size_t m = hi - lo + 1;
     for (size_t i = 0; i < m; i++) {
         u[i] = (f->t[lo + i] - tc) / Pc;
         y[i] = (double)(f->k[lo + i] - kc);
     }
-    *deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
-    if (polyfit(u, y, m, *deg, c, h00) != 0 || !(c[1] > 0))
+    w->lo = lo, w->hi = hi;
+    w->deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
+    acq_polysum(u, y, NULL, m, w->deg + 1, w->S, b);
+    if (acq_keycens_solve(w->S, b, w->deg, c, &w->h00) != 0 || !(c[1] > 0))
         return -1;
     double ss = 0;
     for (size_t i = 0; i < m; i++) {
@@ -202,7 +228,7 @@ static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, s
         double r = (y[i] - pval(c, u[i])) * Pc / (d > 0 ? d : c[1]);
         ss += r * r;
     }
-    *s2 = (int)m - *deg - 1 >= 3 ? ss / (double)((int)m - *deg - 1) : NAN;
+    w->s2 = (int)m - w->deg - 1 >= 3 ? ss / (double)((int)m - w->deg - 1) : NAN;
     return 0;
 }
 
@@ -288,105 +314,169 @@ static double scatter_ref(const acq_keyfit *f)
 
 /* Try the window kc + ka .. kc + kb: fit it; 1 if its residuals are no larger than the
  * key's scatter sref explains (chi-square at about 3 sigma) and (dw set) the fitted period
- * changes by at most DW Pc between its end edges, with the fit in c, h00, deg, its
- * residual variance in *s2. 0 if it fails the chi-square test, -2 the period's, -1 if it
+ * changes by at most DW Pc between its end edges, with the fit and its
+ * residual variance in w. 0 if it fails the chi-square test, -2 the period's, -1 if it
  * cannot be fitted. The period
  * is the fit's, not a difference of two edges: those of a sampled key are whole samples,
  * and a test of whole samples against DW Pc can sit exactly on its threshold, where the
  * least change of the input would flip the window. */
 static int try_window(const acq_keyfit *f, long long kc, double tc, double Pc, long long ka,
-                      long long kb, double sref, int dw, size_t *lo, size_t *hi, double c[4],
-                      double *h00, int *deg, double *s2)
+                      long long kb, double sref, int dw, wfit *w)
 {
-    if (window(f, kc, tc, ka, kb, lo, hi) != 0 ||
-        fit_window(f, kc, tc, Pc, *lo, *hi, c, h00, deg, s2) != 0)
+    size_t lo, hi;
+    if (window(f, kc, tc, ka, kb, &lo, &hi) != 0 || fit_window(f, kc, tc, Pc, lo, hi, w) != 0)
         return -1;
     if (dw) {
-        double dl = pder(c, (f->t[*lo] - tc) / Pc), dh = pder(c, (f->t[*hi] - tc) / Pc);
+        double dl = pder(w->c, (f->t[lo] - tc) / Pc), dh = pder(w->c, (f->t[hi] - tc) / Pc);
         if (!(dl > 0 && dh > 0) || fabs(Pc / dh - Pc / dl) > DW * Pc)
             return -2;
     }
-    if (isnan(*s2))
+    if (isnan(w->s2))
         return 1;
-    double dof = (double)(*hi - *lo + 1) - *deg - 1;
-    return *s2 <= sref * sref * (1.0 + 3.0 * sqrt(2.0 / dof)) + 1e-26;
+    double dof = (double)(hi - lo + 1) - w->deg - 1;
+    return w->s2 <= sref * sref * (1.0 + 3.0 * sqrt(2.0 / dof)) + 1e-26;
 }
 
-/* The mark of revolution kc from the edges in the buffer (n >= 2). The window is the
- * widest (half-width h <= HMAX revolutions) whose period changes by at most DW and whose
- * residuals the key's scatter explains; a kink in the speed curve (an acceleration step)
- * shows as residuals: then the windows of the same size on one side of the mark are
- * tried (the kink may lie on the other), then narrower ones. At HMIN the best of the
- * three is taken. */
-static int emit_mark(acq_keyfit *f, long long kc)
+/* The root of p near x0 (periods) by Newton, in *x: 1, or 0 if there is none within a
+ * period of x0 where p rises. */
+static int mark_root(const double c[4], double x0, double *x)
 {
-    double tc, c[4] = { 0 }, h00 = 1, s2 = NAN, sref = scatter_ref(f);
-    size_t ic = near_edge(f, kc, &tc), lo = 0, hi = 0;
-    const int real = f->k[ic] == kc;
-    const double Pc = period_at(f, ic);
-    int deg = 1, fitted = 0;
-    for (long long h = f->hmax; h >= HMIN && !fitted; h--) {
-        if (window(f, kc, tc, -h, h, &lo, &hi) != 0)
+    double v = x0;
+    for (int it = 0; it < 30; it++) {
+        double d = pder(c, v), dx = d > 0 ? pval(c, v) / d : 0;
+        v -= dx;
+        if (!(fabs(dx) > 1e-13))
             break;
-        const long long ka[3] = { -h, -2 * h, 0 }, kb[3] = { h, 0, 2 * h };
-        double bc[4] = { 0 }, bh = 1, bs = INFINITY;
-        size_t blo = 0, bhi = 0;
-        int bdeg = 1, any = 0;
-        for (int w = 0; w < 3 && !fitted; w++) {
-            double cc[4], hh, ss;
-            size_t l2, h2;
-            int dg, r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN, &l2,
-                                   &h2, cc, &hh, &dg, &ss);
-            if (r == -2)                            /* the speed changes too much: narrower */
-                break;
-            if (r < 0)
-                continue;
-            double score = isnan(ss) ? 0 : ss;
-            if (r == 1 || (h == HMIN && score < bs)) {
-                memcpy(bc, cc, sizeof bc);
-                bh = hh, bs = score, blo = l2, bhi = h2, bdeg = dg, any = 1;
-                fitted = r == 1;
-            }
-        }
-        if (any && (fitted || h == HMIN)) {
-            memcpy(c, bc, sizeof bc);
-            h00 = bh, lo = blo, hi = bhi, deg = bdeg, fitted = 1;
-        }
     }
-    if (!fitted) {                                  /* two edges in reach at most */
-        lo = ic > 0 ? ic - 1 : ic;
-        hi = lo + 1;
-        fitted = fit_window(f, kc, tc, Pc, lo, hi, c, &h00, &deg, &s2) == 0;
-    }
-    double tk = tc, w = TWO_PI / Pc, cls[4], shift = 0;
-    memcpy(cls, c, sizeof cls);
-    if (fitted && gridded(f) && hi > lo)
-        censor(f, kc, tc, Pc, lo, hi, deg, c, &shift);
-    if (fitted) {
-        double x = 0;
-        for (int it = 0; it < 30; it++) {
-            double d = pder(c, x), dx = d > 0 ? pval(c, x) / d : 0;
-            x -= dx;
-            if (!(fabs(dx) > 1e-13))
-                break;
-        }
-        if (pder(c, x) > 0 && fabs(x) < 1.0) {
-            tk = tc + x * Pc;
-            w = TWO_PI * pder(c, x) / Pc;
-        }
-        if (real && (int)(hi - lo + 1) >= deg + 3 && h00 < 0.95) {
-            double r = -cls[0] / cls[1] * Pc;      /* the edge's own residual, s */
-            f->ss += r * r / (1.0 - h00);
-            f->st.nresid++;
-            f->st.scatter_s = sqrt(f->ss / (double)f->st.nresid);
-        }
-    }
+    *x = v;
+    return pder(c, v) > 0 && fabs(v - x0) < 1.0;
+}
+
+/* The edge's residual from its least-squares fit cls (s, in *r) and its leverage lev: a
+ * term of the scatter estimate (acq_keyfit_stats.scatter_s). */
+static void add_resid(acq_keyfit *f, double r, double lev)
+{
+    f->ss += r * r / (1.0 - lev);
+    f->st.nresid++;
+    f->st.scatter_s = sqrt(f->ss / (double)f->st.nresid);
+}
+
+/* Queue the mark of revolution kc at tk (s), speed w (rad/s), whose time the key's
+ * sampling leaves open by shift (s). */
+static int finish_mark(acq_keyfit *f, double tk, long long kc, double w, double shift)
+{
     f->ssh += shift * shift;
     f->st.nloose += shift * f->p.fs_hz > 0.5;
     f->st.angle_sd_s = sqrt(f->ssh / 12.0 / (double)(f->st.nknot + 1));
     int start = !f->run_started;
     f->run_started = 1;
     return push_mark(f, tk, kc, w, start);
+}
+
+/* The mark of revolution kc from the last mark's fit (a full window symmetric about it,
+ * STRIDE - 1 revolutions or fewer back): the root of p(u) = kc - sv_k next to kc's edge
+ * (or estimate) at tc; real: the edge is in the buffer at ic (its residual and leverage
+ * in the fit go into the scatter estimate). */
+static int reuse_mark(acq_keyfit *f, long long kc, double tc, size_t ic, int real, double Pc)
+{
+    const double j = (double)(kc - f->sv_k), x0 = (tc - f->sv_tc) / f->sv_P;
+    double c[4] = { f->sv_c[0] - j, f->sv_c[1], f->sv_c[2], f->sv_c[3] }, x;
+    double tk = tc, w = TWO_PI / Pc;
+    if (mark_root(c, x0, &x)) {
+        tk = f->sv_tc + x * f->sv_P;
+        w = TWO_PI * pder(c, x) / f->sv_P;
+    }
+    if (real) {
+        const double *cl = f->sv_cls, u = (f->t[ic] - f->sv_tc) / f->sv_P;
+        double lev = acq_keycens_leverage(f->sv_S, 3, u), d = pder(cl, u);
+        if (lev < 0.95 && d > 0)
+            add_resid(f, (j - pval(cl, u)) / d * f->sv_P, lev);
+    }
+    return finish_mark(f, tk, kc, w, f->sv_shift);
+}
+
+/* The window of mark kc: the widest (half-width h <= HMAX revolutions) whose period
+ * changes by at most DW and whose residuals the key's scatter explains; a kink in the
+ * speed curve (an acceleration step) shows as residuals: then the windows of the same
+ * size on one side of the mark are tried (the kink may lie on the other), then narrower
+ * ones. At HMIN the best of the three is taken. 1 with its fit in *best and in *hsym its
+ * half-width if it is the symmetric one (else 0); 0 if none. */
+static int choose_window(const acq_keyfit *f, long long kc, double tc, double Pc,
+                         wfit *best, long long *hsym)
+{
+    const double sref = scatter_ref(f);
+    int fitted = 0;
+    *hsym = 0;
+    for (long long h = f->hmax; h >= HMIN && !fitted; h--) {
+        size_t lo, hi;
+        if (window(f, kc, tc, -h, h, &lo, &hi) != 0)
+            break;
+        const long long ka[3] = { -h, -2 * h, 0 }, kb[3] = { h, 0, 2 * h };
+        wfit bw, cand;
+        double bs = INFINITY;
+        int any = 0, bwin = -1;
+        for (int w = 0; w < 3 && !fitted; w++) {
+            int r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN, &cand);
+            if (r == -2)                            /* the speed changes too much: narrower */
+                break;
+            if (r < 0)
+                continue;
+            double score = isnan(cand.s2) ? 0 : cand.s2;
+            if (r == 1 || (h == HMIN && score < bs)) {
+                bw = cand, bs = score, bwin = w, any = 1;
+                fitted = r == 1;
+            }
+        }
+        if (any && (fitted || h == HMIN)) {
+            *best = bw;
+            *hsym = bwin == 0 ? h : 0;
+            fitted = 1;
+        }
+    }
+    return fitted;
+}
+
+/* The mark of revolution kc from the edges in the buffer (n >= 2): from the last
+ * mark's fit where that may be reused (STRIDE), else the window's fit (choose_window;
+ * two edges when no window fits), the censored one for a sampled step key. A fit of a
+ * full symmetric window of HSTRIDE revolutions each side or more is kept for the next
+ * STRIDE - 1 marks. */
+static int emit_mark(acq_keyfit *f, long long kc)
+{
+    double tc;
+    size_t ic = near_edge(f, kc, &tc);
+    const int real = f->k[ic] == kc;
+    const double Pc = period_at(f, ic);
+    if (f->sv_ok && kc > f->sv_k && kc - f->sv_k < STRIDE)
+        return reuse_mark(f, kc, tc, ic, real, Pc);
+    wfit fw = { .c = { 0 }, .h00 = 1, .s2 = NAN, .deg = 1 };
+    long long hsym = 0;
+    int fitted = choose_window(f, kc, tc, Pc, &fw, &hsym);
+    if (!fitted) {                                  /* two edges in reach at most */
+        size_t lo = ic > 0 ? ic - 1 : ic;
+        fitted = fit_window(f, kc, tc, Pc, lo, lo + 1, &fw) == 0;
+    }
+    double tk = tc, w = TWO_PI / Pc, c[4], x, shift = 0;
+    memcpy(c, fw.c, sizeof c);
+    if (fitted && gridded(f) && fw.hi > fw.lo)
+        censor(f, kc, tc, Pc, fw.lo, fw.hi, fw.deg, c, &shift);
+    f->sv_ok = 0;
+    if (fitted) {
+        if (mark_root(c, 0.0, &x)) {
+            tk = tc + x * Pc;
+            w = TWO_PI * pder(c, x) / Pc;
+        }
+        if (real && (int)(fw.hi - fw.lo + 1) >= fw.deg + 3 && fw.h00 < 0.95)
+            add_resid(f, -fw.c[0] / fw.c[1] * Pc, fw.h00);
+        if (hsym >= HSTRIDE && fw.deg == 3 && f->k[fw.lo] == kc - hsym &&
+            f->k[fw.hi] == kc + hsym) {             /* a full window: kept (STRIDE) */
+            memcpy(f->sv_c, c, sizeof c);
+            memcpy(f->sv_cls, fw.c, sizeof c);
+            memcpy(f->sv_S, fw.S, sizeof fw.S);
+            f->sv_ok = 1, f->sv_k = kc, f->sv_tc = tc, f->sv_P = Pc, f->sv_shift = shift;
+        }
+    }
+    return finish_mark(f, tk, kc, w, shift);
 }
 
 /* Emit every mark whose window is complete; all of them if the run ends. */
@@ -432,6 +522,7 @@ static int close_run(acq_keyfit *f, int brk)
     f->n = 0;
     f->run_started = 0;
     f->have_pred = 0;
+    f->sv_ok = 0;
     return rc;
 }
 
@@ -454,6 +545,7 @@ static void start_run(acq_keyfit *f, double t)
     f->run_started = 0;
     f->have_pred = 0;
     f->ws_ok = 0;
+    f->sv_ok = 0;
 }
 
 /* Predicted time of revolution k_newest + j (j >= 1) from the last edges. */
