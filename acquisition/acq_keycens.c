@@ -134,22 +134,42 @@ static double loss(const double *u, const double *y, size_t m, double h, const d
 static int newton_system(const double *u, const double *y, const double *hd, size_t m,
                          const double c[4], double S[7], double rhs[4], double *slack)
 {
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
-    double r0 = 0, r1 = 0, r2 = 0, r3 = 0, sm = INFINITY;
-    for (size_t i = 0; i < m; i++) {
+    /* two lanes, the even and the odd edges, summed apart and added at the end: the
+     * same numbers on every machine, and a loop the compiler can run two edges a
+     * vector instruction (no -ffast-math needed to reorder the sums) */
+    double s0[2] = { 0, 0 }, s1[2] = { 0, 0 }, s2[2] = { 0, 0 }, s3[2] = { 0, 0 };
+    double s4[2] = { 0, 0 }, s5[2] = { 0, 0 }, s6[2] = { 0, 0 }, r0[2] = { 0, 0 };
+    double r1[2] = { 0, 0 }, r2[2] = { 0, 0 }, r3[2] = { 0, 0 }, sm[2] = { INFINITY, INFINITY };
+    size_t i = 0;
+    for (; i + 2 <= m; i += 2)
+        for (int l = 0; l < 2; l++) {
+            const double x = u[i + l], ei = y[i + l] - pval(c, x), a = hd[i + l] - ei,
+                         b = hd[i + l] + ei;
+            const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
+            const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
+            const double sl = a < b ? a : b;
+            sm[l] = sl < sm[l] ? sl : sm[l];
+            s0[l] += w, s1[l] += w * x, s2[l] += w * x2, s3[l] += w * x3;
+            s4[l] += w * x2 * x2, s5[l] += w * x2 * x3, s6[l] += w * x3 * x3;
+            r0[l] += g, r1[l] += g * x, r2[l] += g * x2, r3[l] += g * x3;
+        }
+    for (; i < m; i++) {                            /* an odd edge at the end: lane 0 */
         const double x = u[i], ei = y[i] - pval(c, x), a = hd[i] - ei, b = hd[i] + ei;
         const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
         const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
         const double sl = a < b ? a : b;
-        sm = sl < sm ? sl : sm;
-        s0 += w, s1 += w * x, s2 += w * x2, s3 += w * x3;
-        s4 += w * x2 * x2, s5 += w * x2 * x3, s6 += w * x3 * x3;
-        r0 += g, r1 += g * x, r2 += g * x2, r3 += g * x3;
+        sm[0] = sl < sm[0] ? sl : sm[0];
+        s0[0] += w, s1[0] += w * x, s2[0] += w * x2, s3[0] += w * x3;
+        s4[0] += w * x2 * x2, s5[0] += w * x2 * x3, s6[0] += w * x3 * x3;
+        r0[0] += g, r1[0] += g * x, r2[0] += g * x2, r3[0] += g * x3;
     }
-    S[0] = s0, S[1] = s1, S[2] = s2, S[3] = s3, S[4] = s4, S[5] = s5, S[6] = s6;
-    rhs[0] = r0, rhs[1] = r1, rhs[2] = r2, rhs[3] = r3;
-    *slack = sm;
-    return sm > 0 && isfinite(s0) ? 0 : -1;
+    S[0] = s0[0] + s0[1], S[1] = s1[0] + s1[1], S[2] = s2[0] + s2[1];
+    S[3] = s3[0] + s3[1], S[4] = s4[0] + s4[1], S[5] = s5[0] + s5[1];
+    S[6] = s6[0] + s6[1];
+    rhs[0] = r0[0] + r0[1], rhs[1] = r1[0] + r1[1], rhs[2] = r2[0] + r2[1];
+    rhs[3] = r3[0] + r3[1];
+    *slack = sm[0] < sm[1] ? sm[0] : sm[1];
+    return *slack > 0 && isfinite(S[0]) ? 0 : -1;
 }
 
 /* 1 if the Newton step dc from c (decrement lam, [H''^-1]_00 = h00) leaves the mark's
@@ -264,20 +284,36 @@ static int flat_bottom(const double *u, const double *y, size_t m, int deg, doub
 }
 
 int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
-                    const double *start, double c[4], double *shift, double *work)
+                    const double *start, const double *line, double c[4], double *shift,
+                    double *work)
 {
     double *delta = work, *d = work + m, *hd = work + 2 * m, *wt = work + 3 * m, cc[4];
     if (!(h > 0))
         return -1;
     const double tol = TOLT * 2.0 * h;
-    for (size_t i = 0; i < m; i++) {                /* the intervals in revolutions */
-        hd[i] = HF * h * pder(c, u[i]);
+    double ls[4] = { 0 }, h00;                      /* the straight line: places below */
+    if (line)
+        ls[0] = line[0], ls[1] = line[1];
+    else if (acq_keycens_polyfit(u, y, NULL, m, 1, ls, &h00) != 0)
+        ls[1] = 0;
+    if (!(ls[1] > 0))
+        memcpy(ls, c, sizeof ls);
+    const int lin = ls[2] == 0 && ls[3] == 0;       /* p' constant: a product per edge */
+    const double k1 = lin ? 1.0 / (2.0 * h * ls[1]) : 0.0;
+    unsigned char bin[NBIN] = { 0 };                /* the edges' places in their samples */
+    for (size_t i = 0; i < m; i++) {
+        hd[i] = HF * h * pder(c, u[i]);             /* the intervals in revolutions */
         if (!(hd[i] > 0))
             return -1;
+        double r = y[i] - pval(ls, u[i]);
+        double q = lin ? r * k1 + 0.5 : (r / pder(ls, u[i]) + h) / (2.0 * h);
+        if (fabs(q) < 1e15) {                       /* on the circle: 0 and 1 meet */
+            double t = (double)(long long)q;        /* floor(q), inline */
+            q -= t - (q < t);
+        }
+        int b = (int)(q * NBIN);
+        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
     }
-    double ls[4], h00;                              /* the straight line: places below */
-    if (acq_keycens_polyfit(u, y, NULL, m, 1, ls, &h00) != 0 || !(ls[1] > 0))
-        memcpy(ls, c, sizeof ls);
     memcpy(cc, start ? start : c, sizeof cc);
     if (!(start && centre(u, y, hd, m, deg, tol, cc) == 0)) {
         memcpy(cc, start ? start : c, sizeof cc);
@@ -292,13 +328,6 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
             memcpy(cc, cf, sizeof cc);
     }
     memcpy(c, cc, sizeof cc);
-    unsigned char bin[NBIN] = { 0 };                /* the edges' places in their samples */
-    for (size_t i = 0; i < m; i++) {
-        double q = ((y[i] - pval(ls, u[i])) / pder(ls, u[i]) + h) / (2.0 * h);
-        q -= floor(q);                              /* on the circle: 0 and 1 meet */
-        int b = (int)(q * NBIN);
-        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
-    }
     int run = 0, best = 0;
     for (int b = 0; b < 2 * NBIN; b++) {            /* the longest run of empty bins */
         run = bin[b % NBIN] ? 0 : run + 1;

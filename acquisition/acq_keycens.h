@@ -67,10 +67,12 @@ double acq_keycens_leverage(const double S[7], int deg, double x);
  * -sum log(H - delta_i) + log(H + delta_i), H = 1.02 h): a point in the middle of all
  * the curves the samples allow, not one on its edge. start: NULL, or a guess in the same
  * coordinates (the last mark's result moved to this one: fewer iterations, the same
- * result). *shift: G 2 h (u units), the gap above: the time the curve may move by
+ * result). line: NULL, or the least-squares straight line of these edges (c0, c1; the
+ * caller may have it from its own fit's moments). *shift: G 2 h (u units), the gap above: the time the curve may move by
  * without an edge leaving its interval. work: 4 m doubles. 0, or -1 if the fit failed (c unchanged). */
 int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
-                    const double *start, double c[4], double *shift, double *work);
+                    const double *start, const double *line, double c[4], double *shift,
+                    double *work);
 
 #ifdef __cplusplus
 }

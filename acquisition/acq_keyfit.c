@@ -196,6 +196,7 @@ static int window(const acq_keyfit *f, long long kc, double tc, long long ka, lo
 typedef struct wfit {
     double c[4];           /* revolutions, k - kc against u = (t - tc) / Pc */
     double S[7];           /* its moments sum u^j (acq_polysum): A_rs = S[r + s] */
+    double b[4];           /*   and sum y u^j */
     double h00;            /* [A^-1]_00: the leverage of an edge at u = 0 */
     double s2;             /* s^2, the residual variance in time; NaN: too few edges */
     size_t lo, hi;         /* the buffer edges fitted */
@@ -207,28 +208,37 @@ typedef struct wfit {
 static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
                       size_t hi, wfit *w)
 {
-    double u[BUFN], y[BUFN], b[4], *c = w->c;
+    double u[BUFN], y[BUFN], *c = w->c;
     const size_t m = hi - lo + 1;
+    const double iP = 1.0 / Pc;
     for (size_t i = 0; i < m; i++) {
-        u[i] = (f->t[lo + i] - tc) / Pc;
+        u[i] = (f->t[lo + i] - tc) * iP;
         y[i] = (double)(f->k[lo + i] - kc);
     }
     w->lo = lo, w->hi = hi;
     w->deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
-    acq_polysum(u, y, NULL, m, w->deg + 1, w->S, b);
-    if (acq_keycens_solve(w->S, b, w->deg, c, &w->h00) != 0 || !(c[1] > 0))
+    acq_polysum(u, y, NULL, m, w->deg + 1, w->S, w->b);
+    if (acq_keycens_solve(w->S, w->b, w->deg, c, &w->h00) != 0 || !(c[1] > 0))
         return -1;
-    double ss = 0;
-    for (size_t i = 0; i < m; i++) {
-        /* the residual in revolutions to time at the edge's own speed: at the mark's, the
-         * residuals far out in a window across a large speed change came out up to DW
-         * too large, and the chi-square test then rejected windows the key's scatter
-         * explains (the first marks of a run-up left on a few edges, 0.2-0.4 sample off) */
-        double d = pder(c, u[i]);
-        double r = (y[i] - pval(c, u[i])) * Pc / (d > 0 ? d : c[1]);
-        ss += r * r;
+    /* the residual in revolutions to time at the edge's own speed: at the mark's, the
+     * residuals far out in a window across a large speed change came out up to DW too
+     * large, and the chi-square test then rejected windows the key's scatter explains
+     * (the first marks of a run-up left on a few edges, 0.2-0.4 sample off). Two lanes
+     * (even and odd edges), as in acq_keycens.c: the same sum on every machine, two
+     * edges a vector instruction. */
+    double ss[2] = { 0, 0 };
+    size_t i = 0;
+    for (; i + 2 <= m; i += 2)
+        for (int l = 0; l < 2; l++) {
+            const double d = pder(c, u[i + l]);
+            const double r = (y[i + l] - pval(c, u[i + l])) * Pc / (d > 0 ? d : c[1]);
+            ss[l] += r * r;
+        }
+    for (; i < m; i++) {                            /* an odd edge at the end: lane 0 */
+        const double d = pder(c, u[i]), r = (y[i] - pval(c, u[i])) * Pc / (d > 0 ? d : c[1]);
+        ss[0] += r * r;
     }
-    w->s2 = (int)m - w->deg - 1 >= 3 ? ss / (double)((int)m - w->deg - 1) : NAN;
+    w->s2 = (int)m - w->deg - 1 >= 3 ? (ss[0] + ss[1]) / (double)((int)m - w->deg - 1) : NAN;
     return 0;
 }
 
@@ -249,25 +259,28 @@ static void warm_start(const acq_keyfit *f, long long kc, double tc, double Pc, 
     s[3] = b * b * b * c[3];
 }
 
-/* A gridded key's window lo..hi, fitted by least squares in c: the interval-censored
- * fit instead (each edge within half a sample of its time), and the range of time
- * shifts (s) the samples leave open in *shift. */
-static void censor(acq_keyfit *f, long long kc, double tc, double Pc, size_t lo, size_t hi,
-                   int deg, double c[4], double *shift)
+/* A gridded key's window (fw, its least-squares fit in c): the interval-censored fit
+ * instead (each edge within half a sample of its time), and the range of time shifts
+ * (s) the samples leave open in *shift. */
+static void censor(acq_keyfit *f, long long kc, double tc, double Pc, const wfit *fw,
+                   double c[4], double *shift)
 {
-    double u[BUFN], y[BUFN], work[4 * BUFN], sh, s[4];
-    const size_t m = hi - lo + 1;
+    double u[BUFN], y[BUFN], work[4 * BUFN], sh, s[4], line[4];
+    const size_t lo = fw->lo, m = fw->hi - fw->lo + 1;
+    const int deg = fw->deg;
+    const double iP = 1.0 / Pc;
     if ((int)m < deg + 2)
         return;
-    for (size_t i = 0; i < m; i++) {
-        u[i] = (f->t[lo + i] - tc) / Pc;
+    for (size_t i = 0; i < m; i++) {                /* as fit_window */
+        u[i] = (f->t[lo + i] - tc) * iP;
         y[i] = (double)(f->k[lo + i] - kc);
     }
-    const int warm = f->ws_ok && f->ws_deg == deg;
+    const int warm = f->ws_ok && f->ws_deg == deg, haveline =
+        acq_keycens_solve(fw->S, fw->b, 1, line, &sh) == 0;   /* the same moments */
     if (warm)
         warm_start(f, kc, tc, Pc, s);
-    if (acq_keycens_fit(u, y, m, deg, 0.5 / (f->p.fs_hz * Pc), warm ? s : NULL, c, &sh,
-                        work) == 0) {
+    if (acq_keycens_fit(u, y, m, deg, 0.5 / (f->p.fs_hz * Pc), warm ? s : NULL,
+                        haveline ? line : NULL, c, &sh, work) == 0) {
         *shift = sh * Pc;
         memcpy(f->ws_c, c, sizeof f->ws_c);
         f->ws_ok = 1, f->ws_deg = deg, f->ws_k = kc, f->ws_tc = tc, f->ws_P = Pc;
@@ -459,7 +472,7 @@ static int emit_mark(acq_keyfit *f, long long kc)
     double tk = tc, w = TWO_PI / Pc, c[4], x, shift = 0;
     memcpy(c, fw.c, sizeof c);
     if (fitted && gridded(f) && fw.hi > fw.lo)
-        censor(f, kc, tc, Pc, fw.lo, fw.hi, fw.deg, c, &shift);
+        censor(f, kc, tc, Pc, &fw, c, &shift);
     f->sv_ok = 0;
     if (fitted) {
         if (mark_root(c, 0.0, &x)) {

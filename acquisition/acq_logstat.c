@@ -1,6 +1,8 @@
 /* acq_logstat.c - ranges, time span, gaps and keyphasor periods in one pass. */
 #include "acq_logstat.h"
 
+#include "acq_keyworker.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -9,6 +11,7 @@
 typedef struct logstat_priv {
     acq_logstat pub;
     acq_logstat_opts o;
+    acq_keyworker *kw;     /* the key's angle, on a thread of its own if o.key_thread */
     double ev[EV_CAP];
 } logstat_priv;
 
@@ -56,28 +59,9 @@ acq_logstat *acq_logstat_free(acq_logstat *st)
         amb_free(st->min);
         amb_free(st->max);
         acq_key_free(st->det);
-        acq_angle_free(st->ang);
+        acq_keyworker_free(((logstat_priv *)st)->kw);
     }
     return amb_free(st);
-}
-
-/* Knots of the smoothed angle: count the revolutions and their periods. */
-static int take_knots(acq_logstat *st)
-{
-    acq_angle_knot kn[64];
-    size_t n;
-    while ((n = acq_angle_pop(st->ang, kn, 64)) > 0)
-        for (size_t i = 0; i < n; i++) {
-            if (!kn[i].start && st->have_knot) {
-                double T = kn[i].t - st->last_knot;
-                st->nperiods++;
-                st->period_min = T < st->period_min ? T : st->period_min;
-                st->period_max = T > st->period_max ? T : st->period_max;
-            }
-            st->last_knot = kn[i].t;
-            st->have_knot = 1;
-        }
-    return AMB_OK;
 }
 
 /* Edges from the detector: count them, give them to the angle. */
@@ -89,8 +73,7 @@ static int take_edges(acq_logstat *st, const double *ev, size_t n)
         st->t_edge_last = ev[i];
         st->nedges++;
     }
-    int rc = acq_angle_push_edges(st->ang, ev, n, NULL);
-    return rc == AMB_OK ? take_knots(st) : rc;
+    return acq_keyworker_edges(((logstat_priv *)st)->kw, ev, n);
 }
 
 static int make_detector(logstat_priv *p, const acq_key_params *kp)
@@ -103,7 +86,7 @@ static int make_detector(logstat_priv *p, const acq_key_params *kp)
         return rc;
     acq_angle_params ap = { ACQ_ANGLE_KEY, st->fs_hz, 0.0, 0.0,
                             kp->min_period > 0 ? 2.0 * M_PI / kp->min_period : 0.0, 0.0 };
-    if ((rc = acq_angle_create(&ap, &st->ang)) != AMB_OK)
+    if ((rc = acq_keyworker_create(&ap, p->o.key_thread, &p->kw)) != AMB_OK)
         return rc;
     st->key_started = 1;
     st->key_threshold = kp->threshold;
@@ -131,8 +114,8 @@ static int follow_key(logstat_priv *p, const acq_block *b)
             return rc;
     }
     if (b->gap_before) {    /* no revolution across lost samples */
-        int rc = acq_angle_break(st->ang);
-        if (rc != AMB_OK || (rc = take_knots(st)) != AMB_OK)
+        int rc = acq_keyworker_break(p->kw);
+        if (rc != AMB_OK)
             return rc;
     }
     size_t nev = 0, n = b->nsamp;
@@ -142,19 +125,24 @@ static int follow_key(logstat_priv *p, const acq_block *b)
             return rc;
         n = 0;   /* then only the edges that did not fit */
     } while (nev == EV_CAP);
-    int rc = acq_angle_advance(st->ang, b->t0 + (double)(b->nsamp - 1) / st->fs_hz);
-    return rc == AMB_OK ? take_knots(st) : rc;
+    return acq_keyworker_advance(p->kw, b->t0 + (double)(b->nsamp - 1) / st->fs_hz);
 }
 
 int acq_logstat_finish(acq_logstat *st)
 {
-    if (!st->ang)
+    acq_keyworker *kw = ((logstat_priv *)st)->kw;
+    if (!kw)
         return AMB_OK;
-    int rc = acq_angle_finish(st->ang);
-    if (rc != AMB_OK || (rc = take_knots(st)) != AMB_OK)
+    int rc = acq_keyworker_finish(kw);
+    if (rc != AMB_OK)
         return rc;
-    acq_angle_stats_get(st->ang, &st->angle);
-    st->faults = acq_angle_faults(st->ang, &st->nfaults);
+    acq_keyworker_periods per;
+    acq_keyworker_periods_get(kw, &per);
+    st->nperiods = per.nperiods;
+    st->period_min = per.period_min;
+    st->period_max = per.period_max;
+    acq_angle_stats_get(acq_keyworker_angle(kw), &st->angle);
+    st->faults = acq_angle_faults(acq_keyworker_angle(kw), &st->nfaults);
     long long nf = 0;
     for (int k = 0; k < 4; k++)
         nf += st->angle.nfault[k];

@@ -23,6 +23,8 @@ typedef struct acq_logstat_opts {
     acq_key_params key;        /* used as given when auto_threshold = 0; min_period (s):
                                   an edge closer than that to the last is an extra
                                   pulse (a fault) */
+    int key_thread;            /* 1: the key's smoothing fit on a thread of its own beside
+                                  the caller (acq_keyworker.h; the same results) */
 } acq_logstat_opts;
 
 typedef struct acq_logstat {
@@ -46,10 +48,7 @@ typedef struct acq_logstat {
     amb_diag key_diag;         /* where and why, when key_rc != AMB_OK */
     /* private */
     acq_key *det;
-    acq_angle *ang;
     double fs_hz;
-    int have_knot;
-    double last_knot;
 } acq_logstat;
 
 /* AMB_OK, AMB_EINPUT (key_chan out of range, bad key parameters), AMB_ENOMEM. */

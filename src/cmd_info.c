@@ -15,6 +15,7 @@
 #include "key_faults.h"
 #include "rig.h"
 #include "rig_channels.h"
+#include "workers.h"
 
 const char cmd_info_help[] =
     "usage: ambkit info [RIG] LOG [--key NAME] [--threshold V] [--max-speed SPEED] [--json]\n"
@@ -312,6 +313,9 @@ int cmd_info(int argc, char **argv, const amb_env *env)
     }
     const acq_info *in = acq_source_info(s);
     acq_logstat_opts lo = { 0 };
+    /* the key fit beside the reader when there is a second processor (AMBKIT_THREADS=1:
+     * not); the same output either way (tests/cli/info_threads.sh) */
+    lo.key_thread = workers_count(workers_parse(getenv("AMBKIT_THREADS")), 2) > 1;
     if ((rc = choose_channels(unplaced ? NULL : r, in, &o, log, &lo, &speed_chan, &d)) != AMB_OK) {
         status = amb_env_fail(env, rc, &d);
         goto done;

@@ -9,6 +9,7 @@
  *   info_phases LOG */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -42,6 +43,7 @@ static double pass(const char *log, int what, long long *revs)
     lo.key_chan = what == 2 ? acq_info_channel(in, "key") : -1;
     lo.auto_threshold = 1;
     lo.key.min_period = 2.0 * M_PI / 3000.0;
+    lo.key_thread = getenv("AMBKIT_THREADS") && strcmp(getenv("AMBKIT_THREADS"), "1") == 0 ? 0 : 1;
     if (what > 0 && acq_logstat_create(in, &lo, &st) != AMB_OK)
         goto done;
     int rc;
