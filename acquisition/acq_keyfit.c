@@ -20,12 +20,8 @@
 #define DOUBLE_F 0.05      /* an extra edge this close (fraction of a period) is a double */
 #define MAXMISS 3          /* most consecutive missed pulses repaired */
 #define GRID_TOL 1e-6      /* samples: an edge this near the first's offset is on its grid */
-#ifndef STRIDE
-#define STRIDE 4           /* a full window's fit gives this many marks (its own and the next) */
-#endif
-#ifndef HSTRIDE
-#define HSTRIDE 30         /* revolutions each side at least, for a window to be reused */
-#endif
+#define STRIDE 8           /* a full window's fit gives this many marks: its own, the next */
+#define HSTRIDE 60         /* revolutions each side at least, for a window to be reused */
 
 struct acq_keyfit {
     acq_keyfit_params p;
