@@ -13,14 +13,10 @@
 #define TOLT 1e-4          /* samples: the centre's mark time is found to this */
 
 
-/* The normal equations A c = b, A_rs = S[r + s] (r, s <= deg), by Cholesky; *h00 =
- * [A^-1]_00. 0, or -1 if singular. */
-static int solve_normal(const double S[7], const double b[4], int deg, double c[4],
-                        double *h00)
+/* The Cholesky factor L (nc x nc) of A_rs = S[r + s]. 0, or -1 if A is singular. */
+static int cholesky(const double S[7], int nc, double L[4][4])
 {
-    const int nc = deg + 1;
-    double L[4][4] = { { 0 } };
-    for (int r = 0; r < nc; r++)                   /* Cholesky A = L L' */
+    for (int r = 0; r < nc; r++)
         for (int s = 0; s <= r; s++) {
             double v = S[r + s];
             for (int j = 0; j < s; j++)
@@ -33,6 +29,18 @@ static int solve_normal(const double S[7], const double b[4], int deg, double c[
                 L[r][s] = v / L[s][s];
             }
         }
+    return 0;
+}
+
+/* The normal equations A c = b, A_rs = S[r + s] (r, s <= deg), by Cholesky; *h00 =
+ * [A^-1]_00. 0, or -1 if singular. */
+static int solve_normal(const double S[7], const double b[4], int deg, double c[4],
+                        double *h00)
+{
+    const int nc = deg + 1;
+    double L[4][4] = { { 0 } };
+    if (cholesky(S, nc, L) != 0)                   /* A = L L' */
+        return -1;
     double z[4], e[4] = { 1, 0, 0, 0 };
     for (int pass = 0; pass < 2; pass++) {         /* solve for b, then for e0 */
         const double *rhs = pass ? e : b;
@@ -75,19 +83,8 @@ double acq_keycens_leverage(const double S[7], int deg, double x)
 {
     const int nc = deg + 1;
     double L[4][4] = { { 0 } }, z[4], p = 1.0, lev = 0.0;
-    for (int r = 0; r < nc; r++)                   /* Cholesky A = L L', as solve_normal */
-        for (int s = 0; s <= r; s++) {
-            double v = S[r + s];
-            for (int j = 0; j < s; j++)
-                v -= L[r][j] * L[s][j];
-            if (r == s) {
-                if (!(v > 1e-12 * S[2 * r]))
-                    return NAN;
-                L[r][r] = sqrt(v);
-            } else {
-                L[r][s] = v / L[s][s];
-            }
-        }
+    if (cholesky(S, nc, L) != 0)
+        return NAN;
     for (int r = 0; r < nc; r++, p *= x) {         /* x' A^-1 x = |L^-1 x|^2 */
         double v = p;
         for (int j = 0; j < r; j++)
@@ -131,6 +128,23 @@ static double loss(const double *u, const double *y, size_t m, double h, const d
  * (H'' dc = -grad) have the moments S_j = sum hh u^j and rhs_j = sum g u^j. *slack: the
  * least distance of a residual from its interval's ends (revolutions). 0, or -1 if an
  * edge is not strictly inside. */
+/* The sums of newton_system, one lane of them: s[0..6] the moments, s[7..10] the
+ * right-hand side, s[11] the least slack. */
+static inline void newton_edge(double x, double yi, double hdi, const double c[4],
+                               double *s0, double *s1, double *s2, double *s3, double *s4,
+                               double *s5, double *s6, double *r0, double *r1, double *r2,
+                               double *r3, double *sm)
+{
+    const double ei = yi - pval(c, x), a = hdi - ei, b = hdi + ei;
+    const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
+    const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
+    const double sl = a < b ? a : b;
+    *sm = sl < *sm ? sl : *sm;
+    *s0 += w, *s1 += w * x, *s2 += w * x2, *s3 += w * x3;
+    *s4 += w * x2 * x2, *s5 += w * x2 * x3, *s6 += w * x3 * x3;
+    *r0 += g, *r1 += g * x, *r2 += g * x2, *r3 += g * x3;
+}
+
 static int newton_system(const double *u, const double *y, const double *hd, size_t m,
                          const double c[4], double S[7], double rhs[4], double *slack)
 {
@@ -142,27 +156,12 @@ static int newton_system(const double *u, const double *y, const double *hd, siz
     double r1[2] = { 0, 0 }, r2[2] = { 0, 0 }, r3[2] = { 0, 0 }, sm[2] = { INFINITY, INFINITY };
     size_t i = 0;
     for (; i + 2 <= m; i += 2)
-        for (int l = 0; l < 2; l++) {
-            const double x = u[i + l], ei = y[i + l] - pval(c, x), a = hd[i + l] - ei,
-                         b = hd[i + l] + ei;
-            const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
-            const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
-            const double sl = a < b ? a : b;
-            sm[l] = sl < sm[l] ? sl : sm[l];
-            s0[l] += w, s1[l] += w * x, s2[l] += w * x2, s3[l] += w * x3;
-            s4[l] += w * x2 * x2, s5[l] += w * x2 * x3, s6[l] += w * x3 * x3;
-            r0[l] += g, r1[l] += g * x, r2[l] += g * x2, r3[l] += g * x3;
-        }
-    for (; i < m; i++) {                            /* an odd edge at the end: lane 0 */
-        const double x = u[i], ei = y[i] - pval(c, x), a = hd[i] - ei, b = hd[i] + ei;
-        const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
-        const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
-        const double sl = a < b ? a : b;
-        sm[0] = sl < sm[0] ? sl : sm[0];
-        s0[0] += w, s1[0] += w * x, s2[0] += w * x2, s3[0] += w * x3;
-        s4[0] += w * x2 * x2, s5[0] += w * x2 * x3, s6[0] += w * x3 * x3;
-        r0[0] += g, r1[0] += g * x, r2[0] += g * x2, r3[0] += g * x3;
-    }
+        for (int l = 0; l < 2; l++)
+            newton_edge(u[i + l], y[i + l], hd[i + l], c, &s0[l], &s1[l], &s2[l], &s3[l],
+                        &s4[l], &s5[l], &s6[l], &r0[l], &r1[l], &r2[l], &r3[l], &sm[l]);
+    if (i < m)                                      /* an odd edge at the end: lane 0 */
+        newton_edge(u[i], y[i], hd[i], c, &s0[0], &s1[0], &s2[0], &s3[0], &s4[0], &s5[0],
+                    &s6[0], &r0[0], &r1[0], &r2[0], &r3[0], &sm[0]);
     S[0] = s0[0] + s0[1], S[1] = s1[0] + s1[1], S[2] = s2[0] + s2[1];
     S[3] = s3[0] + s3[1], S[4] = s4[0] + s4[1], S[5] = s5[0] + s5[1];
     S[6] = s6[0] + s6[1];

@@ -65,7 +65,9 @@ double acq_keycens_leverage(const double S[7], int deg, double x);
  * than 2 % of h outside its interval), the result is the analytic centre of the
  * feasible set with the intervals widened by 2 % (the minimum of the log barrier
  * -sum log(H - delta_i) + log(H + delta_i), H = 1.02 h): a point in the middle of all
- * the curves the samples allow, not one on its edge. start: NULL, or a guess in the same
+ * the curves the samples allow, not one on its edge, found until the mark's time (the
+ * root next to u = 0) is known to 1e-4 sample (a bound from the barrier's
+ * self-concordance on the last Newton step). start: NULL, or a guess in the same
  * coordinates (the last mark's result moved to this one: fewer iterations, the same
  * result). line: NULL, or the least-squares straight line of these edges (c0, c1; the
  * caller may have it from its own fit's moments). *shift: G 2 h (u units), the gap above: the time the curve may move by

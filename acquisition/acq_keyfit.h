@@ -23,6 +23,12 @@
  * sampled at 5 kHz on a 10 rad/s^2 ramp, 0.046 sample rms (test_acq_angle.c). Fewer
  * edges: degree 2 (3 to 5 edges), the secant (2 edges).
  *
+ * Where the window is the full, steady one (symmetric, HSTRIDE = 60 revolutions each side
+ * or more, all of it in the buffer), its fit gives the next STRIDE - 1 = 7 marks too: the
+ * root of p(u) = j next to edge k + j, whose residual and leverage in that fit go into the
+ * scatter estimate (docs/signals.md: the marks move by 0.003 sample rms, their error
+ * against an ideal key does not change).
+ *
  * The marks are continuous in the edges: the window is chosen on the fitted period (not
  * the difference of two edges, whole samples for a sampled key, which can sit exactly on
  * the DW threshold) and the look-ahead limit lies half a sample off the sample grid, so
