@@ -22,6 +22,7 @@
 #define GRID_TOL 1e-6      /* samples: an edge this near the first's offset is on its grid */
 #define STRIDE 8           /* a full window's fit gives this many marks: its own, the next */
 #define HSTRIDE 60         /* revolutions each side at least, for a window to be reused */
+#define HUP 3              /* the window search starts this far above the last mark's width */
 
 struct acq_keyfit {
     acq_keyfit_params p;
@@ -46,6 +47,7 @@ struct acq_keyfit {
     double ws_c[4];        /*   its polynomial, about */
     long long ws_k;        /*   revolution ws_k at */
     double ws_tc, ws_P;    /*   s, time ws_tc, u in periods of ws_P s */
+    long long hdw;         /* the width the last mark's period test passed at (0: none failed) */
     int sv_ok;             /* the last mark's fit, of a full symmetric window (STRIDE): */
     long long sv_k;        /*   its revolution */
     double sv_tc, sv_P;    /*   s, its time and period (u = (t - sv_tc) / sv_P) */
@@ -408,15 +410,17 @@ static int reuse_mark(acq_keyfit *f, long long kc, double tc, size_t ic, int rea
  * changes by at most DW and whose residuals the key's scatter explains; a kink in the
  * speed curve (an acceleration step) shows as residuals: then the windows of the same
  * size on one side of the mark are tried (the kink may lie on the other), then narrower
- * ones. At HMIN the best of the three is taken. 1 with its fit in *best and in *hsym its
- * half-width if it is the symmetric one (else 0); 0 if none. */
-static int choose_window(const acq_keyfit *f, long long kc, double tc, double Pc,
-                         wfit *best, long long *hsym)
+ * ones. At HMIN the best of the three is taken. The search starts at h0: *hdw is the
+ * first h whose period test passed (0 if none failed it: h0 itself). 1 with its fit in
+ * *best and in *hsym its half-width if it is the symmetric one (else 0); 0 if none. */
+static int search_window(const acq_keyfit *f, long long kc, double tc, double Pc,
+                         long long h0, wfit *best, long long *hsym, long long *hdw)
 {
     const double sref = scatter_ref(f);
-    int fitted = 0;
+    int fitted = 0, dwfail = 0;
     *hsym = 0;
-    for (long long h = f->hmax; h >= HMIN && !fitted; h--) {
+    *hdw = 0;
+    for (long long h = h0; h >= HMIN && !fitted; h--) {
         size_t lo, hi;
         if (window(f, kc, tc, -h, h, &lo, &hi) != 0)
             break;
@@ -426,8 +430,12 @@ static int choose_window(const acq_keyfit *f, long long kc, double tc, double Pc
         int any = 0, bwin = -1;
         for (int w = 0; w < 3 && !fitted; w++) {
             int r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN, &cand);
-            if (r == -2)                            /* the speed changes too much: narrower */
+            if (r == -2) {                          /* the speed changes too much: narrower */
+                dwfail = 1;
                 break;
+            }
+            if (w == 0 && dwfail && *hdw == 0)
+                *hdw = h;
             if (r < 0)
                 continue;
             double score = isnan(cand.s2) ? 0 : cand.s2;
@@ -442,6 +450,23 @@ static int choose_window(const acq_keyfit *f, long long kc, double tc, double Pc
             fitted = 1;
         }
     }
+    return fitted;
+}
+
+/* search_window from the widest window, or (where the last mark's windows were limited
+ * by the period test) from a little above the width the last mark's test passed at: the
+ * period's change across a window grows with its width, so the widths above one that
+ * fails the test fail it too. If the test passes at that start, it may pass wider:
+ * then from the widest. The same window as from the widest, for fewer fits (a fast
+ * run-up: 10 and more fits a mark before). */
+static int choose_window(acq_keyfit *f, long long kc, double tc, double Pc, wfit *best,
+                         long long *hsym)
+{
+    long long h0 = f->hdw > 0 && f->hdw + HUP < f->hmax ? f->hdw + HUP : f->hmax, hdw;
+    int fitted = search_window(f, kc, tc, Pc, h0, best, hsym, &hdw);
+    if (h0 < f->hmax && hdw == 0)                  /* not limited at h0: from the widest */
+        fitted = search_window(f, kc, tc, Pc, f->hmax, best, hsym, &hdw);
+    f->hdw = hdw;
     return fitted;
 }
 
@@ -555,6 +580,7 @@ static void start_run(acq_keyfit *f, double t)
     f->have_pred = 0;
     f->ws_ok = 0;
     f->sv_ok = 0;
+    f->hdw = 0;
 }
 
 /* Predicted time of revolution k_newest + j (j >= 1) from the last edges. */
