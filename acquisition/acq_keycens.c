@@ -10,16 +10,13 @@
 #define MAXIT 30           /* Newton steps at most */
 #define NBIN 64            /* bins of the place within a sample (the gap's resolution) */
 #define HF 1.02            /* the centre's intervals: h HF (a strictly feasible start) */
+#define TOLT 1e-4          /* samples: the centre's mark time is found to this */
 
 
-/* The normal equations A c = b, A_rs = S[r + s] (r, s <= deg), by Cholesky; *h00 =
- * [A^-1]_00. 0, or -1 if singular. */
-static int solve_normal(const double S[7], const double b[4], int deg, double c[4],
-                        double *h00)
+/* The Cholesky factor L (nc x nc) of A_rs = S[r + s]. 0, or -1 if A is singular. */
+static int cholesky(const double S[7], int nc, double L[4][4])
 {
-    const int nc = deg + 1;
-    double L[4][4] = { { 0 } };
-    for (int r = 0; r < nc; r++)                   /* Cholesky A = L L' */
+    for (int r = 0; r < nc; r++)
         for (int s = 0; s <= r; s++) {
             double v = S[r + s];
             for (int j = 0; j < s; j++)
@@ -32,6 +29,18 @@ static int solve_normal(const double S[7], const double b[4], int deg, double c[
                 L[r][s] = v / L[s][s];
             }
         }
+    return 0;
+}
+
+/* The normal equations A c = b, A_rs = S[r + s] (r, s <= deg), by Cholesky; *h00 =
+ * [A^-1]_00. 0, or -1 if singular. */
+static int solve_normal(const double S[7], const double b[4], int deg, double c[4],
+                        double *h00)
+{
+    const int nc = deg + 1;
+    double L[4][4] = { { 0 } };
+    if (cholesky(S, nc, L) != 0)                   /* A = L L' */
+        return -1;
     double z[4], e[4] = { 1, 0, 0, 0 };
     for (int pass = 0; pass < 2; pass++) {         /* solve for b, then for e0 */
         const double *rhs = pass ? e : b;
@@ -64,6 +73,28 @@ int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_
     return solve_normal(S, b, deg, c, h00);
 }
 
+int acq_keycens_solve(const double S[7], const double b[4], int deg, double c[4],
+                      double *h00)
+{
+    return solve_normal(S, b, deg, c, h00);
+}
+
+double acq_keycens_leverage(const double S[7], int deg, double x)
+{
+    const int nc = deg + 1;
+    double L[4][4] = { { 0 } }, z[4], p = 1.0, lev = 0.0;
+    if (cholesky(S, nc, L) != 0)
+        return NAN;
+    for (int r = 0; r < nc; r++, p *= x) {         /* x' A^-1 x = |L^-1 x|^2 */
+        double v = p;
+        for (int j = 0; j < r; j++)
+            v -= L[r][j] * z[j];
+        z[r] = v / L[r][r];
+        lev += z[r] * z[r];
+    }
+    return lev;
+}
+
 static double pval(const double c[4], double u)
 {
     return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
@@ -94,40 +125,85 @@ static double loss(const double *u, const double *y, size_t m, double h, const d
 /* The centre's Newton system at c, in revolutions: edge i's residual e_i = y_i - p(u_i)
  * must lie strictly inside +-hd_i (its interval, H times the slope p' there); with the
  * barrier's derivatives g, hh in e (de/dc_j = -u^j) the step's normal equations
- * (H'' dc = -grad) have the moments S_j = sum hh u^j and rhs_j = sum g u^j. The
- * residuals in *e. 0, or -1 if an edge is not strictly inside. */
-static int newton_system(const double *u, const double *y, const double *hd, size_t m,
-                         const double c[4], double *e, double S[7], double rhs[4])
+ * (H'' dc = -grad) have the moments S_j = sum hh u^j and rhs_j = sum g u^j. *slack: the
+ * least distance of a residual from its interval's ends (revolutions). 0, or -1 if an
+ * edge is not strictly inside. */
+/* The sums of newton_system, one lane of them: s[0..6] the moments, s[7..10] the
+ * right-hand side, s[11] the least slack. */
+static inline void newton_edge(double x, double yi, double hdi, const double c[4],
+                               double *s0, double *s1, double *s2, double *s3, double *s4,
+                               double *s5, double *s6, double *r0, double *r1, double *r2,
+                               double *r3, double *sm)
 {
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0;
-    double r0 = 0, r1 = 0, r2 = 0, r3 = 0, slack = INFINITY;
-    for (size_t i = 0; i < m; i++) {
-        const double x = u[i], ei = y[i] - pval(c, x), a = hd[i] - ei, b = hd[i] + ei;
-        const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
-        const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
-        const double sl = a < b ? a : b;
-        e[i] = ei;
-        slack = sl < slack ? sl : slack;
-        s0 += w, s1 += w * x, s2 += w * x2, s3 += w * x3;
-        s4 += w * x2 * x2, s5 += w * x2 * x3, s6 += w * x3 * x3;
-        r0 += g, r1 += g * x, r2 += g * x2, r3 += g * x3;
-    }
-    S[0] = s0, S[1] = s1, S[2] = s2, S[3] = s3, S[4] = s4, S[5] = s5, S[6] = s6;
-    rhs[0] = r0, rhs[1] = r1, rhs[2] = r2, rhs[3] = r3;
-    return slack > 0 && isfinite(s0) ? 0 : -1;
+    const double ei = yi - pval(c, x), a = hdi - ei, b = hdi + ei;
+    const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
+    const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
+    const double sl = a < b ? a : b;
+    *sm = sl < *sm ? sl : *sm;
+    *s0 += w, *s1 += w * x, *s2 += w * x2, *s3 += w * x3;
+    *s4 += w * x2 * x2, *s5 += w * x2 * x3, *s6 += w * x3 * x3;
+    *r0 += g, *r1 += g * x, *r2 += g * x2, *r3 += g * x3;
+}
+
+static int newton_system(const double *u, const double *y, const double *hd, size_t m,
+                         const double c[4], double S[7], double rhs[4], double *slack)
+{
+    /* two lanes, the even and the odd edges, summed apart and added at the end: the
+     * same numbers on every machine, and a loop the compiler can run two edges a
+     * vector instruction (no -ffast-math needed to reorder the sums) */
+    double s0[2] = { 0, 0 }, s1[2] = { 0, 0 }, s2[2] = { 0, 0 }, s3[2] = { 0, 0 };
+    double s4[2] = { 0, 0 }, s5[2] = { 0, 0 }, s6[2] = { 0, 0 }, r0[2] = { 0, 0 };
+    double r1[2] = { 0, 0 }, r2[2] = { 0, 0 }, r3[2] = { 0, 0 }, sm[2] = { INFINITY, INFINITY };
+    size_t i = 0;
+    for (; i + 2 <= m; i += 2)
+        for (int l = 0; l < 2; l++)
+            newton_edge(u[i + l], y[i + l], hd[i + l], c, &s0[l], &s1[l], &s2[l], &s3[l],
+                        &s4[l], &s5[l], &s6[l], &r0[l], &r1[l], &r2[l], &r3[l], &sm[l]);
+    if (i < m)                                      /* an odd edge at the end: lane 0 */
+        newton_edge(u[i], y[i], hd[i], c, &s0[0], &s1[0], &s2[0], &s3[0], &s4[0], &s5[0],
+                    &s6[0], &r0[0], &r1[0], &r2[0], &r3[0], &sm[0]);
+    S[0] = s0[0] + s0[1], S[1] = s1[0] + s1[1], S[2] = s2[0] + s2[1];
+    S[3] = s3[0] + s3[1], S[4] = s4[0] + s4[1], S[5] = s5[0] + s5[1];
+    S[6] = s6[0] + s6[1];
+    rhs[0] = r0[0] + r0[1], rhs[1] = r1[0] + r1[1], rhs[2] = r2[0] + r2[1];
+    rhs[3] = r3[0] + r3[1];
+    *slack = sm[0] < sm[1] ? sm[0] : sm[1];
+    return *slack > 0 && isfinite(S[0]) ? 0 : -1;
+}
+
+/* 1 if the Newton step dc from c (decrement lam, [H''^-1]_00 = h00) leaves the mark's
+ * time, the root of p near u = 0, within tol (u units) of the centre's, so that no
+ * further evaluation is needed: the barrier is self-concordant, so after a full step the
+ * decrement is at most q = (lam / (1 - lam))^2 and the distance to the centre in the
+ * Hessian's norm at most q / (1 - q); c0 moves by at most that times sqrt(h00), the root
+ * by that over the slope c1 (a factor 2 for the Hessian's change over the step and the
+ * root's place next to u = 0). And the step must keep every edge strictly inside: its
+ * largest change of a residual, sum |dc_j| umax^j (umax the largest |u_i|), below the
+ * least slack. */
+static int step_is_last(const double c[4], const double dc[4], double lam, double h00,
+                        double umax, double slack, double tol)
+{
+    if (!(lam < 0.25) || !(c[1] > 0))
+        return 0;
+    double q = lam / (1.0 - lam);
+    q *= q;
+    double de = fabs(dc[0]) + umax * (fabs(dc[1]) + umax * (fabs(dc[2]) + umax * fabs(dc[3])));
+    return 2.0 * q / (1.0 - q) * sqrt(fabs(h00)) < tol * c[1] && de < 0.5 * slack;
 }
 
 /* The analytic centre of {|e_i| < hd_i}: the minimum of the barrier
  * -sum_i log(hd_i - e_i) + log(hd_i + e_i), from the strictly feasible c, by Newton
  * damped as for a self-concordant barrier (step 1 / (1 + lambda) while the Newton
- * decrement lambda >= 1/4), halved if an edge would leave its interval; until lambda^2 <
- * 1e-10 (quadratic convergence: what is left after the last step is of the order of its
- * square). 0 with the residuals e at the result, or -1 if c is not strictly feasible. */
+ * decrement lambda >= 1/4), halved if an edge would leave its interval; until the
+ * mark's time is known to tol (u units, step_is_last: the last step is taken without
+ * evaluating the system after it), or lambda^2 < 1e-10. 0, or -1 if c is not strictly
+ * feasible. */
 static int centre(const double *u, const double *y, const double *hd, size_t m, int deg,
-                  double c[4], double *e)
+                  double tol, double c[4])
 {
-    double S[7], rhs[4];
-    if (newton_system(u, y, hd, m, c, e, S, rhs) != 0)
+    double S[7], rhs[4], slack;
+    const double umax = m ? fmax(fabs(u[0]), fabs(u[m - 1])) : 0.0;
+    if (newton_system(u, y, hd, m, c, S, rhs, &slack) != 0)
         return -1;
     for (int it = 0; it < MAXIT; it++) {
         double dc[4], h00, cn[4], lam2 = 0;
@@ -135,15 +211,20 @@ static int centre(const double *u, const double *y, const double *hd, size_t m, 
             break;
         for (int j = 0; j < 4; j++)                /* dc' H'' dc = dc' rhs */
             lam2 += dc[j] * rhs[j];
+        if (step_is_last(c, dc, sqrt(fmax(lam2, 0.0)), h00, umax, slack, tol)) {
+            for (int j = 0; j < 4; j++)
+                c[j] += dc[j];
+            return 0;
+        }
         double step = lam2 >= 0.0625 ? 1.0 / (1.0 + sqrt(lam2)) : 1.0;
         int ok = 0;
         for (int ls = 0; ls < 40 && !ok; ls++, step *= 0.5) {
             for (int j = 0; j < 4; j++)
                 cn[j] = c[j] + step * dc[j];
-            ok = newton_system(u, y, hd, m, cn, e, S, rhs) == 0;
+            ok = newton_system(u, y, hd, m, cn, S, rhs, &slack) == 0;
         }
         if (!ok)
-            return newton_system(u, y, hd, m, c, e, S, rhs) == 0 ? 0 : -1;
+            return newton_system(u, y, hd, m, c, S, rhs, &slack) == 0 ? 0 : -1;
         memcpy(c, cn, sizeof cn);
         if (lam2 < 1e-10)
             break;
@@ -202,21 +283,38 @@ static int flat_bottom(const double *u, const double *y, size_t m, int deg, doub
 }
 
 int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
-                    const double *start, double c[4], double *shift, double *work)
+                    const double *start, const double *line, double c[4], double *shift,
+                    double *work)
 {
     double *delta = work, *d = work + m, *hd = work + 2 * m, *wt = work + 3 * m, cc[4];
     if (!(h > 0))
         return -1;
-    for (size_t i = 0; i < m; i++) {                /* the intervals in revolutions */
-        hd[i] = HF * h * pder(c, u[i]);
+    const double tol = TOLT * 2.0 * h;
+    double ls[4] = { 0 }, h00;                      /* the straight line: places below */
+    if (line)
+        ls[0] = line[0], ls[1] = line[1];
+    else if (acq_keycens_polyfit(u, y, NULL, m, 1, ls, &h00) != 0)
+        ls[1] = 0;
+    if (!(ls[1] > 0))
+        memcpy(ls, c, sizeof ls);
+    const int lin = ls[2] == 0 && ls[3] == 0;       /* p' constant: a product per edge */
+    const double k1 = lin ? 1.0 / (2.0 * h * ls[1]) : 0.0;
+    unsigned char bin[NBIN] = { 0 };                /* the edges' places in their samples */
+    for (size_t i = 0; i < m; i++) {
+        hd[i] = HF * h * pder(c, u[i]);             /* the intervals in revolutions */
         if (!(hd[i] > 0))
             return -1;
+        double r = y[i] - pval(ls, u[i]);
+        double q = lin ? r * k1 + 0.5 : (r / pder(ls, u[i]) + h) / (2.0 * h);
+        if (fabs(q) < 1e15) {                       /* on the circle: 0 and 1 meet */
+            double t = (double)(long long)q;        /* floor(q), inline */
+            q -= t - (q < t);
+        }
+        int b = (int)(q * NBIN);
+        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
     }
-    double ls[4], h00;                              /* the straight line: places below */
-    if (acq_keycens_polyfit(u, y, NULL, m, 1, ls, &h00) != 0 || !(ls[1] > 0))
-        memcpy(ls, c, sizeof ls);
     memcpy(cc, start ? start : c, sizeof cc);
-    if (!(start && centre(u, y, hd, m, deg, cc, delta) == 0)) {
+    if (!(start && centre(u, y, hd, m, deg, tol, cc) == 0)) {
         memcpy(cc, start ? start : c, sizeof cc);
         if (flat_bottom(u, y, m, deg, h, cc, delta, d, wt) != 0) {
             memcpy(cc, c, sizeof cc);                 /* a start that did not rise */
@@ -225,17 +323,10 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
         }
         double cf[4];                               /* exact edges: the centre */
         memcpy(cf, cc, sizeof cf);
-        if (centre(u, y, hd, m, deg, cf, delta) == 0)
+        if (centre(u, y, hd, m, deg, tol, cf) == 0)
             memcpy(cc, cf, sizeof cc);
     }
     memcpy(c, cc, sizeof cc);
-    unsigned char bin[NBIN] = { 0 };                /* the edges' places in their samples */
-    for (size_t i = 0; i < m; i++) {
-        double q = ((y[i] - pval(ls, u[i])) / pder(ls, u[i]) + h) / (2.0 * h);
-        q -= floor(q);                              /* on the circle: 0 and 1 meet */
-        int b = (int)(q * NBIN);
-        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
-    }
     int run = 0, best = 0;
     for (int b = 0; b < 2 * NBIN; b++) {            /* the longest run of empty bins */
         run = bin[b % NBIN] ? 0 : run + 1;

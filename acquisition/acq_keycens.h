@@ -49,18 +49,32 @@ extern "C" {
 int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_t m,
                         int deg, double c[4], double *h00);
 
+/* The same fit from the moments of acq_polysum (S[7], b[4], unit weights as there): the
+ * same numbers as acq_keycens_polyfit of those points. 0, or -1 if singular. */
+int acq_keycens_solve(const double S[7], const double b[4], int deg, double c[4],
+                      double *h00);
+
+/* The leverage x' A^-1 x of a point at u = x in the fit of moments S (A_rs = S[r + s]),
+ * degree deg: the share of that point's own value in the fit's value there. NaN if A is
+ * singular. */
+double acq_keycens_leverage(const double S[7], int deg, double x);
+
 /* The censored fit above of the m edges (u_i, y_i), intervals u_i +- h (h > 0), degree
  * deg; c holds the least-squares fit on entry and the censored one on return. Where the
  * edges are consistent with exact ones (the loss's minimum leaves none of them more
  * than 2 % of h outside its interval), the result is the analytic centre of the
  * feasible set with the intervals widened by 2 % (the minimum of the log barrier
  * -sum log(H - delta_i) + log(H + delta_i), H = 1.02 h): a point in the middle of all
- * the curves the samples allow, not one on its edge. start: NULL, or a guess in the same
+ * the curves the samples allow, not one on its edge, found until the mark's time (the
+ * root next to u = 0) is known to 1e-4 sample (a bound from the barrier's
+ * self-concordance on the last Newton step). start: NULL, or a guess in the same
  * coordinates (the last mark's result moved to this one: fewer iterations, the same
- * result). *shift: G 2 h (u units), the gap above: the time the curve may move by
+ * result). line: NULL, or the least-squares straight line of these edges (c0, c1; the
+ * caller may have it from its own fit's moments). *shift: G 2 h (u units), the gap above: the time the curve may move by
  * without an edge leaving its interval. work: 4 m doubles. 0, or -1 if the fit failed (c unchanged). */
 int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
-                    const double *start, double c[4], double *shift, double *work);
+                    const double *start, const double *line, double c[4], double *shift,
+                    double *work);
 
 #ifdef __cplusplus
 }
