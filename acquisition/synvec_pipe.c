@@ -22,6 +22,7 @@ struct synvec_pipe {
     acq_key *key;
     acq_angle *ang;
     synvec_extract *ex;
+    acq_despike *ds;              /* NULL: no despiking */
     size_t norder;
     double *scratch;              /* nchan * scap, calibrated copies */
     const double **xc;            /* nchan: where each channel's samples are this block */
@@ -55,6 +56,7 @@ synvec_pipe *synvec_pipe_free(synvec_pipe *p)
     acq_key_free(p->key);
     acq_angle_free(p->ang);
     synvec_extract_free(p->ex);
+    acq_despike_free(p->ds);
     amb_free(p->scratch);
     amb_free(p->edges);
     amb_free(p->knots);
@@ -184,6 +186,16 @@ int synvec_pipe_create(const synvec_pipe_params *par, const acq_map *map,
                          "orders", sv.npts, sv.norder);
         goto fail;
     }
+    if (!par->no_despike) {
+        acq_despike_params dp = { par->despike_sigma };
+        if ((rc = acq_despike_create(&dp, nchan, info->fs_hz, &p->ds)) != AMB_OK) {
+            if (rc == AMB_EINPUT)
+                amb_diag_set(diag, 0, 0, "glitch threshold %g sigma is not usable; "
+                             "expected a number >= 3", par->despike_sigma);
+            goto fail;
+        }
+    }
+    p->st.despike = p->ds != NULL;
     p->norder = sv.norder ? sv.norder : 4;
     *out = p;
     return AMB_OK;
@@ -223,6 +235,20 @@ static int take_knots(synvec_pipe *p, size_t *nk)
     }
 }
 
+/* The end of a segment: what the despiker still holds goes to the extractor, with the
+ * nk knots given. Nothing to do without despiking. */
+static int flush_despiked(synvec_pipe *p, const acq_angle_knot *k, size_t nk,
+                          synvec_list *out, amb_diag *diag)
+{
+    if (!p->ds)
+        return AMB_OK;
+    acq_despike_out o;
+    int rc = acq_despike_break(p->ds, &o);
+    if (rc == AMB_OK)
+        rc = synvec_extract_feedv(p->ex, o.x, o.n, o.first, o.t0, k, nk, out, diag);
+    return rc;
+}
+
 int synvec_pipe_feed(synvec_pipe *p, const acq_block *b, synvec_list *out, amb_diag *diag)
 {
     int rc;
@@ -234,6 +260,8 @@ int synvec_pipe_feed(synvec_pipe *p, const acq_block *b, synvec_list *out, amb_d
         return AMB_OK;
     if (p->started && (b->first != p->next || b->gap_before)) {
         p->st.ngap++;
+        if ((rc = flush_despiked(p, NULL, 0, out, diag)) != AMB_OK)
+            return rc;
         if ((rc = acq_angle_break(p->ang)) != AMB_OK)
             return rc;
     }
@@ -297,7 +325,13 @@ int synvec_pipe_feed(synvec_pipe *p, const acq_block *b, synvec_list *out, amb_d
     size_t nk;
     if ((rc = take_knots(p, &nk)) != AMB_OK)
         return rc;
-    return synvec_extract_feedv(p->ex, p->xc, n, b->first, b->t0, p->knots, nk, out, diag);
+    if (!p->ds)
+        return synvec_extract_feedv(p->ex, p->xc, n, b->first, b->t0, p->knots, nk, out,
+                                    diag);
+    acq_despike_out o;
+    if ((rc = acq_despike_feed(p->ds, p->xc, n, b->first, b->t0, &o)) != AMB_OK)
+        return rc;
+    return synvec_extract_feedv(p->ex, o.x, o.n, o.first, o.t0, p->knots, nk, out, diag);
 }
 
 int synvec_pipe_finish(synvec_pipe *p, synvec_list *out, amb_diag *diag)
@@ -306,6 +340,8 @@ int synvec_pipe_finish(synvec_pipe *p, synvec_list *out, amb_diag *diag)
     size_t nk = 0;
     if (rc == AMB_OK)
         rc = take_knots(p, &nk);
+    if (rc == AMB_OK && p->ds && (rc = flush_despiked(p, p->knots, nk, out, diag)) == AMB_OK)
+        nk = 0;                                        /* the knots went with the samples */
     if (rc == AMB_OK)
         rc = synvec_extract_finish(p->ex, p->knots, nk, out, diag);
     if (rc != AMB_OK)
@@ -342,6 +378,19 @@ void synvec_pipe_stats_get(const synvec_pipe *p, synvec_pipe_stats *st)
     *st = p->st;
     acq_angle_stats_get(p->ang, &st->angle);
     synvec_extract_stats_get(p->ex, &st->sv);
+    if (p->ds)
+        acq_despike_stats_get(p->ds, &st->spikes);
+}
+
+const acq_despike_event *synvec_pipe_spikes(const synvec_pipe *p, size_t *n)
+{
+    *n = 0;
+    return p->ds ? acq_despike_events(p->ds, n) : NULL;
+}
+
+long long synvec_pipe_spike_count(const synvec_pipe *p, size_t c)
+{
+    return p->ds ? acq_despike_count(p->ds, c) : 0;
 }
 
 const acq_key_fault *synvec_pipe_faults(const synvec_pipe *p, size_t *n)

@@ -12,7 +12,10 @@
  * The angle comes from the map's key channel (acq_key + acq_angle key mode: edges
  * smoothed, key faults repaired or dropped) if it has one, else from its speed channel (speed mode: phases arbitrary, l.zero_arbitrary = 1),
  * else it is an error. Station channels are calibrated with the map's polynomials
- * before anything else; other tracked channels pass as delivered (SI).
+ * before anything else; other tracked channels pass as delivered (SI). Then every
+ * tracked channel goes through acq_despike (isolated glitch samples replaced by what
+ * their neighbours predict, counted and listed; clean samples untouched) unless
+ * no_despike: the vectors lag the blocks by up to ACQ_DESPIKE_CHUNK + 4 samples more.
  */
 #ifndef SYNVEC_PIPE_H
 #define SYNVEC_PIPE_H
@@ -20,6 +23,7 @@
 #include <stddef.h>
 
 #include "acq_angle.h"
+#include "acq_despike.h"
 #include "acq_map.h"
 #include "acq_source.h"
 #include "amb_base.h"
@@ -42,6 +46,8 @@ typedef struct synvec_pipe_params {
                                    channel */
     double key_window;          /* revolutions each side of a mark in the key fit (a live
                                    display wants few: less delay); 0: 150 */
+    int no_despike;             /* 1: pass glitch samples to the extractor as they are */
+    double despike_sigma;       /* glitch threshold in robust sigmas (acq_despike.h); 0: 9 */
 } synvec_pipe_params;
 
 typedef struct synvec_pipe_stats {
@@ -50,6 +56,8 @@ typedef struct synvec_pipe_stats {
     double key_min, key_max;    /* V, range of the key signal seen (NaN without a key) */
     long long nsamp;            /* samples per channel fed */
     long long ngap;             /* blocks that did not continue the previous one */
+    int despike;                /* 1: the tracked channels were despiked */
+    acq_despike_stats spikes;   /* glitch samples replaced (all 0 without despiking) */
 } synvec_pipe_stats;
 
 typedef struct synvec_pipe synvec_pipe;   /* opaque */
@@ -74,6 +82,11 @@ int synvec_pipe_finish(synvec_pipe *p, synvec_list *out, amb_diag *diag);
 void synvec_pipe_stats_get(const synvec_pipe *p, synvec_pipe_stats *st);
 /* The key faults listed so far (acq_keyfit.h), *n of them (NULL/0 without a key). */
 const acq_key_fault *synvec_pipe_faults(const synvec_pipe *p, size_t *n);
+/* The glitch samples replaced so far, the first ACQ_DESPIKE_LIST of them (*n; NULL/0
+ * without despiking); their chan is the tracked channel's index. */
+const acq_despike_event *synvec_pipe_spikes(const synvec_pipe *p, size_t *n);
+/* Glitch samples replaced in tracked channel c. */
+long long synvec_pipe_spike_count(const synvec_pipe *p, size_t c);
 /* What tracked channel c is after calibration (ACQ_Q_LENGTH for station channels). */
 acq_quantity synvec_pipe_quantity(const synvec_pipe *p, size_t c);
 

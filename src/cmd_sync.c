@@ -17,7 +17,7 @@
 const char cmd_sync_help[] =
     "usage: ambkit sync RIG LOG [--revs N] [--orders LIST] [--channels LIST] [--points N]\n"
     "                   [--slow-roll SPEED] [--no-key] [--max-speed SPEED] [--lag]\n"
-    "                   [--orbit] [--csv FILE [--force]] [--json]\n"
+    "                   [--orbit] [--despike on|off|SIGMA] [--csv FILE [--force]] [--json]\n"
     "\n"
     "Synchronous vectors of the rig log LOG (.csv, .mat or .amb) read with the rig\n"
     "description RIG (.yaml): an amplitude-phase-time (APHT) table with, for every N\n"
@@ -42,6 +42,11 @@ const char cmd_sync_help[] =
     "Key faults are data: a spurious pulse or a double trigger is dropped, a missed\n"
     "pulse re-inserted from the fit, each listed with its time; only a log with no\n"
     "consistent key left is bad input (docs/signals.md).\n"
+    "Glitches are data too: an isolated sample that no smooth signal explains (an A/D\n"
+    "spike beyond 9 robust sigmas of the residual of a local cubic through its four\n"
+    "neighbours) is replaced by that cubic before the extraction, and the 'glitches' line\n"
+    "lists each with its time, channel and size; clean samples pass bit for bit. A spike\n"
+    "below the threshold, or one wider than a sample, is not caught (docs/signals.md).\n"
     "\n"
     QTY_SPEED_HELP "\n"
     "options:\n"
@@ -56,6 +61,9 @@ const char cmd_sync_help[] =
     "                    an extra pulse (a fault; rad/s or 30000rpm; default: 8 samples\n"
     "                    per revolution)\n"
     "  --lag             print phases as lags (-arg X), labelled so\n"
+    "  --despike on|off|SIGMA  replace isolated glitch samples (default on, 9 robust\n"
+    "                    sigmas; a number sets the threshold); off: extract the samples\n"
+    "                    as logged\n"
     "  --orbit           also, for each station with x and y, the orbit ellipse of each\n"
     "                    order: semi-axes (um), inclination of the major axis from +x\n"
     "                    (deg) and precession (forward: with the rotation); the JSON has\n"
@@ -67,7 +75,8 @@ const char cmd_sync_help[] =
     "\n"
     "examples:\n"
     "  ambkit sync samples/bath-rig.yaml samples/balance-ref-2400rpm.amb --orders 1,2\n"
-    "  ambkit sync samples/bath-rig.yaml samples/runup-kp15900.amb --revs 10 --slow-roll 2000rpm --csv apht.csv\n";
+    "  ambkit sync samples/bath-rig.yaml samples/runup-kp15900.amb --revs 10 --slow-roll 2000rpm --csv apht.csv\n"
+    "  ambkit sync samples/heavy-rig.yaml samples/heavy-runup-kp11000.amb --despike off\n";
 
 #define RPM (60.0 / (2.0 * M_PI))
 #define DEG (180.0 / M_PI)
@@ -103,6 +112,7 @@ static void print_table(FILE *f, const sync_opts *o, const sig_run *r, const cha
     fprintf(f, "revs      %lld used, %lld dropped, %lld in incomplete averages\n",
             r->st.sv.nrev_used, r->st.sv.nrev_dropped, r->st.sv.nrev_partial);
     key_faults_print(f, "", &r->kf);
+    glitches_print(f, "", &r->gl);
     if (srnote[0])
         fprintf(f, "slow roll %s\n", srnote);
     if (l->zero_arbitrary)
@@ -326,6 +336,8 @@ static json_t *sync_json(const sync_opts *o, const sig_run *r, const char *logp,
                         "incomplete", (json_int_t)r->st.sv.nrev_partial));
     json_t *kf = key_faults_json(&r->kf);
     json_object_set_new(j, "key_faults", kf ? kf : json_null());
+    json_t *gl = glitches_json(&r->gl);
+    json_object_set_new(j, "glitches", gl ? gl : json_null());
     if (ref) {
         json_t *s = json_pack("{s:f, s:f}", "speed_rad_per_s", sr_speed, "speed_rpm",
                               sr_speed * RPM);
@@ -355,7 +367,7 @@ static json_t *sync_json(const sync_opts *o, const sig_run *r, const char *logp,
 }
 
 enum { O_REVS = 256, O_ORDERS, O_CHANNELS, O_POINTS, O_SLOW, O_NOKEY, O_MAXSPEED, O_LAG,
-       O_CSV, O_FORCE, O_JSON, O_ORBIT };
+       O_CSV, O_FORCE, O_JSON, O_ORBIT, O_DESPIKE };
 
 static int parse(int argc, char **argv, const amb_env *env, sync_opts *o, const char **rigp,
                  const char **logp)
@@ -373,6 +385,7 @@ static int parse(int argc, char **argv, const amb_env *env, sync_opts *o, const 
         { "force", no_argument, NULL, O_FORCE },
         { "json", no_argument, NULL, O_JSON },
         { "orbit", no_argument, NULL, O_ORBIT },
+        { "despike", required_argument, NULL, O_DESPIKE },
         { NULL, 0, NULL, 0 },
     };
     char err[200];
@@ -421,6 +434,10 @@ static int parse(int argc, char **argv, const amb_env *env, sync_opts *o, const 
         case O_FORCE: o->force = 1; break;
         case O_JSON: o->json = 1; break;
         case O_ORBIT: o->orbit = 1; break;
+        case O_DESPIKE:
+            if (sig_parse_despike(optarg, &o->pp, err, sizeof err) != 0)
+                return amb_env_usage(env, "sync", "--despike: %s", err);
+            break;
         default:
             if (optopt)
                 return amb_env_usage(env, "sync", "option '%s' needs a value", argv[optind - 1]);

@@ -59,6 +59,8 @@ int sig_run_log(const char *rigp, const char *logp, const synvec_pipe_params *pp
     synvec_pipe_stats_get(p, &r->st);
     if (key_faults_from_pipe(&r->kf, p) != AMB_OK && rc == AMB_OK)
         rc = AMB_ENOMEM;
+    if (glitches_from_pipe(&r->gl, p, &r->l, pp->despike_sigma) != AMB_OK && rc == AMB_OK)
+        rc = AMB_ENOMEM;
 done:
     synvec_pipe_free(p);
     acq_block_release(&b);
@@ -71,8 +73,29 @@ void sig_run_release(sig_run *r)
     rig_free(r->rig);
     synvec_list_release(&r->l);
     key_faults_release(&r->kf);
+    glitches_release(&r->gl);
     free(r->qty);
     memset(r, 0, sizeof *r);
+}
+
+int sig_parse_despike(const char *arg, synvec_pipe_params *pp, char *err, size_t errlen)
+{
+    char *end;
+    double v = strtod(arg, &end);
+    if (strcmp(arg, "on") == 0) {
+        pp->no_despike = 0;
+        pp->despike_sigma = 0;
+    } else if (strcmp(arg, "off") == 0) {
+        pp->no_despike = 1;
+    } else if (end != arg && *end == 0 && v >= 3 && v <= 1e6) {
+        pp->no_despike = 0;
+        pp->despike_sigma = v;
+    } else {
+        snprintf(err, errlen, "'%s': expected on, off or a threshold in robust sigmas >= 3",
+                 arg);
+        return -1;
+    }
+    return 0;
 }
 
 const char *sig_unit(acq_quantity q, double *factor)

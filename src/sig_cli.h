@@ -7,6 +7,7 @@
 
 #include "acq_source.h"
 #include "amb_base.h"
+#include "glitches.h"
 #include "key_faults.h"
 #include "rig.h"
 #include "synvec.h"
@@ -18,6 +19,7 @@ typedef struct sig_run {
     synvec_list l;             /* the vector sets (owned) */
     synvec_pipe_stats st;
     key_faults kf;             /* the key's faults and scatter (owned) */
+    glitches gl;               /* glitch samples replaced (owned) */
     acq_quantity *qty;         /* l.nchan: what each channel is after calibration */
     double fs_hz;
     long long nsamp;           /* samples per channel read */
@@ -31,6 +33,9 @@ typedef struct sig_run {
 int sig_run_log(const char *rigp, const char *logp, const synvec_pipe_params *pp,
                 sig_run *r, amb_diag *d);
 void sig_run_release(sig_run *r);
+
+/* "--despike on|off|SIGMA" into pp (no_despike, despike_sigma). 0 or -1 with err. */
+int sig_parse_despike(const char *arg, synvec_pipe_params *pp, char *err, size_t errlen);
 
 /* Display unit of a channel: "um" (factor 1e6) for lengths, else its SI unit. */
 const char *sig_unit(acq_quantity q, double *factor);

@@ -1,0 +1,332 @@
+/* acq_despike.c - isolated glitch samples: cubic-prediction residuals screened per chunk,
+ * a robust scale where needed, replacement by the prediction (acq_despike.h). */
+#include "acq_despike.h"
+
+#include <math.h>
+#include <string.h>
+
+#define MIN_CHUNK 32       /* residuals a chunk needs for a scale; shorter ones pass */
+#define NEIGH_SIGMA 5.0    /* neighbours of a glitch: within this many s ... */
+#define NEIGH_FRAC 0.25    /* ... and this fraction of the glitch's residual */
+#define MAD_SIGMA 1.4826   /* sigma / median|z| of a Gaussian */
+#define MEAN_SIGMA 1.2533  /* sigma / mean|z| of a Gaussian */
+#define REL_FLOOR 1e-6     /* s >= this times max|x|: float32 storage resolves 6e-8 */
+
+struct acq_despike {
+    double thr;             /* robust sigmas */
+    size_t nchan;
+    double fs;              /* Hz */
+    /* buf[c * cap + i] is sample base + i of channel c, i < len; [0, dec) decided,
+     * [0, outp) handed out; the segment began at sample seg0 */
+    double *buf;
+    size_t cap, len, dec, outp;
+    long long base, seg0, next;
+    int started, newseg;
+    double T0;              /* s, time of sample F0 (the first feed) */
+    long long F0;
+    double *r, *sc;         /* ACQ_DESPIKE_CHUNK residuals and their sorted copy */
+    const double **xo;      /* nchan output pointers */
+    long long *count;       /* nchan glitches per channel */
+    acq_despike_event *ev;  /* up to ACQ_DESPIKE_LIST */
+    size_t nev, evcap;
+    acq_despike_stats st;
+};
+
+int acq_despike_create(const acq_despike_params *p, size_t nchan, double fs_hz,
+                       acq_despike **out)
+{
+    *out = NULL;
+    double thr = p && p->threshold != 0 ? p->threshold : 9.0;
+    if (nchan == 0 || !(fs_hz > 0) || !isfinite(fs_hz) || !(thr >= 3) || !isfinite(thr))
+        return AMB_EINPUT;
+    acq_despike *d = amb_calloc(1, sizeof *d);
+    if (!d)
+        return AMB_ENOMEM;
+    d->thr = thr;
+    d->nchan = nchan;
+    d->fs = fs_hz;
+    d->r = amb_alloc(ACQ_DESPIKE_CHUNK, sizeof *d->r);
+    d->sc = amb_alloc(ACQ_DESPIKE_CHUNK, sizeof *d->sc);
+    d->xo = amb_calloc(nchan, sizeof *d->xo);
+    d->count = amb_calloc(nchan, sizeof *d->count);
+    if (!d->r || !d->sc || !d->xo || !d->count) {
+        acq_despike_free(d);
+        return AMB_ENOMEM;
+    }
+    *out = d;
+    return AMB_OK;
+}
+
+acq_despike *acq_despike_free(acq_despike *d)
+{
+    if (!d)
+        return NULL;
+    amb_free(d->buf);
+    amb_free(d->r);
+    amb_free(d->sc);
+    amb_free(d->xo);
+    amb_free(d->count);
+    amb_free(d->ev);
+    amb_free(d);
+    return NULL;
+}
+
+/* x_i minus the cubic through x_{i-2}, x_{i-1}, x_{i+1}, x_{i+2} at i (the header). */
+static inline double resid(const double *x)
+{
+    return x[0] - (4.0 * (x[-1] + x[1]) - (x[-2] + x[2])) / 6.0;
+}
+
+/* The k-th smallest of a[0..n-1] (Hoare's selection; a is reordered). */
+static double kth(double *a, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        double piv = a[lo + (hi - lo) / 2];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < piv)
+                i++;
+            while (a[j] > piv)
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i] = a[j];
+                a[j] = t;
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            break;
+    }
+    return a[k];
+}
+
+/* The robust scale of the m residuals r of x[lo..lo+m-1] (the header's formula). */
+static double scale(acq_despike *d, const double *x, const double *r, size_t m)
+{
+    double xmax = 0, q = INFINITY;
+    for (size_t j = 0; j < m; j++) {
+        d->sc[j] = fabs(r[j]);
+        double ax = fabs(x[j]), dx = fabs(x[j] - x[j - 1]);
+        if (ax > xmax)
+            xmax = ax;
+        if (dx > 0 && dx < q)
+            q = dx;
+    }
+    double s = MAD_SIGMA * kth(d->sc, m, m / 2), sum = 0;
+    size_t nb = 0;
+    for (size_t j = 0; j < m; j++)
+        if (fabs(r[j]) <= d->thr * s) {
+            sum += fabs(r[j]);
+            nb++;
+        }
+    if (nb > 0 && MEAN_SIGMA * sum / (double)nb > s)
+        s = MEAN_SIGMA * sum / (double)nb;
+    if (isfinite(q) && q > s)
+        s = q;
+    return fmax(s, REL_FLOOR * xmax);
+}
+
+/* Is x[0] a glitch against scale s? Then its prediction is in *pred. x[-4..4] exist. */
+static int glitch(const double *x, double s, double thr, double *pred, double *res)
+{
+    double r0 = resid(x);
+    if (!(fabs(r0) > thr * s))
+        return 0;
+    double w[9];
+    memcpy(w, x - 4, sizeof w);
+    w[4] = x[0] - r0;
+    double lim = fmin(NEIGH_SIGMA * s, NEIGH_FRAC * fabs(r0));
+    static const int nb[4] = { 2, 3, 5, 6 };
+    for (int k = 0; k < 4; k++)
+        if (!(fabs(resid(w + nb[k])) <= lim))
+            return 0;
+    *pred = w[4];
+    *res = r0;
+    return 1;
+}
+
+static int record(acq_despike *d, size_t c, long long idx, double size)
+{
+    d->count[c]++;
+    d->st.nspike++;
+    if (d->nev >= ACQ_DESPIKE_LIST)
+        return AMB_OK;
+    if (d->nev == d->evcap) {
+        size_t cap = d->evcap ? 2 * d->evcap : 16;
+        acq_despike_event *e = amb_realloc(d->ev, cap, sizeof *e);
+        if (!e)
+            return AMB_ENOMEM;
+        d->ev = e;
+        d->evcap = cap;
+    }
+    d->ev[d->nev++] = (acq_despike_event){ d->T0 + (double)(idx - d->F0) / d->fs, c, size };
+    return AMB_OK;
+}
+
+/* Decide buffer samples [a, b) of channel c; the segment ends at len if final, and the
+ * buffer holds at least four samples past b otherwise. */
+static int chunk(acq_despike *d, size_t c, size_t a, size_t b)
+{
+    double *x = d->buf + c * d->cap;
+    const long long sb = d->seg0 - d->base;           /* segment start, buffer index */
+    long long lo = (long long)a > sb + 2 ? (long long)a : sb + 2;
+    long long hi = (long long)b < (long long)d->len - 2 ? (long long)b : (long long)d->len - 2;
+    if (hi - lo < MIN_CHUNK)
+        return AMB_OK;
+    const size_t m = (size_t)(hi - lo);
+    const double *xl = x + lo;
+    double *r = d->r, sum = 0, mx = 0;
+    for (size_t j = 0; j < m; j++) {
+        double v = fabs(resid(xl + j));
+        r[j] = v;
+        sum += v;
+        mx = v > mx ? v : mx;
+    }
+    d->st.nchunk++;
+    if (!(mx > ACQ_DESPIKE_SCREEN * sum / (double)m))
+        return AMB_OK;                                /* also a chunk with a NaN */
+    d->st.nexam++;
+    double s = scale(d, xl, r, m);
+    long long j0 = lo > sb + 4 ? lo : sb + 4, j1 = hi < (long long)d->len - 4 ? hi
+                                                  : (long long)d->len - 4;
+    for (long long j = j0; j < j1; j++) {
+        double p, res;
+        if (!(r[j - lo] > d->thr * s) || !glitch(x + j, s, d->thr, &p, &res))
+            continue;
+        x[j] = p;
+        int rc = record(d, c, d->base + j, res);
+        if (rc != AMB_OK)
+            return rc;
+    }
+    return AMB_OK;
+}
+
+/* Decide every whole chunk the buffer allows (all that is left if final). */
+static int decide(acq_despike *d, int final)
+{
+    while (d->dec < d->len) {
+        size_t b = d->dec + ACQ_DESPIKE_CHUNK;
+        if (b + 4 > d->len) {
+            if (!final)
+                break;
+            if (b > d->len)
+                b = d->len;
+        }
+        for (size_t c = 0; c < d->nchan; c++) {
+            int rc = chunk(d, c, d->dec, b);
+            if (rc != AMB_OK)
+                return rc;
+        }
+        d->dec = b;
+    }
+    return AMB_OK;
+}
+
+static void hand_out(acq_despike *d, acq_despike_out *out)
+{
+    for (size_t c = 0; c < d->nchan; c++)
+        d->xo[c] = d->buf ? d->buf + c * d->cap + d->outp : NULL;
+    out->x = d->xo;
+    out->n = d->dec - d->outp;
+    out->first = d->base + (long long)d->outp;
+    out->t0 = d->T0 + (double)(out->first - d->F0) / d->fs;
+    d->outp = d->dec;
+}
+
+/* Room for n more samples: drop what was handed out (but the four samples the next
+ * residuals look back at), then grow. */
+static int make_room(acq_despike *d, size_t n)
+{
+    size_t drop = d->outp > 4 ? d->outp - 4 : 0;
+    if (drop > 0) {
+        for (size_t c = 0; c < d->nchan; c++)
+            memmove(d->buf + c * d->cap, d->buf + c * d->cap + drop,
+                    (d->len - drop) * sizeof *d->buf);
+        d->len -= drop;
+        d->dec -= drop;
+        d->outp -= drop;
+        d->base += (long long)drop;
+    }
+    if (d->len + n <= d->cap)
+        return AMB_OK;
+    size_t cap = d->len + n + ACQ_DESPIKE_CHUNK + 8;
+    if (cap < 2 * d->cap)
+        cap = 2 * d->cap;
+    if (d->nchan > (size_t)-1 / cap)
+        return AMB_ENOMEM;
+    double *nb = amb_alloc(d->nchan * cap, sizeof *nb);
+    if (!nb)
+        return AMB_ENOMEM;
+    for (size_t c = 0; c < d->nchan && d->buf; c++)
+        memcpy(nb + c * cap, d->buf + c * d->cap, d->len * sizeof *nb);
+    amb_free(d->buf);
+    d->buf = nb;
+    d->cap = cap;
+    return AMB_OK;
+}
+
+int acq_despike_feed(acq_despike *d, const double *const *xc, size_t n, long long first,
+                     double t0, acq_despike_out *out)
+{
+    if (n > 0) {
+        if (!d->started) {
+            d->started = 1;
+            d->T0 = t0;
+            d->F0 = first;
+            d->newseg = 1;
+        }
+        if (d->newseg || first != d->next) {          /* a new segment */
+            d->len = d->dec = d->outp = 0;
+            d->base = d->seg0 = first;
+            d->newseg = 0;
+        }
+        int rc = make_room(d, n);
+        if (rc != AMB_OK) {
+            out->n = 0;
+            return rc;
+        }
+        for (size_t c = 0; c < d->nchan; c++)
+            memcpy(d->buf + c * d->cap + d->len, xc[c], n * sizeof *d->buf);
+        d->len += n;
+        d->next = first + (long long)n;
+        if ((rc = decide(d, 0)) != AMB_OK) {
+            out->n = 0;
+            return rc;
+        }
+    }
+    hand_out(d, out);
+    return AMB_OK;
+}
+
+int acq_despike_break(acq_despike *d, acq_despike_out *out)
+{
+    int rc = decide(d, 1);
+    hand_out(d, out);
+    d->newseg = 1;
+    return rc;
+}
+
+void acq_despike_stats_get(const acq_despike *d, acq_despike_stats *st)
+{
+    *st = d->st;
+}
+
+long long acq_despike_count(const acq_despike *d, size_t c)
+{
+    return c < d->nchan ? d->count[c] : 0;
+}
+
+const acq_despike_event *acq_despike_events(const acq_despike *d, size_t *n)
+{
+    *n = d->nev;
+    return d->ev;
+}

@@ -1,0 +1,110 @@
+/* acq_despike.h - isolated glitch samples found and replaced, streaming, per channel.
+ *
+ * A real rig's A/D records single-sample spikes (EMI, a probe cable): one sample off by
+ * far more than the noise, its neighbours on the smooth signal. The synchronous
+ * extraction averages and does not reject, so one 1 mm spike in a 20-revolution vector
+ * moves its 1X by about 14 times the noise's effect (docs/simulate.md). This stage finds
+ * such samples and replaces each by what its neighbours predict:
+ *
+ *   r_i = x_i - p_i,   p_i = (4 (x_{i-1} + x_{i+1}) - (x_{i-2} + x_{i+2})) / 6
+ *
+ * (p_i: the cubic through the four neighbours, evaluated at i; exact for any cubic, so
+ * DC, offsets, gravity and ramps give r = 0, and a sine of w rad per sample gives
+ * r = (1 - 4/3 cos w + 1/3 cos 2w) x ~ w^4/12 x: 7.7e-4 of a 1X at 24 samples per
+ * revolution). The residuals are screened in chunks of ACQ_DESPIKE_CHUNK samples (on
+ * the segment's own sample grid, so the result does not depend on the block size): a
+ * chunk whose largest |r| is below ACQ_DESPIKE_SCREEN times its mean |r| cannot hold a
+ * spike and is passed untouched. In the other chunks the scale is robust,
+ *
+ *   s = max(1.4826 median|r|, 1.2533 mean of the |r| below the threshold,
+ *           the data's resolution (smallest non-zero step), 1e-6 max|x|),
+ *
+ * and a sample is a glitch if |r_i| > threshold * s (default 9) and it is isolated: with
+ * x_i replaced by p_i, the residuals of its four neighbours are all within
+ * min(5 s, |r_i| / 4). A step (a run's start, a rub), a kink or a burst changes
+ * the neighbours' residuals too (a step of height H leaves H/6 next to the H/2 it
+ * puts at the sample: more than a quarter of it) and is left alone. Whatever is not a
+ * glitch is not touched: samples come out bit for bit as they went in.
+ *
+ * What it cannot catch: a spike smaller than the threshold (about 12.5 noise sigmas,
+ * whose effect on a vector is below the noise's own), a glitch wider than one sample,
+ * two glitches within four samples of each other, and the first and last four samples
+ * of a segment.
+ *
+ * The decision on a sample needs the rest of its chunk and four samples more: samples
+ * come out up to ACQ_DESPIKE_CHUNK + 4 samples later than they went in. Call
+ * acq_despike_break at the end of the data and before a block that does not continue
+ * the previous one: it hands out what is left of the segment.
+ *
+ *   acq_despike *d; acq_despike_create(&par, nchan, fs, &d);
+ *   per block: acq_despike_feed(d, xc, n, first, t0, &out);  ... use out ...
+ *   at a gap or the end: acq_despike_break(d, &out);          ... use out ...
+ *   d = acq_despike_free(d);
+ */
+#ifndef ACQ_DESPIKE_H
+#define ACQ_DESPIKE_H
+
+#include <stddef.h>
+
+#include "amb_base.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define ACQ_DESPIKE_CHUNK 512     /* samples per screening chunk */
+#define ACQ_DESPIKE_SCREEN 5.0    /* max|r| / mean|r| above which a chunk is examined */
+#define ACQ_DESPIKE_LIST 1000     /* glitches listed with their times (all are counted) */
+
+typedef struct acq_despike_params {
+    double threshold;   /* robust sigmas of the residual r; 0: 9 */
+} acq_despike_params;
+
+typedef struct acq_despike_event {
+    double t;           /* s, time of the sample (the clock of the first feed) */
+    size_t chan;        /* channel index, 0..nchan-1 */
+    double size;        /* the sample minus its prediction, in the channel's unit (SI) */
+} acq_despike_event;
+
+typedef struct acq_despike_stats {
+    long long nspike;   /* samples replaced, all channels */
+    long long nexam;    /* chunks whose screening called for the robust test */
+    long long nchunk;   /* chunks screened, all channels */
+} acq_despike_stats;
+
+/* The samples handed out by a call: channel c's n samples at x[c], the first being
+ * sample `first` of the log at time t0 (s). The pointers are valid until the next call. */
+typedef struct acq_despike_out {
+    const double *const *x;
+    size_t n;
+    long long first;
+    double t0;
+} acq_despike_out;
+
+typedef struct acq_despike acq_despike;   /* opaque */
+
+/* nchan channels at fs_hz. AMB_OK, AMB_ENOMEM, AMB_EINPUT (nchan 0, fs not > 0, a
+ * threshold not finite or below 3). */
+int acq_despike_create(const acq_despike_params *p, size_t nchan, double fs_hz,
+                       acq_despike **out);
+acq_despike *acq_despike_free(acq_despike *d);   /* NULL allowed */
+
+/* n samples of each channel, xc[c][0..n-1], the first being sample `first` at t0 (s).
+ * A block that does not continue the previous one starts a new segment (call
+ * acq_despike_break first, or the old segment's last samples are lost). The samples
+ * decided so far come out in *out. AMB_OK, AMB_ENOMEM. */
+int acq_despike_feed(acq_despike *d, const double *const *xc, size_t n, long long first,
+                     double t0, acq_despike_out *out);
+/* End of a segment: its remaining samples are decided and come out in *out. AMB_OK. */
+int acq_despike_break(acq_despike *d, acq_despike_out *out);
+
+void acq_despike_stats_get(const acq_despike *d, acq_despike_stats *st);
+/* Glitches replaced in channel c (0 if c is out of range). */
+long long acq_despike_count(const acq_despike *d, size_t c);
+/* The first ACQ_DESPIKE_LIST glitches in the order found, *n of them. */
+const acq_despike_event *acq_despike_events(const acq_despike *d, size_t *n);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
