@@ -74,7 +74,7 @@ acq_despike *acq_despike_free(acq_despike *d)
 /* x_i minus the cubic through x_{i-2}, x_{i-1}, x_{i+1}, x_{i+2} at i (the header). */
 static inline double resid(const double *x)
 {
-    return x[0] - (4.0 * (x[-1] + x[1]) - (x[-2] + x[2])) / 6.0;
+    return x[0] - (4.0 * (x[-1] + x[1]) - (x[-2] + x[2])) * (1.0 / 6.0);
 }
 
 /* The k-th smallest of a[0..n-1] (Hoare's selection; a is reordered). */
@@ -196,14 +196,14 @@ static int chunk(acq_despike *d, size_t c, size_t a, size_t b)
         return AMB_OK;                                /* also a chunk with a NaN */
     d->st.nexam++;
     double s = scale(d, xl, r, m);
-    long long j0 = lo > sb + 4 ? lo : sb + 4, j1 = hi < (long long)d->len - 4 ? hi
+    long long i0 = lo > sb + 4 ? lo : sb + 4, i1 = hi < (long long)d->len - 4 ? hi
                                                   : (long long)d->len - 4;
-    for (long long j = j0; j < j1; j++) {
+    for (long long i = i0; i < i1; i++) {
         double p, res;
-        if (!(r[j - lo] > d->thr * s) || !glitch(x + j, s, d->thr, &p, &res))
+        if (!(r[i - lo] > d->thr * s) || !glitch(x + i, s, d->thr, &p, &res))
             continue;
-        x[j] = p;
-        int rc = record(d, c, d->base + j, res);
+        x[i] = p;
+        int rc = record(d, c, d->base + i, res);
         if (rc != AMB_OK)
             return rc;
     }
