@@ -5,12 +5,14 @@
 #include <math.h>
 #include <string.h>
 
+#define LOOK 8             /* samples a decision looks at either side */
 #define MIN_CHUNK 32       /* residuals a chunk needs for a scale; shorter ones pass */
 #define NEIGH_SIGMA 5.0    /* neighbours of a glitch: within this many s ... */
-#define NEIGH_FRAC 0.25    /* ... and this fraction of the glitch's residual */
+#define NEIGH_FRAC 0.1     /* ... and this fraction of the glitch's residual */
 #define MAD_SIGMA 1.4826   /* sigma / median|z| of a Gaussian */
 #define MEAN_SIGMA 1.2533  /* sigma / mean|z| of a Gaussian */
 #define REL_FLOOR 1e-6     /* s >= this times max|x|: float32 storage resolves 6e-8 */
+#define ROUND_REL 1e-12    /* |r| below this times max|x| is the rounding of doubles */
 
 struct acq_despike {
     double thr;             /* robust sigmas */
@@ -36,7 +38,7 @@ int acq_despike_create(const acq_despike_params *p, size_t nchan, double fs_hz,
                        acq_despike **out)
 {
     *out = NULL;
-    double thr = p && p->threshold != 0 ? p->threshold : 9.0;
+    double thr = p && p->threshold != 0 ? p->threshold : ACQ_DESPIKE_SIGMA;
     if (nchan == 0 || !(fs_hz > 0) || !isfinite(fs_hz) || !(thr >= 3) || !isfinite(thr))
         return AMB_EINPUT;
     acq_despike *d = amb_calloc(1, sizeof *d);
@@ -109,23 +111,24 @@ static double kth(double *a, size_t n, size_t k)
     return a[k];
 }
 
-/* The robust scale of the m residuals r of x[lo..lo+m-1] (the header's formula). */
+/* The robust scale of the m residuals |r| of x[0..m-1] (the header's formula). */
 static double scale(acq_despike *d, const double *x, const double *r, size_t m)
 {
     double xmax = 0, q = INFINITY;
     for (size_t j = 0; j < m; j++) {
-        d->sc[j] = fabs(r[j]);
-        double ax = fabs(x[j]), dx = fabs(x[j] - x[j - 1]);
+        d->sc[j] = r[j];
+        double ax = fabs(x[j]);
         if (ax > xmax)
             xmax = ax;
-        if (dx > 0 && dx < q)
-            q = dx;
     }
+    for (size_t j = 0; j < m; j++)        /* quantised data: r a multiple of step/6 (above */
+        if (r[j] > ROUND_REL * xmax && r[j] < q)             /* the rounding of x's digits) */
+            q = r[j];
     double s = MAD_SIGMA * kth(d->sc, m, m / 2), sum = 0;
     size_t nb = 0;
     for (size_t j = 0; j < m; j++)
-        if (fabs(r[j]) <= d->thr * s) {
-            sum += fabs(r[j]);
+        if (r[j] <= d->thr * s) {
+            sum += r[j];
             nb++;
         }
     if (nb > 0 && MEAN_SIGMA * sum / (double)nb > s)
@@ -135,21 +138,27 @@ static double scale(acq_despike *d, const double *x, const double *r, size_t m)
     return fmax(s, REL_FLOOR * xmax);
 }
 
-/* Is x[0] a glitch against scale s? Then its prediction is in *pred. x[-4..4] exist. */
+/* Is x[0] a glitch against scale s? Then its prediction is in *pred and its residual in
+ * *res. x[-LOOK..LOOK] exist. */
 static int glitch(const double *x, double s, double thr, double *pred, double *res)
 {
     double r0 = resid(x);
     if (!(fabs(r0) > thr * s))
         return 0;
-    double w[9];
-    memcpy(w, x - 4, sizeof w);
-    w[4] = x[0] - r0;
-    double lim = fmin(NEIGH_SIGMA * s, NEIGH_FRAC * fabs(r0));
-    static const int nb[4] = { 2, 3, 5, 6 };
-    for (int k = 0; k < 4; k++)
-        if (!(fabs(resid(w + nb[k])) <= lim))
-            return 0;
-    *pred = w[4];
+    double w[2 * LOOK + 1];
+    memcpy(w, x - LOOK, sizeof w);
+    w[LOOK] = x[0] - r0;
+    /* what the signal leaves in r here, outside the glitch's reach (i +- 3..6): a
+     * resonance's peak or harmonics at few samples per revolution */
+    double loc = 0;
+    for (int k = 3; k <= 6; k++)
+        loc = fmax(loc, fmax(fabs(resid(w + LOOK - k)), fabs(resid(w + LOOK + k))));
+    double lim2 = fmax(NEIGH_SIGMA * s, 3 * loc), lim1 = fmin(lim2, NEIGH_FRAC * fabs(r0));
+    /* next to it: a step leaves |r0|/3, a kink (a slope that changes at x_i) |r0|/6 */
+    if (!(fabs(resid(w + LOOK - 1)) <= lim1 && fabs(resid(w + LOOK + 1)) <= lim1 &&
+          fabs(resid(w + LOOK - 2)) <= lim2 && fabs(resid(w + LOOK + 2)) <= lim2))
+        return 0;
+    *pred = w[LOOK];
     *res = r0;
     return 1;
 }
@@ -173,7 +182,7 @@ static int record(acq_despike *d, size_t c, long long idx, double size)
 }
 
 /* Decide buffer samples [a, b) of channel c; the segment ends at len if final, and the
- * buffer holds at least four samples past b otherwise. */
+ * buffer holds at least LOOK samples past b otherwise. */
 static int chunk(acq_despike *d, size_t c, size_t a, size_t b)
 {
     double *x = d->buf + c * d->cap;
@@ -196,8 +205,8 @@ static int chunk(acq_despike *d, size_t c, size_t a, size_t b)
         return AMB_OK;                                /* also a chunk with a NaN */
     d->st.nexam++;
     double s = scale(d, xl, r, m);
-    long long i0 = lo > sb + 4 ? lo : sb + 4, i1 = hi < (long long)d->len - 4 ? hi
-                                                  : (long long)d->len - 4;
+    long long i0 = lo > sb + LOOK ? lo : sb + LOOK,
+              i1 = hi < (long long)d->len - LOOK ? hi : (long long)d->len - LOOK;
     for (long long i = i0; i < i1; i++) {
         double p, res;
         if (!(r[i - lo] > d->thr * s) || !glitch(x + i, s, d->thr, &p, &res))
@@ -215,7 +224,7 @@ static int decide(acq_despike *d, int final)
 {
     while (d->dec < d->len) {
         size_t b = d->dec + ACQ_DESPIKE_CHUNK;
-        if (b + 4 > d->len) {
+        if (b + LOOK > d->len) {
             if (!final)
                 break;
             if (b > d->len)
@@ -242,11 +251,11 @@ static void hand_out(acq_despike *d, acq_despike_out *out)
     d->outp = d->dec;
 }
 
-/* Room for n more samples: drop what was handed out (but the four samples the next
- * residuals look back at), then grow. */
+/* Room for n more samples: drop what was handed out (but the LOOK samples the next
+ * decisions look back at), then grow. */
 static int make_room(acq_despike *d, size_t n)
 {
-    size_t drop = d->outp > 4 ? d->outp - 4 : 0;
+    size_t drop = d->outp > LOOK ? d->outp - LOOK : 0;
     if (drop > 0) {
         for (size_t c = 0; c < d->nchan; c++)
             memmove(d->buf + c * d->cap, d->buf + c * d->cap + drop,

@@ -17,22 +17,33 @@
  * spike and is passed untouched. In the other chunks the scale is robust,
  *
  *   s = max(1.4826 median|r|, 1.2533 mean of the |r| below the threshold,
- *           the data's resolution (smallest non-zero step), 1e-6 max|x|),
+ *           the smallest |r| above 1e-12 max|x| (quantised data: a sixth of the
+ *           step, so that the rounding to the steps never counts), 1e-6 max|x|),
  *
- * and a sample is a glitch if |r_i| > threshold * s (default 9) and it is isolated: with
- * x_i replaced by p_i, the residuals of its four neighbours are all within
- * min(5 s, |r_i| / 4). A step (a run's start, a rub), a kink or a burst changes
- * the neighbours' residuals too (a step of height H leaves H/6 next to the H/2 it
- * puts at the sample: more than a quarter of it) and is left alone. Whatever is not a
- * glitch is not touched: samples come out bit for bit as they went in.
+ * and a sample is a glitch if |r_i| > threshold * s (default 12) and it is isolated: with
+ * x_i replaced by p_i, the residuals of its neighbours i +- 1 are within
+ * min(L, |r_i| / 10) and those of i +- 2 within L, L = max(5 s, 3 times the largest |r|
+ * at i +- 3..6, out of the glitch's reach: what the signal itself leaves there, a
+ * resonance's peak or harmonics at few samples per revolution). A step (a run's
+ * start, a rub) leaves |r_i|/3 next to the sample, a kink (a slope that changes there:
+ * a touchdown) |r_i|/6, a sine about as much as at the sample: they are left alone.
+ * Whatever is not a glitch is not touched: samples come out bit for bit as they went in.
  *
- * What it cannot catch: a spike smaller than the threshold (about 12.5 noise sigmas,
- * whose effect on a vector is below the noise's own), a glitch wider than one sample,
- * two glitches within four samples of each other, and the first and last four samples
- * of a segment.
+ * Why 12 and not less: near the threshold a step or a kink can be told from a spike by
+ * its neighbours only with the help of the noise (a partial step leaves a quarter of
+ * r_i next to it, a kink a sixth); at 9 a random partial step of the unit test's
+ * 3000 was taken for a glitch, at 12 none (nor a kink).
  *
- * The decision on a sample needs the rest of its chunk and four samples more: samples
- * come out up to ACQ_DESPIKE_CHUNK + 4 samples later than they went in. Call
+ * What it cannot catch: a spike smaller than the threshold (12 s is about 17 noise
+ * sigmas of the samples: on a 20-revolution vector of 125 samples per revolution its
+ * effect is below the noise's own), a glitch wider than one sample,
+ * two glitches within eight samples of each other, the first and last eight samples of a
+ * segment and the end of a segment shorter than 32 samples, and a spike below a tenth of
+ * what the signal leaves in r around it (measured: every spike of 50 times the rms of
+ * r is caught, tests/unit/test_acq_despike.c).
+ *
+ * The decision on a sample needs the rest of its chunk and eight samples more: samples
+ * come out up to ACQ_DESPIKE_CHUNK + 8 samples later than they went in. Call
  * acq_despike_break at the end of the data and before a block that does not continue
  * the previous one: it hands out what is left of the segment.
  *
@@ -55,9 +66,10 @@ extern "C" {
 #define ACQ_DESPIKE_CHUNK 512     /* samples per screening chunk */
 #define ACQ_DESPIKE_SCREEN 5.0    /* max|r| / mean|r| above which a chunk is examined */
 #define ACQ_DESPIKE_LIST 1000     /* glitches listed with their times (all are counted) */
+#define ACQ_DESPIKE_SIGMA 12.0    /* default threshold, robust sigmas of the residual */
 
 typedef struct acq_despike_params {
-    double threshold;   /* robust sigmas of the residual r; 0: 9 */
+    double threshold;   /* robust sigmas of the residual r; 0: 12 (ACQ_DESPIKE_SIGMA) */
 } acq_despike_params;
 
 typedef struct acq_despike_event {

@@ -15,7 +15,7 @@
  * before anything else; other tracked channels pass as delivered (SI). Then every
  * tracked channel goes through acq_despike (isolated glitch samples replaced by what
  * their neighbours predict, counted and listed; clean samples untouched) unless
- * no_despike: the vectors lag the blocks by up to ACQ_DESPIKE_CHUNK + 4 samples more.
+ * no_despike: the vectors lag the blocks by up to ACQ_DESPIKE_CHUNK + 8 samples more.
  */
 #ifndef SYNVEC_PIPE_H
 #define SYNVEC_PIPE_H
@@ -47,7 +47,7 @@ typedef struct synvec_pipe_params {
     double key_window;          /* revolutions each side of a mark in the key fit (a live
                                    display wants few: less delay); 0: 150 */
     int no_despike;             /* 1: pass glitch samples to the extractor as they are */
-    double despike_sigma;       /* glitch threshold in robust sigmas (acq_despike.h); 0: 9 */
+    double despike_sigma;       /* glitch threshold in robust sigmas (acq_despike.h); 0: 12 */
 } synvec_pipe_params;
 
 typedef struct synvec_pipe_stats {

@@ -36,7 +36,7 @@ int glitches_from_pipe(glitches *g, const synvec_pipe *p, const synvec_list *l,
     if (alloc(g, l->nchan, n) != AMB_OK)
         return AMB_ENOMEM;
     g->looked = 1;
-    g->sigma = sigma > 0 ? sigma : 9.0;
+    g->sigma = sigma > 0 ? sigma : ACQ_DESPIKE_SIGMA;
     g->total = st.spikes.nspike;
     for (size_t c = 0; c < l->nchan; c++) {
         snprintf(g->name[c], sizeof g->name[c], "%s", l->name[c]);
@@ -59,7 +59,7 @@ int glitches_from(glitches *g, const acq_despike *d, const acq_info *in, const i
     acq_despike_stats st;
     acq_despike_stats_get(d, &st);
     g->looked = 1;
-    g->sigma = sigma > 0 ? sigma : 9.0;
+    g->sigma = sigma > 0 ? sigma : ACQ_DESPIKE_SIGMA;
     g->total = st.nspike;
     for (size_t c = 0; c < nchan; c++) {
         snprintf(g->name[c], sizeof g->name[c], "%s", in->chan[idx[c]].name);
