@@ -12,6 +12,7 @@
 #include "cli_logargs.h"
 #include "qty.h"
 #include "commands.h"
+#include "glitches.h"
 #include "key_faults.h"
 #include "rig.h"
 #include "rig_channels.h"
@@ -39,6 +40,11 @@ const char cmd_info_help[] =
     "faults, each listed with its time: a spurious pulse or a double trigger (dropped), a\n"
     "missed pulse (re-inserted from the fit), a jump (no smooth speed explains the edge:\n"
     "the run of revolutions ends there).\n"
+    "\n"
+    "The 'glitches' line counts the isolated samples of the length channels that no\n"
+    "smooth signal explains (A/D spikes beyond 12 robust sigmas of the residual of a\n"
+    "local cubic, docs/signals.md), each listed with its time, channel and size: those\n"
+    "that sync, balance and identify replace before extracting the 1X.\n"
     "\n"
     "With RIG, the rig's channels: map (docs/rig.md) names the log's channels. When the\n"
     "log lacks some of the rig's names, info lists them and prints a channels: block\n"
@@ -299,6 +305,8 @@ int cmd_info(int argc, char **argv, const amb_env *env)
     rig *r = NULL;
     acq_source *s = NULL;
     acq_logstat *st = NULL;
+    glitches_scan *gs = NULL;
+    glitches gl = { 0 };
     acq_block b;
     acq_block_init(&b);
     if (rigp && (rc = rig_load(rigp, &r, &d)) != AMB_OK) {
@@ -325,12 +333,18 @@ int cmd_info(int argc, char **argv, const amb_env *env)
         goto done;
     }
     int rrc;
+    if ((rc = glitches_scan_create(in, &gs)) != AMB_OK) {
+        status = amb_env_fail(env, rc, NULL);
+        goto done;
+    }
     while ((rrc = acq_source_next(s, &b, &d)) == AMB_OK)
-        if ((rc = acq_logstat_add(st, &b)) != AMB_OK) {
+        if ((rc = acq_logstat_add(st, &b)) != AMB_OK ||
+            (gs && (rc = glitches_scan_add(gs, &b)) != AMB_OK)) {
             status = amb_env_fail(env, rc, NULL);
             goto done;
         }
-    if ((rc = acq_logstat_finish(st)) != AMB_OK) {
+    if ((rc = acq_logstat_finish(st)) != AMB_OK ||
+        (gs && (rc = glitches_scan_finish(gs, in, &gl)) != AMB_OK)) {
         status = amb_env_fail(env, rc, NULL);
         goto done;
     }
@@ -349,6 +363,8 @@ int cmd_info(int argc, char **argv, const amb_env *env)
     int complete = rrc == AMB_EOF;
     if (o.json) {
         json_t *j = info_json(log, in, st, &kf, lo.key_chan, speed_chan, complete ? NULL : &d);
+        if (j)
+            json_object_set_new(j, "glitches", gs ? glitches_json(&gl) : json_null());
         if (!j || json_dumpf(j, env->out, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) != 0) {
             fprintf(env->err, "%s: info: cannot write the JSON document\n", env->argv0);
             status = EXIT_INTERNAL;
@@ -358,6 +374,8 @@ int cmd_info(int argc, char **argv, const amb_env *env)
         json_decref(j);
     } else {
         print_table(env->out, log, in, st, &kf, speed_chan, complete);
+        if (gs)
+            glitches_print(env->out, "", &gl);
     }
     if (unplaced)
         rig_channels_suggest(r, in, o.json ? env->err : env->out);
@@ -367,6 +385,8 @@ int cmd_info(int argc, char **argv, const amb_env *env)
         status = amb_env_fail(env, st->key_rc, &st->key_diag);
     key_faults_release(&kf);
 done:
+    glitches_release(&gl);
+    glitches_scan_free(gs);
     acq_logstat_free(st);
     acq_block_release(&b);
     acq_source_close(s);

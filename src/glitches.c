@@ -7,6 +7,7 @@
 #include <string.h>
 
 #define PRINT_MAX 20   /* glitches listed in the text; the JSON lists ACQ_DESPIKE_LIST */
+#define SCAN_MAX 256   /* length channels a scan looks at, at most */
 
 /* Room for nchan channels and nlist listed glitches. */
 static int alloc(glitches *g, size_t nchan, size_t nlist)
@@ -69,6 +70,62 @@ int glitches_from(glitches *g, const acq_despike *d, const acq_info *in, const i
     if (n)
         memcpy(g->list, ev, n * sizeof *ev);
     return AMB_OK;
+}
+
+struct glitches_scan {
+    acq_despike *d;
+    size_t n;
+    int idx[SCAN_MAX];
+    const double *xc[SCAN_MAX];
+    long long next;
+    int started;
+};
+
+int glitches_scan_create(const acq_info *in, glitches_scan **out)
+{
+    *out = NULL;
+    glitches_scan *s = calloc(1, sizeof *s);
+    if (!s)
+        return AMB_ENOMEM;
+    for (size_t c = 0; c < in->nchan && s->n < SCAN_MAX; c++)
+        if (in->chan[c].quantity == ACQ_Q_LENGTH)
+            s->idx[s->n++] = (int)c;
+    int rc = s->n ? acq_despike_create(NULL, s->n, in->fs_hz, &s->d) : AMB_OK;
+    if (rc != AMB_OK || !s->n) {
+        glitches_scan_free(s);
+        return rc == AMB_EINPUT ? AMB_OK : rc;       /* no rate: nothing to look at */
+    }
+    *out = s;
+    return AMB_OK;
+}
+
+int glitches_scan_add(glitches_scan *s, const acq_block *b)
+{
+    acq_despike_out o;
+    if (s->started && (b->first != s->next || b->gap_before))
+        acq_despike_break(s->d, &o);
+    s->started = 1;
+    s->next = b->first + (long long)b->nsamp;
+    for (size_t c = 0; c < s->n; c++)
+        s->xc[c] = b->x + (size_t)s->idx[c] * b->stride;
+    return acq_despike_feed(s->d, s->xc, b->nsamp, b->first, b->t0, &o);
+}
+
+int glitches_scan_finish(glitches_scan *s, const acq_info *in, glitches *g)
+{
+    acq_despike_out o;
+    int rc = acq_despike_break(s->d, &o);
+    if (rc == AMB_OK)
+        rc = glitches_from(g, s->d, in, s->idx, s->n, 0);
+    return rc;
+}
+
+glitches_scan *glitches_scan_free(glitches_scan *s)
+{
+    if (s)
+        acq_despike_free(s->d);
+    free(s);
+    return NULL;
 }
 
 void glitches_release(glitches *g)

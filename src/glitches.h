@@ -33,6 +33,16 @@ int glitches_from(glitches *g, const acq_despike *d, const acq_info *in, const i
                   size_t nchan, double sigma);
 void glitches_release(glitches *g);
 
+/* A log's length channels (ACQ_Q_LENGTH: the displacements; the first 256) despiked,
+ * to count and list their glitches (info); the samples themselves are not kept. */
+typedef struct glitches_scan glitches_scan;
+/* *out NULL (and AMB_OK) if the log has no length channel. AMB_OK or AMB_ENOMEM. */
+int glitches_scan_create(const acq_info *in, glitches_scan **out);
+int glitches_scan_add(glitches_scan *s, const acq_block *b);   /* AMB_OK, AMB_ENOMEM */
+/* The end of the log: what was found into g (released by the caller). */
+int glitches_scan_finish(glitches_scan *s, const acq_info *in, glitches *g);
+glitches_scan *glitches_scan_free(glitches_scan *s);         /* NULL allowed */
+
 /* "glitches  2 samples replaced ... (xA 1, yB 1)" and one line per listed glitch (at
  * most 20, then a count), each line starting with `indent`; "none found" or "not looked
  * for (--despike off)" otherwise. */

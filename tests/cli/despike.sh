@@ -13,7 +13,7 @@
 #    rad/s in 5 s at 1 kHz, its sharp resonances crossed at about one peak width per
 #    revolution): not one sample replaced, and the vectors equal bit for bit to those of
 #    --despike off.
-#  - sync's text names the glitches, --despike off says they were not looked for, a bad
+#  - info counts the glitches sync replaces; sync's text names them, --despike off says they were not looked for, a bad
 #    --despike value is a usage error (exit 1).
 # Cost: about 5 s.
 set -u
@@ -96,6 +96,12 @@ cmpvec "$TMP/sharp.json" "$TMP/sharp-off.json" 0 equal "heavy kd 8 swept, on vs 
 expect_status 0 "$A" sync "$S/bath-rig.yaml" "$TMP/bath-g1000.amb"
 expect_grep '^glitches  [0-9]+ isolated samples? beyond 12 robust sigmas' "$TMP/out"
 expect_grep '^  glitch  t = [0-9.]+ s  [xy][AB] +[-+]1[0-9]{3} um' "$TMP/out"
+# info counts the same glitches (the same stage over the log's length channels)
+expect_status 0 "$A" info "$S/bath-rig.yaml" "$TMP/bath-g1000.amb" --json
+[ "$(jq -r .glitches.replaced "$TMP/out")" = "$(replaced "$TMP/bath-g1000.json")" ] && ok ||
+  fail "info found $(jq -r .glitches.replaced "$TMP/out") glitches, sync $(replaced "$TMP/bath-g1000.json")"
+expect_status 0 "$A" info "$TMP/bath-clean.amb"
+expect_grep '^glitches  none found' "$TMP/out"
 expect_status 0 "$A" sync "$S/bath-rig.yaml" "$TMP/bath-g1000.amb" --despike off
 expect_grep '^glitches  not looked for \(--despike off\)' "$TMP/out"
 expect_status 0 "$A" sync "$S/bath-rig.yaml" "$TMP/bath-clean.amb" --despike 20

@@ -40,6 +40,12 @@ run balance "$R" --ref "$S/balance-ref-2000rpm.amb" \
   --trial "disk1=7g@0:$S/balance-trial1-2000rpm.amb" --speeds 2000rpm --revs 10
 run sync "$R" "$S/excerpt-balance-ref-2400rpm.csv" --orders 1,2 --revs 2
 run sync "$R" "$S/runup-kp15900.amb" --slow-roll 250 --revs 20
+# glitch: a log with A/D glitches, so that sync's glitches list has items
+"$AMBKIT" simulate "$R" --speed 2400rpm --duration 2 --noise-um 1 --glitch-um 500 \
+  --glitch-rate 2 -o "$TMP/glitch.amb" >/dev/null 2>&1 || fail "simulate glitch.amb"
+run sync "$R" "$TMP/glitch.amb"
+run sync "$R" "$TMP/glitch.amb" --despike off
+run info "$R" "$TMP/glitch.amb"
 run critical "$R" "$S/runup-kp15900.amb" --operating 450:600
 run spectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --channel xA --nfft 256
 run spectrum "$R" "$S/excerpt-balance-ref-2400rpm.csv" --full A --nfft 256 --pad 2
