@@ -3,6 +3,7 @@
 #include "acq_despike.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define LOOK 8             /* samples a decision looks at either side */
@@ -79,36 +80,10 @@ static inline double resid(const double *x)
     return x[0] - (4.0 * (x[-1] + x[1]) - (x[-2] + x[2])) * (1.0 / 6.0);
 }
 
-/* The k-th smallest of a[0..n-1] (Hoare's selection; a is reordered). */
-static double kth(double *a, size_t n, size_t k)
+static int cmp_double(const void *a, const void *b)
 {
-    size_t lo = 0, hi = n - 1;
-    while (lo < hi) {
-        double piv = a[lo + (hi - lo) / 2];
-        size_t i = lo, j = hi;
-        while (i <= j) {
-            while (a[i] < piv)
-                i++;
-            while (a[j] > piv)
-                j--;
-            if (i <= j) {
-                double t = a[i];
-                a[i] = a[j];
-                a[j] = t;
-                i++;
-                if (j == 0)
-                    break;
-                j--;
-            }
-        }
-        if (k <= j)
-            hi = j;
-        else if (k >= i)
-            lo = i;
-        else
-            break;
-    }
-    return a[k];
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
 }
 
 /* The robust scale of the m residuals |r| of x[0..m-1] (the header's formula). */
@@ -124,7 +99,8 @@ static double scale(acq_despike *d, const double *x, const double *r, size_t m)
     for (size_t j = 0; j < m; j++)        /* quantised data: r a multiple of step/6 (above */
         if (r[j] > ROUND_REL * xmax && r[j] < q)             /* the rounding of x's digits) */
             q = r[j];
-    double s = MAD_SIGMA * kth(d->sc, m, m / 2), sum = 0;
+    qsort(d->sc, m, sizeof *d->sc, cmp_double);    /* rare: examined chunks only */
+    double s = MAD_SIGMA * d->sc[m / 2], sum = 0;
     size_t nb = 0;
     for (size_t j = 0; j < m; j++)
         if (r[j] <= d->thr * s) {
