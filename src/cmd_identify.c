@@ -14,10 +14,12 @@
 #include "identify_report.h"
 #include "kefit.h"
 #include "qty.h"
+#include "sig_cli.h"
 
 const char cmd_identify_help[] =
     "usage: ambkit identify RIG RUN1 RUN2 [RUN3 ...] [--method match|fit|both]\n"
-    "                       [--axis r|s|both] [--revs N] [--update-rig OUT.yaml [--force]]\n"
+    "                       [--axis r|s|both] [--revs N] [--despike on|off|SIGMA]\n"
+    "                       [--update-rig OUT.yaml [--force]]\n"
     "                       [--settings I:key=value,...] [--json]\n"
     "       ambkit identify --pairs kp:ke[:sd],kp:ke[:sd],... [--axis r|s] [--json]\n"
     "\n"
@@ -67,6 +69,8 @@ const char cmd_identify_help[] =
     "  --revs N          revolutions averaged per 1X vector (default 1, not sync's 20:\n"
     "                    the fit weighs every revolution's vector and models the sweep;\n"
     "                    averaging on a run-up would blur the peaks it matches)\n"
+    "  --despike on|off|SIGMA  replace isolated glitch samples (A/D spikes) before the\n"
+    "                    extraction, as sync does (default on, 12 robust sigmas)\n"
     "  --settings I:K=V,...  controller settings of run I (1-based; 'all' for every run),\n"
     "                    e.g. 2:kp_r=15900,kp_s=15900,kd_r=12 (units A/m, A/(m s), A s/m,\n"
     "                    rad/s unless written); repeatable\n"
@@ -236,7 +240,7 @@ static int parse_range(const char *s, double *lo, double *hi, char *err, size_t 
 int cmd_identify(int argc, char **argv, const amb_env *env)
 {
     enum { O_METHOD = 256, O_AXIS, O_REVS, O_UPDATE, O_FORCE, O_PAIRS, O_JSON, O_SETTINGS,
-           O_KPRANGE };
+           O_KPRANGE, O_DESPIKE };
     static const struct option lopts[] = {
         { "method", required_argument, NULL, O_METHOD },
         { "axis", required_argument, NULL, O_AXIS },
@@ -248,6 +252,7 @@ int cmd_identify(int argc, char **argv, const amb_env *env)
         { "json", no_argument, NULL, O_JSON },
         { "settings", required_argument, NULL, O_SETTINGS },
         { "kp-range", required_argument, NULL, O_KPRANGE },
+        { "despike", required_argument, NULL, O_DESPIKE },
         { NULL, 0, NULL, 0 }
     };
     identify_opts o;
@@ -294,6 +299,17 @@ int cmd_identify(int argc, char **argv, const amb_env *env)
                 goto done;
             }
             o.revs = (size_t)v;
+            break;
+        }
+        case O_DESPIKE: {
+            synvec_pipe_params dp = { .no_despike = 0 };
+            char why[160];
+            if (sig_parse_despike(optarg, &dp, why, sizeof why) != 0) {
+                status = amb_env_usage(env, "identify", "--despike: %s", why);
+                goto done;
+            }
+            o.no_despike = dp.no_despike;
+            o.despike_sigma = dp.despike_sigma;
             break;
         }
         case O_UPDATE:

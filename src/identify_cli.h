@@ -24,6 +24,8 @@ typedef struct identify_opts {
     int axes;                   /* bit 0 r, bit 1 s */
     char axis_label[8];         /* "r", "s", "both" */
     size_t revs;                /* revolutions per vector */
+    int no_despike;             /* 1: --despike off (glitch samples extracted as logged) */
+    double despike_sigma;       /* glitch threshold, robust sigmas; 0: the default */
     const char *update_rig;
     int force, json, quiet;
     cli_progress *progress;     /* progress note on a terminal (--quiet: off), or NULL */

@@ -107,6 +107,8 @@ int identify_log_read(const identify_opts *o, size_t i, const rig *r, identify_l
     pp.sv.nrev = o->revs;
     pp.sv.norder = 1;
     pp.sv.npts = 16;
+    pp.no_despike = o->no_despike;           /* glitch samples: docs/signals.md */
+    pp.despike_sigma = o->despike_sigma;
     if ((rc = synvec_pipe_create(&pp, &r->map, info, &pipe, diag)) != AMB_OK) {
         if (!diag->file[0])
             snprintf(diag->file, sizeof diag->file, "%s", path);
