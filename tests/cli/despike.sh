@@ -109,4 +109,23 @@ expect_grep '^glitches  none found \(isolated samples beyond 20 robust sigmas' "
 expect_status 1 "$A" sync "$S/bath-rig.yaml" "$TMP/bath-clean.amb" --despike maybe
 expect_grep "despike: 'maybe': expected on, off or a threshold" "$TMP/err"
 expect_status 1 "$A" sync "$S/bath-rig.yaml" "$TMP/bath-clean.amb" --despike 1
+# identify takes the same switch; the shipped run-ups have no glitch: the same result
+expect_status 0 "$A" identify "$S/bath-rig.yaml" "$S/runup-kp12400.amb" "$S/runup-kp15900.amb" \
+  --method fit --json --quiet
+jq -S 'del(.time, .timing)' "$TMP/out" > "$TMP/id-on.json" 2>/dev/null
+expect_status 0 "$A" identify "$S/bath-rig.yaml" "$S/runup-kp12400.amb" "$S/runup-kp15900.amb" \
+  --method fit --json --quiet --despike off
+jq -S 'del(.time, .timing)' "$TMP/out" > "$TMP/id-off.json" 2>/dev/null
+python3 - "$TMP/id-on.json" "$TMP/id-off.json" <<'PY' && ok || fail "identify: --despike off changed the result on clean run-ups"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+def strip(o):   # the timings are the only numbers allowed to differ
+    if isinstance(o, dict):
+        return {k: strip(v) for k, v in o.items() if "time" not in k and "cpu" not in k}
+    if isinstance(o, list):
+        return [strip(v) for v in o]
+    return o
+sys.exit(0 if strip(a) == strip(b) else 1)
+PY
+expect_status 1 "$A" identify "$S/bath-rig.yaml" "$S/runup-kp12400.amb" "$S/runup-kp15900.amb" --despike no
 finish
