@@ -15,7 +15,7 @@
 #    --despike off.
 #  - info counts the glitches sync replaces; sync's text names them, --despike off says they were not looked for, a bad
 #    --despike value is a usage error (exit 1).
-# Cost: about 5 s.
+# Cost: about 10 s CPU (under AddressSanitizer the thesis rig only).
 set -u
 . "$(dirname "$0")/lib.bash"
 A="$AMBKIT"; S="$AMBKIT_SAMPLES"
@@ -76,9 +76,11 @@ rig_case() {
 }
 
 rig_case bath "$S/bath-rig.yaml" 5000 2400 "--unbalance disk1:1g@0"
-rig_case heavy "$S/heavy-rig.yaml" 1000 2450 \
+# under AddressSanitizer the thesis rig alone (the same code; the suite stays short)
+ASAN=0; ldd "$A" 2>/dev/null | grep -q libasan && ASAN=1
+[ $ASAN = 0 ] && rig_case heavy "$S/heavy-rig.yaml" 1000 2450 \
   "--kp 11000 --ki-r 95 --ks-r 0.22e6 --ki-s 105 --ks-s 0.18e6 --unbalance disk1:10g@30"
-rig_case overhung "$S/overhung-rig.yaml" 5000 2500 \
+[ $ASAN = 0 ] && rig_case overhung "$S/overhung-rig.yaml" 5000 2500 \
   "--ki-r 93 --ks-r 0.28e6 --ki-s 102 --ks-s 0.32e6 --unbalance disk:2g@45"
 
 # the heavy rotor's sharp resonances swept fast, clean: nothing replaced, bit for bit

@@ -13,7 +13,7 @@
 # the standard deviation of each plane's correction (complex, per component: the
 # difference of two draws has sqrt 2 of one's), and the interval is 1.96 times it.
 # Check: |c_g - c_1| < 1.96 |c_1 - c_2| / sqrt 2 for every plane (fixed seeds).
-# Cost: about 5 s.
+# Cost: about 6 s CPU (under AddressSanitizer the thesis rig only).
 set -u
 . "$(dirname "$0")/lib.bash"
 A="$AMBKIT"; S="$AMBKIT_SAMPLES"
@@ -86,6 +86,8 @@ PY
 
 bal_case bath "$S/bath-rig.yaml" "5000 2 1.5" "--unbalance disk1:2g@40 --unbalance disk3:1.5g@200" \
   "disk1=7g@0 disk2=7g@15 disk3=7g@30" "2000 2400"
+# under AddressSanitizer the thesis rig alone (the same code; the suite stays short)
+ldd "$A" 2>/dev/null | grep -q libasan && { finish; exit; }
 bal_case heavy "$S/heavy-rig.yaml" "1000 4 2" \
   "--kp 11000 --ki-r 95 --ks-r 0.22e6 --ki-s 105 --ks-s 0.18e6 --unbalance disk1:10g@30 --unbalance disk2:8g@200" \
   "disk1=20g@0 disk2=20g@0" "600 1100"
