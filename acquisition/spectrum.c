@@ -43,7 +43,9 @@ struct spectrum {
     size_t nft;           /* transform length, pad nfft */
     int full;             /* z = x + i y, two-sided */
     double fs;
+    int nterm;            /* the window's cosine terms: main lobe +-nterm frame bins */
     double *win, sumw;
+    double mean_x, mean_y;/* of the last frame, channel units */
     double *buf, *sbuf;   /* queued samples and speeds, from head to len */
     double *ybuf;         /* full: queued y samples */
     size_t head, len, cap;
@@ -110,6 +112,9 @@ int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out)
         return AMB_ENOMEM;
     }
     const double *a = coef[p->window];
+    for (int k = 0; k < 5; k++)
+        if (a[k] != 0)
+            s->nterm = k + 1;
     s->sumw = 0;
     for (size_t n = 0; n < nfft; n++) {
         double v = 0, x = 2.0 * M_PI * (double)n / (double)nfft;
@@ -141,6 +146,30 @@ double spectrum_df(const spectrum *s)
 double spectrum_f0(const spectrum *s)
 {
     return s->full ? -(double)(s->nft / 2) * spectrum_df(s) : 0.0;
+}
+
+double spectrum_lobe_hz(const spectrum *s)
+{
+    return (double)s->nterm * s->fs / (double)s->nfft;
+}
+
+void spectrum_mean(const spectrum *s, double *mx, double *my)
+{
+    *mx = s->mean_x;
+    if (my)
+        *my = s->mean_y;
+}
+
+size_t spectrum_peak_bin(const double *amp, size_t nbin, double f0, double df, double lobe_hz,
+                         double fmax)
+{
+    size_t kp = nbin;
+    for (size_t k = 0; k < nbin; k++) {
+        double f = fabs(f0 + (double)k * df);
+        if (f >= lobe_hz * (1 - 1e-9) && f <= fmax && (kp == nbin || amp[k] > amp[kp]))
+            kp = k;
+    }
+    return kp;
 }
 
 int spectrum_feed(spectrum *s, const double *x, const double *speed, size_t n,
@@ -220,10 +249,12 @@ int spectrum_next(spectrum *s, double *amp, double *t, double *speed)
     if (s->len - s->head < s->nfft)
         return AMB_EOF;
     const double *x = s->buf + s->head, *w = s->sbuf + s->head;
-    double ws = 0;
+    double ws = 0, mx = 0, my = 0;
     size_t nw = 0;
     for (size_t i = 0; i < s->nfft; i++) {
+        mx += x[i];
         if (s->full) {
+            my += s->ybuf[s->head + i];
             s->cin[i][0] = x[i] * s->win[i];
             s->cin[i][1] = s->ybuf[s->head + i] * s->win[i];
         } else {
@@ -234,6 +265,8 @@ int spectrum_next(spectrum *s, double *amp, double *t, double *speed)
             nw++;
         }
     }
+    s->mean_x = mx / (double)s->nfft;
+    s->mean_y = s->full ? my / (double)s->nfft : 0;
     fftw_execute(s->plan);
     const double g = 2.0 / s->sumw;           /* a sinusoid of amplitude A reads A */
     if (s->full) {

@@ -73,6 +73,18 @@ size_t spectrum_nbin(const spectrum *s);
 double spectrum_df(const spectrum *s);
 double spectrum_f0(const spectrum *s);
 
+/* Half-width of the window's main lobe, Hz: K fs / nfft for a window of K cosine terms
+ * (rect 1, hann and hamming 2, blackman-harris 4, flattop 5 frame bins), the first null.
+ * A DC offset spreads over the bins within it of 0 Hz (pad times as many when padded). */
+double spectrum_lobe_hz(const spectrum *s);
+/* The mean of the last frame spectrum_next returned (channel units; y: full spectrum's
+ * y, 0 otherwise; my may be NULL): the DC value, unwindowed. */
+void spectrum_mean(const spectrum *s, double *mx, double *my);
+/* The strongest bin of a frame (bin k at f0 + k df, Hz) outside DC's main lobe
+ * (|f| >= lobe_hz) and within |f| <= fmax; nbin if there is none. */
+size_t spectrum_peak_bin(const double *amp, size_t nbin, double f0, double df, double lobe_hz,
+                         double fmax);
+
 /* Queue n samples x (channel units) and optionally the rotor speed at each (rad/s, NULL:
  * unknown); the first is sample `first` of the log at t0 (times as in acq_key.h).
  * A block that does not continue the previous one restarts framing. AMB_OK, AMB_ENOMEM. */

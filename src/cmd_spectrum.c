@@ -32,7 +32,10 @@ const char cmd_spectrum_help[] =
     "from the keyphasor (2 pi over the last complete revolution), else none.\n"
     "The table prints, per frame, the time, the speed (rad/s, rpm) and the order lines:\n"
     "for each order n of --orders the frequency n speed / 2 pi (Hz) and the largest\n"
-    "amplitude within one bin of it; and the strongest bin. --csv writes the whole\n"
+    "amplitude within one bin of it; the strongest bin (peak) outside DC's main lobe\n"
+    "(a sensor's offset spreads over the bins within the window's main-lobe half-width\n"
+    "of 0 Hz: rect 1, hann and hamming 2, blackman-harris 4, flattop 5 times fs/nfft);\n"
+    "and DC, the mean of the frame's samples. --csv writes the whole\n"
     "spectrogram, one row per frame and bin (time, speed, frequency, amplitude), for\n"
     "waterfall and cascade plots. The log streams through in bounded memory.\n"
     "\n"
@@ -43,8 +46,9 @@ const char cmd_spectrum_help[] =
     "amplitude is the radius of that whirl's circle: a forward circular orbit of radius R\n"
     "reads R at +1X and 0 at -1X; a line x = A cos reads A/2 at both. With the 1X\n"
     "vectors X, Y of 'ambkit sync', forward = |X + iY|/2 and backward = |X - iY|/2. The\n"
-    "table prints, per order n, the forward (+nX) and backward (-nX) amplitudes; the\n"
-    "CSV has the signed frequencies.\n"
+    "table prints, per order n, the forward (+nX) and backward (-nX) amplitudes, and DC\n"
+    "x and DC y, the means of x and y (the shaft's centre); the CSV has the signed\n"
+    "frequencies.\n"
     "\n"
     "options:\n"
     "  --channels NAME  the log channel, one (this or --full; --channel is the\n"
@@ -68,7 +72,8 @@ const char cmd_spectrum_help[] =
     "examples:\n"
     "  ambkit spectrum samples/bath-rig.yaml samples/runup-kp15900.amb --channels xB --csv xB-waterfall.csv\n"
     "  ambkit spectrum samples/bath-rig.yaml samples/runup-kp15900.amb --channels yA --window flattop --nfft 8192\n"
-    "  ambkit spectrum samples/bath-rig.yaml samples/runup-kp15900.amb --full A --nfft 2048 --pad 4\n";
+    "  ambkit spectrum samples/bath-rig.yaml samples/runup-kp15900.amb --full A --nfft 2048 --pad 4\n"
+    "  ambkit spectrum samples/bath-rig.yaml samples/balance-ref-2400rpm.amb --channels xA --pad 4\n";
 
 #define RPM (60.0 / (2.0 * M_PI))
 #define MAXORD 16
@@ -183,6 +188,7 @@ typedef struct spec_run {
     char speednote[160];
     size_t nbin;           /* bins */
     double df, f0;         /* Hz per bin, Hz of bin 0 */
+    double lobe;           /* Hz, half-width of the window's main lobe: DC's bins */
     double fmax;           /* Hz, |frequency| written to the CSV */
 } spec_run;
 
@@ -207,14 +213,20 @@ static void print_head(FILE *f, const spec_opts *o, const spec_run *r)
         if (o->full)
             fprintf(f, " %11s", hb);
     }
-    fprintf(f, " %9s %11s\n%10s %10s %8s", "peak", "peak", "", "[rad/s]", "[rpm]");
+    fprintf(f, " %9s %11s %11s", "peak", "peak", o->full ? "DC x" : "DC");
+    if (o->full)
+        fprintf(f, " %11s", "DC y");
+    fprintf(f, "\n%10s %10s %8s", "", "[rad/s]", "[rpm]");
+    char hu[32];
+    snprintf(hu, sizeof hu, "[%s]", r->unit);
     for (size_t k = 0; k <= o->norders; k++) {
-        char h[32];
-        snprintf(h, sizeof h, "[%s]", r->unit);
-        fprintf(f, " %9s %11s", "[Hz]", h);
+        fprintf(f, " %9s %11s", "[Hz]", hu);
         if (o->full && k < o->norders)
-            fprintf(f, " %11s", h);
+            fprintf(f, " %11s", hu);
     }
+    fprintf(f, " %11s", hu);
+    if (o->full)
+        fprintf(f, " %11s", hu);
     fputc('\n', f);
 }
 
@@ -247,33 +259,50 @@ static void report_order(FILE *f, const spec_opts *o, const spec_run *r, const d
         fprintf(f, " %9.3f %11.4f", fo, a);
 }
 
-/* One frame at time t, speed sw: a table line or a JSON object appended to frames, and
- * its bins to the CSV (csv may be NULL). */
-static void report_frame(FILE *f, const spec_opts *o, const spec_run *r, const double *amp,
-                         double t, double sw, json_t *frames, FILE *csv)
+/* The strongest bin outside DC's main lobe: its table columns or JSON keys, then DC. */
+static void report_peak_dc(FILE *f, const spec_opts *o, const spec_run *r, const double *amp,
+                           const double dc[2], json_t *fr)
 {
-    /* the strongest bin but DC (bin 0; full: the middle one) */
-    size_t dc = o->full ? r->nbin / 2 : 0, kp = dc == 0 ? 1 : 0;
-    for (size_t k = 0; k < r->nbin; k++)
-        if (k != dc && amp[k] > amp[kp])
-            kp = k;
-    double fpk = r->f0 + (double)kp * r->df;
+    size_t kp = spectrum_peak_bin(amp, r->nbin, r->f0, r->df, r->lobe, INFINITY);
+    double fpk = kp < r->nbin ? r->f0 + (double)kp * r->df : NAN;
+    double apk = kp < r->nbin ? amp[kp] * r->fac : NAN;
+    if (fr) {
+        json_object_set_new(fr, "peak_Hz", isnan(fpk) ? json_null() : json_real(fpk));
+        json_object_set_new(fr, "peak_amp", isnan(apk) ? json_null() : json_real(apk));
+        json_object_set_new(fr, o->full ? "dc_x" : "dc", json_real(dc[0] * r->fac));
+        if (o->full)
+            json_object_set_new(fr, "dc_y", json_real(dc[1] * r->fac));
+        return;
+    }
+    if (isnan(fpk))
+        fprintf(f, " %9s %11s", "-", "-");
+    else
+        fprintf(f, " %9.3f %11.4f", fpk, apk);
+    fprintf(f, " %11.4f", dc[0] * r->fac);
+    if (o->full)
+        fprintf(f, " %11.4f", dc[1] * r->fac);
+    fputc('\n', f);
+}
+
+/* One frame at time t, speed sw, mean dc (x, y; SI): a table line or a JSON object
+ * appended to frames, and its bins to the CSV (csv may be NULL). */
+static void report_frame(FILE *f, const spec_opts *o, const spec_run *r, const double *amp,
+                         double t, double sw, const double dc[2], json_t *frames, FILE *csv)
+{
     json_t *fr = NULL, *ol = NULL;
     if (o->json) {
-        fr = json_pack("{s:f, s:o, s:f, s:f}", "t_s", t, "speed_rad_per_s",
-                       isnan(sw) ? json_null() : json_real(sw), "peak_Hz", fpk,
-                       "peak_amp", amp[kp] * r->fac);
+        fr = json_pack("{s:f, s:o}", "t_s", t, "speed_rad_per_s",
+                       isnan(sw) ? json_null() : json_real(sw));
         ol = json_array();
     } else {
         fprintf(f, "%10.4f %10.3f %8.1f", t, sw, sw * RPM);
     }
     for (size_t k = 0; k < o->norders; k++)
         report_order(f, o, r, amp, o->orders[k], (double)o->orders[k] * sw / (2 * M_PI), ol);
+    report_peak_dc(f, o, r, amp, dc, fr);
     if (o->json) {
         json_object_set_new(fr, "orders", ol);
         json_array_append_new(frames, fr);
-    } else {
-        fprintf(f, " %9.3f %11.4f\n", fpk, amp[kp] * r->fac);
     }
     for (size_t k = 0; csv && k < r->nbin; k++) {
         double fk = r->f0 + (double)k * r->df;
@@ -372,9 +401,11 @@ static int run_log(acq_source *s, sig_speed *spd, spectrum *sp, const spec_opts 
         if ((rc = sig_speed_block(spd, &b, &wp, d)) != AMB_OK ||
             (rc = spectrum_feed_xy(sp, x, o->full ? x + n : NULL, wp, n, b.first, b.t0)) != AMB_OK)
             goto done;
-        double t, sw;
-        for (; spectrum_next(sp, amp, &t, &sw) == AMB_OK; (*nframe)++)
-            report_frame(f, o, r, amp, t, sw, frames, csv);
+        double t, sw, dc[2];
+        for (; spectrum_next(sp, amp, &t, &sw) == AMB_OK; (*nframe)++) {
+            spectrum_mean(sp, &dc[0], &dc[1]);
+            report_frame(f, o, r, amp, t, sw, dc, frames, csv);
+        }
     }
     rc = rrc == AMB_EOF ? AMB_OK : rrc;
 done:
@@ -422,6 +453,7 @@ int cmd_spectrum(int argc, char **argv, const amb_env *env)
     r.nbin = spectrum_nbin(sp);
     r.df = spectrum_df(sp);
     r.f0 = spectrum_f0(sp);
+    r.lobe = spectrum_lobe_hz(sp);
     r.fmax = o.fmax > 0 ? o.fmax : INFINITY;
     rc = AMB_ENOMEM;
     if (!(amp = malloc(r.nbin * sizeof *amp)) || (o.json && !(frames = json_array())))

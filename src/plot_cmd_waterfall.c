@@ -349,6 +349,7 @@ done:
 typedef struct frame_pick {
     double want;             /* rad/s, NaN: the strongest */
     double fmax, f0;         /* Hz */
+    double lobe;             /* Hz, DC's main lobe: left out of the strongest */
     double *best;            /* nbin */
     double t, speed, score;  /* of the frame kept; score: lower is better */
     int have;
@@ -361,11 +362,9 @@ static int pick_frame(void *ctx, double t, double speed, const double *amp, size
     if (!isnan(k->want)) {
         score = isfinite(speed) ? fabs(speed - k->want) : INFINITY;
     } else {
-        for (size_t i = 0; i < nbin; i++) {
-            double f = k->f0 + (double)i * df;
-            if (fabs(f) <= k->fmax && fabs(f) > 1.5 * df && amp[i] > -score)
-                score = -amp[i];
-        }
+        /* the strongest bin outside DC's main lobe (a sensor offset's) */
+        size_t kp = spectrum_peak_bin(amp, nbin, k->f0, df, k->lobe, k->fmax);
+        score = kp < nbin ? -amp[kp] : 0;
     }
     if (!k->have || score < k->score) {
         memcpy(k->best, amp, nbin * sizeof *amp);
@@ -381,7 +380,8 @@ static int one_frame(wf_job *j, const amb_env *env, amb_diag *d)
 {
     size_t nbin = spectrum_nbin(j->sp);
     double *amp = malloc(nbin * sizeof *amp), *best = malloc(nbin * sizeof *best);
-    frame_pick k = { j->a.speed, j->fmax, spectrum_f0(j->sp), best, NAN, NAN, 0, 0 };
+    frame_pick k = { j->a.speed, j->fmax, spectrum_f0(j->sp), spectrum_lobe_hz(j->sp), best,
+                     NAN, NAN, 0, 0 };
     int status = -1, rc;
     if (!amp || !best) {
         status = amb_env_fail(env, AMB_ENOMEM, NULL);
