@@ -238,9 +238,30 @@ static size_t speed_dots(const polar_ctx *c, size_t i, double *dx, double *dy, d
     return n;
 }
 
+/* How box b stands to the ring of radius r (px) about the centre: 1 if the ring's line
+ * (with an air of m px each side) passes through it, else 0. */
+static int crosses_ring(const polar_ctx *c, const canvas_box *b, double r, double m)
+{
+    double nx = fmax(b->x, fmin(c->cx, b->x + b->w)), ny = fmax(b->y, fmin(c->cy, b->y + b->h));
+    double fx = fmax(fabs(b->x - c->cx), fabs(b->x + b->w - c->cx));
+    double fy = fmax(fabs(b->y - c->cy), fabs(b->y + b->h - c->cy));
+    return hypot(nx - c->cx, ny - c->cy) < r + m && hypot(fx, fy) > r - m;
+}
+
+/* The inner rings box b crosses. */
+static int inner_rings_crossed(const polar_ctx *c, const canvas_box *b, double m)
+{
+    int n = 0;
+    for (int r = 1; r < c->nring; r++)
+        n += crosses_ring(c, b, r * c->ring / c->scale * c->k, m);
+    return n;
+}
+
 /* A speed label's candidates around its dot (px, py): eight directions at three
  * distances, the direction away from the centre first, none whose box (w x h) covers the
- * centre of the plot or another dot. Returns how many went into an. */
+ * centre of the plot or another dot or touches the outer ring; those across no inner ring
+ * first (plot_note_clear takes the first of those covering the least data). Returns how
+ * many went into an. */
 static size_t label_places(const polar_ctx *c, double px, double py, double w, double h,
                            const double *dx, const double *dy, size_t nd, plot_anchor *an)
 {
@@ -256,6 +277,7 @@ static size_t label_places(const polar_ctx *c, double px, double py, double w, d
                                     -2.356194, 3.141593 };
     static const double dist[3] = { 1, 2, 3.5 };
     double rdot = st->marker * 0.7 + st->line, rcen = 2.5 * st->pad;
+    int nin[24];
     size_t n = 0;
     for (int q = 0; q < 3; q++)
         for (int t = 0; t < 8; t++) {
@@ -273,8 +295,22 @@ static size_t label_places(const polar_ctx *c, double px, double py, double w, d
                 canvas_box m = { dx[k] - rdot, dy[k] - rdot, 2 * rdot, 2 * rdot };
                 bad = plot_box_overlap(&b, &m, 0);
             }
-            if (!bad)
-                an[n++] = (plot_anchor){ bx, by, CANVAS_LEFT, CANVAS_TOP };
+            /* the air plot_note_clear keeps around a note, and half the ring's line */
+            double air = 0.3 * st->font_small + 0.5 * st->frame;
+            if (!bad && !crosses_ring(c, &b, c->rout, air)) {
+                an[n] = (plot_anchor){ bx, by, CANVAS_LEFT, CANVAS_TOP };
+                nin[n++] = inner_rings_crossed(c, &b, 0.5 * st->line_thin);
+            }
+        }
+    /* stable: those across fewer inner rings first */
+    for (size_t i = 1; i < n; i++)
+        for (size_t j = i; j > 0 && nin[j - 1] > nin[j]; j--) {
+            plot_anchor t = an[j];
+            int u = nin[j];
+            an[j] = an[j - 1];
+            nin[j] = nin[j - 1];
+            an[j - 1] = t;
+            nin[j - 1] = u;
         }
     return n;
 }

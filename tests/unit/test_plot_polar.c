@@ -3,7 +3,8 @@
  * ring as the amplitude to the ring's value (75 um on a ring of 80 um: rings step by the
  * nice 20 um, 75/4 = 18.75 -> 20); a vector at phase 0 lies to the right of the centre,
  * at 90 deg above it (lead, counter-clockwise) and below it with lag = 1; speed labels
- * along the curve never overlap; on a run-up that starts near the centre (as a real one
+ * along the curve never overlap and never touch the outer ring (its radius measured on
+ * the PNG; also with the curve just inside it, 99 um on a 100 um ring); on a run-up that starts near the centre (as a real one
  * does: small 1X at low speed) every labelled speed gets its label and none sits on the
  * centre; layout, CSV, bad input, allocation failures. */
 #include <setjmp.h>
@@ -186,20 +187,29 @@ static void test_speed_labels_clear(void **state)
         amp[i] = 45e-6 * cabs(H);
         ph[i] = carg(H);
     }
+    /* as generated, and scaled to a largest amplitude of 99 um under the 100 um outer
+     * ring (as the shipped run-up's xB, whose 4000 and 4500 rpm labels sat on the ring) */
+    double amax = 0, a99[N];
+    int bad = 0;   /* labels on the outer ring */
+    for (int i = 0; i < N; i++)
+        amax = fmax(amax, amp[i]);
+    for (int i = 0; i < N; i++)
+        a99[i] = amp[i] * 99e-6 / amax;
     plot_polar_series s = { "xB", N, sp, amp, ph, 0 };
     const int sz[][2] = { { 1200, 900 }, { 800, 600 }, { 1600, 1200 } };
-    for (int k = 0; k < 3; k++)
-        for (int rot = 0; rot < 4; rot++) {
-            double turn = rot * M_PI / 2, ph2[N];
+    for (int k = 0; k < 6; k++)
+        for (int rot = 0; rot < 8; rot++) {
+            double turn = rot * M_PI / 4, ph2[N];
             for (int i = 0; i < N; i++)
                 ph2[i] = ph[i] + turn;
             plot_polar_series sr = s;
             sr.phase = ph2;
+            sr.amp = k < 3 ? amp : a99;
             plot_polar_data d = { 1, &sr, 0, 0, NULL };
             plot_opts o;
             plot_opts_init(&o);
-            o.width = sz[k][0];
-            o.height = sz[k][1];
+            o.width = sz[k % 3][0];
+            o.height = sz[k % 3][1];
             plot_fig *f = NULL;
             assert_true(plot_fig_create(&o, &f) >= 0);
             assert_int_equal(plot_polar_draw(f, &d, &o), AMB_OK);
@@ -207,6 +217,16 @@ static void test_speed_labels_clear(void **state)
             const plot_box *a = pt_box(f, PLOT_BOX_AREA, 0);
             const plot_style *st = plot_fig_style(f);
             double cx = a->b.x + a->b.w / 2, cy = a->b.y + a->b.h / 2, rc = 2.5 * st->pad;
+            /* the outer ring as drawn: its radius measured on the PNG */
+            char png[600], name[64];
+            snprintf(name, sizeof name, "polar_runup_%d_%d.png", k, rot);
+            assert_int_equal(plot_fig_write_png(f, pt_path(png, sizeof png, name)), AMB_OK);
+            pt_image im;
+            assert_int_equal(pt_read(png, &im), AMB_OK);
+            const plot_rgb outer = { 90, 90, 90 };
+            double ro = ring_radius(&im, outer, 6, cx, cy, 0.3 * a->b.w / 2);
+            pt_release(&im);
+            assert_true(ro > 100);
             size_t nb, nlab = 0;
             const plot_box *b = plot_fig_boxes(f, &nb);
             for (size_t i = 0; i < nb; i++) {
@@ -216,18 +236,27 @@ static void test_speed_labels_clear(void **state)
                 double nx = fmax(b[i].b.x, fmin(cx, b[i].b.x + b[i].b.w));
                 double ny = fmax(b[i].b.y, fmin(cy, b[i].b.y + b[i].b.h));
                 if (hypot(nx - cx, ny - cy) < rc)
-                    printf("  %dx%d turn %d: '%s' on the centre\n", sz[k][0], sz[k][1], rot, b[i].text);
+                    printf("  %dx%d turn %d: '%s' on the centre\n", sz[k % 3][0], sz[k % 3][1], rot,
+                           b[i].text);
                 assert_true(hypot(nx - cx, ny - cy) >= rc - 1);
+                /* clear of the outer ring: the box's nearest and farthest points from the
+                 * centre both inside it, or both outside it, by half its line and a px */
+                double fx = fmax(fabs(b[i].b.x - cx), fabs(b[i].b.x + b[i].b.w - cx));
+                double fy = fmax(fabs(b[i].b.y - cy), fabs(b[i].b.y + b[i].b.h - cy));
+                double dn = hypot(nx - cx, ny - cy), df = hypot(fx, fy), hw = st->frame / 2 + 1;
+                int cross = dn < ro + hw && df > ro - hw;
+                if (cross)
+                    printf("  %dx%d turn %d: '%s' (%.0f to %.0f px from the centre) on the outer "
+                           "ring (%.1f px)\n", sz[k % 3][0], sz[k % 3][1], rot, b[i].text, dn, df, ro);
+                bad += cross;
             }
             if (nlab != 8)
-                printf("  %dx%d turn %d: %zu speed labels of 8\n", sz[k][0], sz[k][1], rot, nlab);
+                printf("  %dx%d turn %d: %zu speed labels of 8\n", sz[k % 3][0], sz[k % 3][1], rot,
+                       nlab);
             assert_int_equal(nlab, 8);
-            if (k == 0 && rot == 0) {
-                char png[600];
-                assert_int_equal(plot_fig_write_png(f, pt_path(png, sizeof png, "polar_runup.png")), AMB_OK);
-            }
             plot_fig_free(f);
         }
+    assert_int_equal(bad, 0);
 }
 
 static void test_bad_and_faults(void **state)
