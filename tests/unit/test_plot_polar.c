@@ -4,9 +4,10 @@
  * nice 20 um, 75/4 = 18.75 -> 20); a vector at phase 0 lies to the right of the centre,
  * at 90 deg above it (lead, counter-clockwise) and below it with lag = 1; speed labels
  * along the curve never overlap and never touch the outer ring (its radius measured on
- * the PNG; also with the curve just inside it, 99 um on a 100 um ring); on a run-up that starts near the centre (as a real one
- * does: small 1X at low speed) every labelled speed gets its label and none sits on the
- * centre; layout, CSV, bad input, allocation failures. */
+ * the PNG; also with the curve just inside it, 99 um on a 100 um ring); on a run-up that
+ * starts near the centre (as a real one does: small 1X at low speed) every labelled speed
+ * gets its label and none sits on the centre; layout, CSV, bad input, allocation
+ * failures. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
