@@ -122,6 +122,13 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
                  w->channel[0] ? w->channel : "the channel",
                  s->xaxis == PLOT_WF_TIME ? " against time" : " against speed");
     double top = 1.5 * st->pad + plot_fig_title_height(w->f, w->title);
+    if (s->style != PLOT_WF_MAP) {
+        /* cascade: a row above the frame for the order labels, clear of the spectra */
+        canvas_box m;
+        if ((rc = canvas_text_measure(plot_fig_canvas(w->f), "\u22122X", st->font_tick, &m)) != AMB_OK)
+            goto fail;
+        top += m.h + 1.5 * st->pad;
+    }
     canvas_box outer = { st->pad, top, plot_fig_width(w->f) - 2 * st->pad,
                          plot_fig_height(w->f) - top - st->pad };
     int speed_x = s->xaxis == PLOT_WF_SPEED;
@@ -339,6 +346,14 @@ static int orders(plot_waterfall *w)
         }
         if (np < 2)
             continue;
+        if (!map && py[np - 1] < py[np - 2] && np < 2048) {
+            /* cascade: on through the headroom to the top of the frame, where the label
+             * goes above it */
+            double t = (a->area.y - py[np - 2]) / (py[np - 1] - py[np - 2]);
+            px[np] = px[np - 2] + t * (px[np - 1] - px[np - 2]);
+            py[np] = a->area.y;
+            np++;
+        }
         plot_axes_clip(a, f);
         rc = plot_draw_polyline_px(plot_fig_canvas(f), px, py, np, &ln);
         plot_axes_clip(NULL, f);
@@ -359,6 +374,18 @@ static int orders(plot_waterfall *w)
         }
         char lab[32];
         snprintf(lab, sizeof lab, "%s%gX", n < 0 ? "\u2212" : "", fabs(n));
+        if (!map && fabs(ly - ay0) < 0.5) {
+            /* cascade: above the frame, over the line's end (beside it if taken) */
+            double gy = ay0 - 0.5 * st->pad, gx = 0.5 * st->pad;
+            plot_anchor top[] = { { lx, gy, CANVAS_CENTER, CANVAS_BOTTOM },
+                                  { lx - gx, gy, CANVAS_RIGHT, CANVAS_BOTTOM },
+                                  { lx + gx, gy, CANVAS_LEFT, CANVAS_BOTTOM } };
+            int used = -1;
+            if ((rc = plot_fig_tag(f, lab, st->font_tick, INK, a->panel, top, 3, NULL, &used)) != AMB_OK)
+                return rc;
+            if (used >= 0)
+                continue;
+        }
         double g = st->pad * 1.5;
         plot_anchor an[] = {
             { lx - g, ly + g, CANVAS_RIGHT, CANVAS_TOP },

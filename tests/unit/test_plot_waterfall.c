@@ -1,8 +1,9 @@
 /* test_plot_waterfall.c - the streamed waterfall: a 1X ridge lands on the pixel row of
  * f = speed / 2 pi in every column (read back from the PNG through the viridis table),
  * at constant speed on a time axis too; memory does not grow with the number of
- * spectra; dropped spectra are counted; the cascade keeps a bounded set of lines; layout
- * is tidy for awkward data; bad input and allocation failures. */
+ * spectra; dropped spectra are counted; the cascade keeps a bounded set of lines and
+ * labels its order lines above its frame; layout is tidy for awkward data; bad input and
+ * allocation failures. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -342,6 +343,91 @@ static void test_cascade_hidden(void **state)
     plot_waterfall_free(w);
 }
 
+/* The cascade's order labels sit above its frame, clear of the spectra (they sat on the
+ * top spectra before): a one-sided oblique cascade (1X, 2X) and a two-sided straight one
+ * (full spectra, 1X, 2X, -1X, -2X) with strong peaks on their order lines, on speed and
+ * time axes, at two sizes and with both fonts. Each label's box ends above the data area
+ * (the labels are tags on a white ground, so their position is what is checked); on the
+ * two-sided speed axis each
+ * label is over its line, whose top is at f = n speed / 2 pi for the speed at the top of
+ * the axis (a straight line; the axis is in rpm: hi / scale rad/s). */
+static void test_cascade_labels(void **state)
+{
+    (void)state;
+    static double a[2 * NB];
+    const int sz[][2] = { { 1200, 900 }, { 640, 480 } };
+    for (int two = 0; two < 2; two++)
+        for (int tax = 0; tax < 2; tax++)
+            for (int k = 0; k < 2; k++)
+                for (int font = 0; font < 2; font++) {
+                    plot_waterfall_spec s;
+                    cascade_spec(&s, 200, 600, 30);
+                    s.db = 0;
+                    s.fmin = two ? -250 : 0;
+                    s.f0 = two ? -250 : 0;
+                    s.xaxis = tax ? PLOT_WF_TIME : PLOT_WF_SPEED;
+                    if (tax) {
+                        s.xmin = 0;
+                        s.xmax = 20;
+                    }
+                    plot_opts o;
+                    plot_opts_init(&o);
+                    o.width = sz[k][0];
+                    o.height = sz[k][1];
+                    o.font = font ? "" : NULL;
+                    plot_waterfall *w = NULL;
+                    assert_int_equal(plot_waterfall_create(&s, &o, &w), AMB_OK);
+                    /* peaks on every order line (two-sided: bin j at -250 + j DF Hz) */
+                    size_t nb = two ? 2 * NB - 1 : NB;
+                    double f0 = two ? -250 : 0;
+                    for (int j = 0; j < 400; j++) {
+                        double sp = 200 + 400.0 * j / 399;
+                        for (size_t q = 0; q < nb; q++) {
+                            double f = f0 + q * DF, v = 1e-7;
+                            for (int n = -2; n <= 2; n++) {
+                                double fo = n * sp / (2 * M_PI);
+                                if (n != 0 && fabs(f - fo) < 2)
+                                    v += 20e-6 * (1 - fabs(f - fo) / 2) / abs(n);
+                            }
+                            a[q] = v;
+                        }
+                        assert_int_equal(plot_waterfall_add(w, j * 0.05, sp, a, nb, DF), AMB_OK);
+                    }
+                    char name[64], png[600];
+                    snprintf(name, sizeof name, "wf_cascade_labels_%d_%d_%d_%d.png", two, tax, k, font);
+                    assert_int_equal(plot_waterfall_finish(w, pt_path(png, sizeof png, name), NULL), AMB_OK);
+                    plot_fig *f = plot_waterfall_fig(w);
+                    assert_int_equal(pt_layout_violations(f), 0);
+                    const plot_axes *ax = plot_waterfall_axes(w);
+                    size_t nbox, nlab = 0;
+                    const plot_box *b = plot_fig_boxes(f, &nbox);
+                    for (size_t i = 0; i < nbox; i++) {
+                        const char *t = b[i].text;
+                        size_t L = t ? strlen(t) : 0;
+                        if (b[i].kind == PLOT_BOX_AREA || L < 2 || t[L - 1] != 'X')
+                            continue;
+                        nlab++;
+                        int above = b[i].b.y + b[i].b.h <= ax->area.y + 0.5;
+                        if (!above)
+                            printf("  %s: '%s' at y %.0f..%.0f (frame top %.0f)\n", name, t,
+                                   b[i].b.y, b[i].b.y + b[i].b.h, ax->area.y);
+                        assert_true(above);
+                        if (two && !tax) {
+                            double n = strtod(t[0] == '-' ? t + 1 : strncmp(t, "\u2212", 3) ? t : t + 3, NULL);
+                            if (t[0] == '-' || !strncmp(t, "\u2212", 3))
+                                n = -n;
+                            double xt = plot_axes_px(ax, n * ax->y.hi / ax->y.scale / (2 * M_PI));
+                            double cx = b[i].b.x + b[i].b.w / 2;
+                            if (fabs(cx - xt) > b[i].b.w)
+                                printf("  %s: '%s' centred at x %.0f, its line's top at %.0f\n", name, t, cx, xt);
+                            assert_true(fabs(cx - xt) <= b[i].b.w);
+                        }
+                    }
+                    assert_int_equal(nlab, two ? 4 : 2);
+                    plot_waterfall_free(w);
+                }
+}
+
 /* Awkward data: one spectrum, a constant speed on a speed axis, all zero, huge, dB and
  * linear, both styles, small and large pictures, Hershey. */
 static void test_awkward(void **state)
@@ -440,6 +526,7 @@ int main(void)
         cmocka_unit_test(test_order_lines),
         cmocka_unit_test(test_cascade),
         cmocka_unit_test(test_cascade_hidden),
+        cmocka_unit_test(test_cascade_labels),
         cmocka_unit_test(test_awkward),
         cmocka_unit_test(test_bad_and_faults),
     };
