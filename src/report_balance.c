@@ -13,6 +13,7 @@
 #include "bal_cli.h"
 #include "plot_cmd.h"
 #include "report_html.h"
+#include "report_spectra.h"
 
 #define DEG (180.0 / M_PI)
 
@@ -107,6 +108,20 @@ static void picture(report_page *pg, const bal_problem *p, const bal_cli_args *a
         fprintf(pg->warn, "no balancing picture could be drawn\n");
 }
 
+/* The spectra of the reference run's logs (one per speed). */
+static void reference_spectra(report_page *pg, const bal_cli_args *a, const bal_cli_runs *rs,
+                              const amb_env *env)
+{
+    report_page ref;   /* only its list of inputs: the paths split at the commas */
+    memset(&ref, 0, sizeof ref);
+    for (size_t j = 0; j < rs->nrun; j++)
+        if (rs->run[j].plane < 0)
+            report_page_input(&ref, "reference run", rs->run[j].log);
+    report_spectra(pg, a->rig, (const char *const *)ref.input, ref.ninput, env);
+    for (size_t i = 0; i < ref.ninput; i++)
+        free(ref.input[i]);
+}
+
 int report_balance(int argc, char **argv, report_page *pg, const amb_env *env)
 {
     amb_env e = { env->argv0, pg->text, pg->err, NULL };
@@ -136,6 +151,8 @@ int report_balance(int argc, char **argv, report_page *pg, const amb_env *env)
         rows_table(pg->body, p, &res);
         picture(pg, p, &a, &rs, &res, env);
         warnings(pg->warn, p, &rs, &res);
+        if (a.rig)
+            reference_spectra(pg, &a, &rs, env);
         report_page_input(pg, a.rig ? "rig" : "problem", a.rig ? a.rig : a.problem);
         if (a.coef)
             report_page_input(pg, "coefficients", a.coef);

@@ -8,9 +8,13 @@
 # 1. builds tests/bench/bench_waterfall.c against the tree's libraries;
 # 2. writes tests/bench/work/wf-SECONDS.amb once (8 channels at 5 kHz, 576 MB an hour)
 #    and a 60 s log for comparison;
-# 3. runs `ambkit plot waterfall` on both (colour map and cascade) and prints the wall
-#    and CPU time and the peak resident memory of each: the memory must not grow with
-#    the length of the log (the spectra are folded into the picture as they come).
+# 3. runs `ambkit plot waterfall` on both (colour map and cascade; the default --pad 4
+#    and --pad 1) REPS times (default 3) and prints the medians of the wall and CPU time
+#    and the peak resident memory of each, and the CPU time's ratio to --pad 1: the
+#    memory must not grow with the length of the log (the spectra are folded into the
+#    picture as they come).
+#
+#   REPS=5 tests/bench/bench_waterfall.sh 3600
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 SECS=${1:-3600}
@@ -31,19 +35,42 @@ for s in 60 "$SECS"; do
 done
 ls -l "$W/wf-60.amb" "$W/wf-$SECS.amb"
 RIG=samples/bath-rig.yaml
-AMBKIT=$BUILD/src/ambkit
-printf "\n%-8s %-8s %10s %10s %12s %9s\n" "log [s]" "style" "wall [s]" "cpu [s]" "peak RSS" "spectra"
-for s in 60 "$SECS"; do
-  for style in map cascade; do
-    extra=""
-    [ "$style" = cascade ] && extra="--cascade"
-    /usr/bin/time -f "%e %U %S %M" -o "$W/time.txt" "$AMBKIT" plot waterfall "$RIG" "$W/wf-$s.amb" \
-        --channel xA $extra -o "$W/wf-$s-$style.png" --force --json > "$W/wf.json"
-    read -r e u sy m < "$W/time.txt"
-    n=$(sed -n 's/.*"spectra": *\([0-9]*\).*/\1/p' "$W/wf.json")
-    printf "%-8s %-8s %10.2f %10.2f %9.1f MB %9s\n" "$s" "$style" "$e" "$(echo "$u + $sy" | bc)" \
-        "$(echo "$m / 1024" | bc -l)" "$n"
+AMBKIT=${AMBKIT:-$BUILD/src/ambkit}   # AMBKIT=copy: a binary a rebuild cannot replace mid-run
+REPS=${REPS:-3}
+# median of the numbers on stdin
+median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+# The machine may be shared: each case runs REPS times, interleaved with the others, and
+# the medians are printed; CPU time (user + system) is less disturbed by other load than
+# wall time. Each case runs with the picture's default zero padding (--pad 4) and with
+# --pad 1 in the same run, so their ratio is measured under the same load.
+echo "== $REPS runs of each case (BUILD=$BUILD)"
+for rep in $(seq "$REPS"); do
+  for s in 60 "$SECS"; do
+    for style in map cascade; do
+      for pad in 4 1; do
+        extra=""
+        [ "$style" = cascade ] && extra="--cascade"
+        /usr/bin/time -f "%e %U %S %M" -o "$W/time.txt" "$AMBKIT" plot waterfall "$RIG" "$W/wf-$s.amb" \
+            --channel xA $extra --pad "$pad" -o "$W/wf-$s-$style-pad$pad.png" --force --json > "$W/wf.json"
+        read -r e u sy m < "$W/time.txt"
+        n=$(sed -n 's/.*"spectra": *\([0-9]*\).*/\1/p' "$W/wf.json")
+        echo "$s $style $pad $e $(echo "$u + $sy" | bc) $m $n" >> "$W/runs.$$"
+      done
+    done
   done
 done
+printf "\n%-8s %-8s %4s %10s %10s %12s %9s %12s\n" "log [s]" "style" "pad" "wall [s]" "cpu [s]" "peak RSS" "spectra" "cpu / pad 1"
+for s in 60 "$SECS"; do
+  for style in map cascade; do
+    c1=$(awk -v s="$s" -v st="$style" '$1 == s && $2 == st && $3 == 1 { print $5 }' "$W/runs.$$" | median)
+    for pad in 4 1; do
+      sel() { awk -v s="$s" -v st="$style" -v p="$pad" -v k="$1" '$1 == s && $2 == st && $3 == p { print $k }' "$W/runs.$$"; }
+      e=$(sel 4 | median); c=$(sel 5 | median); m=$(sel 6 | median); n=$(sel 7 | median)
+      printf "%-8s %-8s %4s %10.2f %10.2f %9.1f MB %9s %12.2f\n" "$s" "$style" "$pad" "$e" "$c" \
+          "$(echo "$m / 1024" | bc -l)" "$n" "$(echo "$c / $c1" | bc -l)"
+    done
+  done
+done
+rm -f "$W/runs.$$"
 echo
-echo "pictures: $W/wf-$SECS-map.png, $W/wf-$SECS-cascade.png"
+echo "medians of $REPS runs; pictures: $W/wf-$SECS-map-pad4.png, $W/wf-$SECS-cascade-pad4.png"
