@@ -41,6 +41,7 @@ const char *spectrum_window_name(spectrum_window w)
 struct spectrum {
     size_t nfft, hop, nbin;
     size_t nft;           /* transform length, pad nfft */
+    size_t jlo;           /* full: the first bin returned, from -nft/2 (0: all) */
     int full;             /* z = x + i y, two-sided */
     double fs;
     int nterm;            /* the window's cosine terms: main lobe +-nterm frame bins */
@@ -55,7 +56,7 @@ struct spectrum {
     long long base;       /* log index of buf[0] */
     double *in;           /* real: nft */
     fftw_complex *cin;    /* full: nft */
-    fftw_complex *out;    /* real: nbin; full: nft */
+    fftw_complex *out;    /* real: nft/2 + 1; full: nft (the FFT's; nbin of them returned) */
     fftw_plan plan;
 };
 
@@ -86,7 +87,7 @@ int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out)
     *out = NULL;
     size_t nfft = p->nfft ? p->nfft : 4096, pad = p->pad ? p->pad : 1;
     if (!is_pow2(nfft) || nfft < 16 || nfft > ((size_t)1 << 26) || !is_pow2(pad) || pad > 16 ||
-        (p->full != 0 && p->full != 1) || !(p->overlap >= 0) ||
+        (p->full != 0 && p->full != 1) || !(p->overlap >= 0) || !(p->fmax_hz >= 0) ||
         !(p->overlap <= 0.95) || !(fs_hz > 0) || !isfinite(fs_hz) ||
         !spectrum_window_name(p->window))
         return AMB_EINPUT;
@@ -97,6 +98,16 @@ int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out)
     s->nft = nfft * pad;
     s->full = p->full;
     s->nbin = s->full ? s->nft : s->nft / 2 + 1;
+    if (p->fmax_hz > 0) {
+        /* the bins up to fmax and one beyond it (a value interpolated at fmax needs it) */
+        double km = ceil(p->fmax_hz / (fs_hz / (double)s->nft)) + 1;
+        if (s->full && 2 * km + 1 < (double)s->nft) {
+            s->nbin = 2 * (size_t)km + 1;
+            s->jlo = s->nft / 2 - (size_t)km;
+        } else if (!s->full && km + 1 < (double)s->nbin) {
+            s->nbin = (size_t)km + 1;
+        }
+    }
     s->hop = (size_t)llround((double)nfft * (1.0 - p->overlap));
     if (s->hop < 1)
         s->hop = 1;
@@ -106,7 +117,7 @@ int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out)
         s->cin = amb_calloc(s->nft, sizeof *s->cin);
     else
         s->in = amb_calloc(s->nft, sizeof *s->in);   /* beyond nfft: the zero padding */
-    s->out = amb_alloc(s->nbin, sizeof *s->out);
+    s->out = amb_alloc(s->full ? s->nft : s->nft / 2 + 1, sizeof *s->out);   /* all bins */
     if (!s->win || !(s->in || s->cin) || !s->out) {
         spectrum_free(s);
         return AMB_ENOMEM;
@@ -145,7 +156,7 @@ double spectrum_df(const spectrum *s)
 
 double spectrum_f0(const spectrum *s)
 {
-    return s->full ? -(double)(s->nft / 2) * spectrum_df(s) : 0.0;
+    return s->full ? -(double)(s->nbin / 2) * spectrum_df(s) : 0.0;
 }
 
 double spectrum_lobe_hz(const spectrum *s)
@@ -270,15 +281,16 @@ int spectrum_next(spectrum *s, double *amp, double *t, double *speed)
     fftw_execute(s->plan);
     const double g = 2.0 / s->sumw;           /* a sinusoid of amplitude A reads A */
     if (s->full) {
-        /* a circle of radius R reads R: no factor 2; bin j is FFT bin j - nft/2 */
+        /* a circle of radius R reads R: no factor 2; bin j is at frequency
+         * (jlo + j - nft/2) df, FFT bin (jlo + j + nft/2) mod nft */
         for (size_t j = 0; j < s->nbin; j++) {
-            size_t k = (j + s->nft / 2) % s->nft;
+            size_t k = (s->jlo + j + s->nft / 2) % s->nft;
             amp[j] = hypot(s->out[k][0], s->out[k][1]) / s->sumw;
         }
     } else {
         for (size_t k = 0; k < s->nbin; k++) {
             double m = hypot(s->out[k][0], s->out[k][1]);
-            amp[k] = (k == 0 || k == s->nbin - 1) ? m / s->sumw : m * g;
+            amp[k] = (k == 0 || k == s->nft / 2) ? m / s->sumw : m * g;
         }
     }
     *t = s->T0 + ((double)(s->base + (long long)s->head - s->F0) +

@@ -60,6 +60,10 @@ typedef struct spectrum_params {
     spectrum_window window;
     int full;                  /* 1: full spectrum of x + i y (two-sided); 0: x only */
     unsigned pad;              /* zero padding factor, a power of two 1..16; 0: 1 */
+    double fmax_hz;            /* > 0: only the bins up to fmax_hz (and one beyond it) are
+                                  computed and returned (one-sided: 0 .. kmax; full: -kmax
+                                  .. kmax, kmax = ceil(fmax_hz / df) + 1), the same values as
+                                  with all bins; 0: all bins */
 } spectrum_params;
 
 typedef struct spectrum spectrum;   /* opaque */
@@ -67,8 +71,8 @@ typedef struct spectrum spectrum;   /* opaque */
 /* AMB_OK, AMB_ENOMEM, AMB_EINPUT (bad nfft, overlap, window or fs). */
 int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out);
 spectrum *spectrum_free(spectrum *s);   /* NULL allowed */
-/* Bins per frame (pad nfft/2 + 1; full: pad nfft), their spacing (Hz) and the frequency
- * of bin 0 (Hz: 0; full: -(nbin/2) df). */
+/* Bins per frame (pad nfft/2 + 1; full: pad nfft; fewer with fmax_hz), their spacing (Hz)
+ * and the frequency of bin 0 (Hz: 0; full: -(nbin/2) df). */
 size_t spectrum_nbin(const spectrum *s);
 double spectrum_df(const spectrum *s);
 double spectrum_f0(const spectrum *s);

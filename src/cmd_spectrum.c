@@ -418,7 +418,7 @@ int cmd_spectrum(int argc, char **argv, const amb_env *env)
 {
     spec_opts o;
     memset(&o, 0, sizeof o);
-    o.sp = (spectrum_params){ 4096, 0.5, SPECTRUM_HANN, 0, 1 };
+    o.sp = (spectrum_params){ 4096, 0.5, SPECTRUM_HANN, 0, 1, 0 };
     const char *rigp = NULL, *logp = NULL;
     int status = parse(argc, argv, env, &o, &rigp, &logp);
     if (status >= 0)

@@ -60,7 +60,7 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
     struct option t[NK + PLOT_CLI_NCOMMON + 1];
     plot_cli_opt_table(t, kopts, NK);
     plot_cli_init(c, a->full ? "fullspectrum" : "waterfall");
-    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 4 };   /* nfft 0: chosen from the log;
+    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 4, 0 };   /* nfft 0: chosen from the log;
                                                                 pad 4: the ridge's scalloping
                                                                 at most 0.09 dB */
     plot_waterfall_spec_init(&a->ws);
@@ -254,13 +254,15 @@ static int setup(wf_job *j, const amb_env *env, amb_diag *d)
         while (spp.nfft > 256 && (double)spp.nfft * 40 > nsamp)
             spp.nfft /= 2;
     }
+    j->fmax = j->a.fmax > 0 ? j->a.fmax : have_speed ? 5 * p->smax / (2 * M_PI) : fs / 2;
+    j->fmax = fmin(j->fmax, fs / 2);
     j->a.spp = spp;
+    /* only the bins the picture shows are computed (their values as with all bins) */
+    spp.fmax_hz = j->a.spp.fmax_hz > 0 ? j->a.spp.fmax_hz : j->fmax;
     if ((rc = spectrum_create(&spp, fs, &j->sp)) != AMB_OK) {
         amb_diag_set(d, 0, 0, "spectrum parameters do not suit the log (fs %g Hz)", fs);
         return amb_env_fail(env, rc, d);
     }
-    j->fmax = j->a.fmax > 0 ? j->a.fmax : have_speed ? 5 * p->smax / (2 * M_PI) : fs / 2;
-    j->fmax = fmin(j->fmax, fs / 2);
     return -1;
 }
 

@@ -50,7 +50,7 @@ static void test_amplitude(void **state)
         for (int half = 0; half < 2; half++) {
             double f = 100.0 + 0.5 * half;               /* df = 1 Hz */
             double *x = sine(N, fs, f, A, dc, 0.4);
-            spectrum_params p = { N, 0.0, cases[c].w, 0, 1 };
+            spectrum_params p = { N, 0.0, cases[c].w, 0, 1, 0 };
             spectrum_map m;
             assert_int_equal(spectrum_compute(&p, fs, x, NULL, N, 0.0, &m), AMB_OK);
             assert_int_equal(m.nframe, 1);
@@ -82,7 +82,7 @@ static void test_frames_and_speed(void **state)
     double *x = sine(n, fs, 50.0, 1.0, 0.0, 0.0), *w = malloc(n * sizeof *w);
     for (size_t i = 0; i < n; i++)
         w[i] = 100.0 + 0.01 * (double)i;                 /* rad/s, linear */
-    spectrum_params p = { 256, 0.5, SPECTRUM_HANN, 0, 1 };
+    spectrum_params p = { 256, 0.5, SPECTRUM_HANN, 0, 1, 0 };
     spectrum_map m;
     assert_int_equal(spectrum_compute(&p, fs, x, w, n, t0, &m), AMB_OK);
     assert_int_equal(m.nframe, 1 + (n - 256) / 128);
@@ -110,7 +110,7 @@ static void test_streaming(void **state)
     const double fs = 5000.0;
     const size_t n = 40000;
     double *x = sine(n, fs, 333.3, 2.0, 0.1, 1.0);
-    spectrum_params p = { 1024, 0.75, SPECTRUM_BLACKMAN_HARRIS, 0, 1 };
+    spectrum_params p = { 1024, 0.75, SPECTRUM_BLACKMAN_HARRIS, 0, 1, 0 };
     spectrum_map m;
     assert_int_equal(spectrum_compute(&p, fs, x, NULL, n, 0.0, &m), AMB_OK);
     spectrum *s = NULL;
@@ -158,7 +158,7 @@ static void test_params(void **state)
     assert_string_equal(spectrum_window_name(SPECTRUM_FLATTOP), "flattop");
     assert_null(spectrum_window_name((spectrum_window)99));
     spectrum *s = NULL;
-    spectrum_params p = { 1000, 0.5, SPECTRUM_HANN, 0, 1 };    /* not a power of two */
+    spectrum_params p = { 1000, 0.5, SPECTRUM_HANN, 0, 1, 0 };    /* not a power of two */
     assert_int_equal(spectrum_create(&p, 1000, &s), AMB_EINPUT);
     p.nfft = 1024;
     p.overlap = 0.99;
@@ -178,7 +178,7 @@ static void test_fault_injection(void **state)
 {
     (void)state;
     double *x = sine(5000, 1000, 10, 1, 0, 0);
-    spectrum_params p = { 512, 0.5, SPECTRUM_HANN, 0, 1 };
+    spectrum_params p = { 512, 0.5, SPECTRUM_HANN, 0, 1, 0 };
     int ok = 0;
     for (long f = 0; f < 30 && !ok; f++) {
         spectrum_map m;

@@ -35,7 +35,7 @@ static void one_frame(double complex X, double complex Y, double fwd, double bwd
     const double fs = 1024, f = 32;   /* df = 1 Hz: f on a bin */
     double *x = malloc(N * sizeof *x), *y = malloc(N * sizeof *y);
     ellipse(N, fs, f, X, Y, x, y);
-    spectrum_params p = { N, 0, SPECTRUM_HANN, 1, 1 };
+    spectrum_params p = { N, 0, SPECTRUM_HANN, 1, 1, 0 };
     spectrum_map m;
     assert_int_equal(spectrum_compute_xy(&p, fs, x, y, NULL, N, 0, &m), AMB_OK);
     assert_int_equal(m.nframe, 1);
@@ -110,7 +110,7 @@ static void test_padding(void **state)
     for (unsigned pad = 1; pad <= 4; pad *= 4) {
         const double f = 40 + 0.5 / pad;   /* the worst place: half a padded bin off */
         ellipse(N, fs, f, A, -I * A, x, y);
-        spectrum_params p = { N, 0, SPECTRUM_HANN, 0, pad };
+        spectrum_params p = { N, 0, SPECTRUM_HANN, 0, pad, 0 };
         spectrum_map m;
         assert_int_equal(spectrum_compute(&p, fs, x, NULL, N, 0, &m), AMB_OK);
         assert_int_equal(m.nbin, pad * N / 2 + 1);
@@ -135,7 +135,7 @@ static void test_params(void **state)
 {
     (void)state;
     spectrum *s = NULL;
-    spectrum_params p = { 256, 0.5, SPECTRUM_HANN, 1, 3 };
+    spectrum_params p = { 256, 0.5, SPECTRUM_HANN, 1, 3, 0 };
     assert_int_equal(spectrum_create(&p, 1000, &s), AMB_EINPUT);
     p.pad = 32;
     assert_int_equal(spectrum_create(&p, 1000, &s), AMB_EINPUT);
@@ -158,7 +158,7 @@ static void test_fault_injection(void **state)
     const size_t n = 3000;
     double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
     ellipse(n, 1000, 50, 1, 0.5 * I, x, y);
-    spectrum_params p = { 256, 0.5, SPECTRUM_HANN, 1, 2 };
+    spectrum_params p = { 256, 0.5, SPECTRUM_HANN, 1, 2, 0 };
     int ok = 0;
     for (long f = 0; f < 40 && !ok; f++) {
         spectrum_map m;
