@@ -106,6 +106,17 @@ static PT_UNUSED int pt_layout_violations(const plot_fig *f)
     return bad;
 }
 
+/* Picture options of a size (px), with DejaVu Sans or (hershey) OpenCV's Hershey font. */
+static PT_UNUSED plot_opts pt_opts(int width, int height, int hershey)
+{
+    plot_opts o;
+    plot_opts_init(&o);
+    o.width = width;
+    o.height = height;
+    o.font = hershey ? "" : NULL;
+    return o;
+}
+
 /* Count the recorded boxes of a kind (panel < -1: any panel). */
 static PT_UNUSED size_t pt_count_boxes(const plot_fig *f, plot_box_kind kind, int panel)
 {

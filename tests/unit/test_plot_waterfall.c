@@ -370,11 +370,7 @@ static void test_cascade_labels(void **state)
                         s.xmin = 0;
                         s.xmax = 20;
                     }
-                    plot_opts o;
-                    plot_opts_init(&o);
-                    o.width = sz[k][0];
-                    o.height = sz[k][1];
-                    o.font = font ? "" : NULL;
+                    plot_opts o = pt_opts(sz[k][0], sz[k][1], font);
                     plot_waterfall *w = NULL;
                     assert_int_equal(plot_waterfall_create(&s, &o, &w), AMB_OK);
                     /* peaks on every order line (two-sided: bin j at -250 + j DF Hz) */
