@@ -258,7 +258,7 @@ static int setup(wf_job *j, const amb_env *env, amb_diag *d)
     j->fmax = fmin(j->fmax, fs / 2);
     j->a.spp = spp;
     /* only the bins the picture shows are computed (their values as with all bins) */
-    spp.fmax_hz = j->a.spp.fmax_hz > 0 ? j->a.spp.fmax_hz : j->fmax;
+    spp.fmax_hz = j->fmax;
     if ((rc = spectrum_create(&spp, fs, &j->sp)) != AMB_OK) {
         amb_diag_set(d, 0, 0, "spectrum parameters do not suit the log (fs %g Hz)", fs);
         return amb_env_fail(env, rc, d);
