@@ -60,6 +60,10 @@ typedef struct spectrum_params {
     spectrum_window window;
     int full;                  /* 1: full spectrum of x + i y (two-sided); 0: x only */
     unsigned pad;              /* zero padding factor, a power of two 1..16; 0: 1 */
+    double fmax_hz;            /* > 0: only the bins up to fmax_hz (and one beyond it) are
+                                  computed and returned (one-sided: 0 .. kmax; full: -kmax
+                                  .. kmax, kmax = ceil(fmax_hz / df) + 1), the same values as
+                                  with all bins; 0: all bins */
 } spectrum_params;
 
 typedef struct spectrum spectrum;   /* opaque */
@@ -67,11 +71,23 @@ typedef struct spectrum spectrum;   /* opaque */
 /* AMB_OK, AMB_ENOMEM, AMB_EINPUT (bad nfft, overlap, window or fs). */
 int spectrum_create(const spectrum_params *p, double fs_hz, spectrum **out);
 spectrum *spectrum_free(spectrum *s);   /* NULL allowed */
-/* Bins per frame (pad nfft/2 + 1; full: pad nfft), their spacing (Hz) and the frequency
- * of bin 0 (Hz: 0; full: -(nbin/2) df). */
+/* Bins per frame (pad nfft/2 + 1; full: pad nfft; fewer with fmax_hz), their spacing (Hz)
+ * and the frequency of bin 0 (Hz: 0; full: -(nbin/2) df). */
 size_t spectrum_nbin(const spectrum *s);
 double spectrum_df(const spectrum *s);
 double spectrum_f0(const spectrum *s);
+
+/* Half-width of the window's main lobe, Hz: K fs / nfft for a window of K cosine terms
+ * (rect 1, hann and hamming 2, blackman-harris 4, flattop 5 frame bins), the first null.
+ * A DC offset spreads over the bins within it of 0 Hz (pad times as many when padded). */
+double spectrum_lobe_hz(const spectrum *s);
+/* The mean of the last frame spectrum_next returned (channel units; y: full spectrum's
+ * y, 0 otherwise; my may be NULL): the DC value, unwindowed. */
+void spectrum_mean(const spectrum *s, double *mx, double *my);
+/* The strongest bin of a frame (bin k at f0 + k df, Hz) outside DC's main lobe
+ * (|f| >= lobe_hz) and within |f| <= fmax; nbin if there is none. */
+size_t spectrum_peak_bin(const double *amp, size_t nbin, double f0, double df, double lobe_hz,
+                         double fmax);
 
 /* Queue n samples x (channel units) and optionally the rotor speed at each (rad/s, NULL:
  * unknown); the first is sample `first` of the log at t0 (times as in acq_key.h).

@@ -60,7 +60,7 @@ static int parse(int argc, char **argv, const amb_env *env, plot_cli *c, wf_args
     struct option t[NK + PLOT_CLI_NCOMMON + 1];
     plot_cli_opt_table(t, kopts, NK);
     plot_cli_init(c, a->full ? "fullspectrum" : "waterfall");
-    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 4 };   /* nfft 0: chosen from the log;
+    a->spp = (spectrum_params){ 0, 0.75, SPECTRUM_HANN, 0, 4, 0 };   /* nfft 0: chosen from the log;
                                                                 pad 4: the ridge's scalloping
                                                                 at most 0.09 dB */
     plot_waterfall_spec_init(&a->ws);
@@ -254,13 +254,15 @@ static int setup(wf_job *j, const amb_env *env, amb_diag *d)
         while (spp.nfft > 256 && (double)spp.nfft * 40 > nsamp)
             spp.nfft /= 2;
     }
+    j->fmax = j->a.fmax > 0 ? j->a.fmax : have_speed ? 5 * p->smax / (2 * M_PI) : fs / 2;
+    j->fmax = fmin(j->fmax, fs / 2);
     j->a.spp = spp;
+    /* only the bins the picture shows are computed (their values as with all bins) */
+    spp.fmax_hz = j->fmax;
     if ((rc = spectrum_create(&spp, fs, &j->sp)) != AMB_OK) {
         amb_diag_set(d, 0, 0, "spectrum parameters do not suit the log (fs %g Hz)", fs);
         return amb_env_fail(env, rc, d);
     }
-    j->fmax = j->a.fmax > 0 ? j->a.fmax : have_speed ? 5 * p->smax / (2 * M_PI) : fs / 2;
-    j->fmax = fmin(j->fmax, fs / 2);
     return -1;
 }
 
@@ -349,6 +351,7 @@ done:
 typedef struct frame_pick {
     double want;             /* rad/s, NaN: the strongest */
     double fmax, f0;         /* Hz */
+    double lobe;             /* Hz, DC's main lobe: left out of the strongest */
     double *best;            /* nbin */
     double t, speed, score;  /* of the frame kept; score: lower is better */
     int have;
@@ -361,11 +364,9 @@ static int pick_frame(void *ctx, double t, double speed, const double *amp, size
     if (!isnan(k->want)) {
         score = isfinite(speed) ? fabs(speed - k->want) : INFINITY;
     } else {
-        for (size_t i = 0; i < nbin; i++) {
-            double f = k->f0 + (double)i * df;
-            if (fabs(f) <= k->fmax && fabs(f) > 1.5 * df && amp[i] > -score)
-                score = -amp[i];
-        }
+        /* the strongest bin outside DC's main lobe (a sensor offset's) */
+        size_t kp = spectrum_peak_bin(amp, nbin, k->f0, df, k->lobe, k->fmax);
+        score = kp < nbin ? -amp[kp] : 0;
     }
     if (!k->have || score < k->score) {
         memcpy(k->best, amp, nbin * sizeof *amp);
@@ -381,7 +382,8 @@ static int one_frame(wf_job *j, const amb_env *env, amb_diag *d)
 {
     size_t nbin = spectrum_nbin(j->sp);
     double *amp = malloc(nbin * sizeof *amp), *best = malloc(nbin * sizeof *best);
-    frame_pick k = { j->a.speed, j->fmax, spectrum_f0(j->sp), best, NAN, NAN, 0, 0 };
+    frame_pick k = { j->a.speed, j->fmax, spectrum_f0(j->sp), spectrum_lobe_hz(j->sp), best,
+                     NAN, NAN, 0, 0 };
     int status = -1, rc;
     if (!amp || !best) {
         status = amb_env_fail(env, AMB_ENOMEM, NULL);
