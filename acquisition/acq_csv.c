@@ -1,9 +1,11 @@
 /* acq_csv.c - the CSV rig-log reader: metadata, header, rows of numbers, in blocks.
  *
- * The input goes through one buffer of BUF_BYTES (+ a sentinel and ACQ_NUM_PAD bytes the
- * number parser may read past a line's end); a line must fit in it. Rows are parsed
- * in place with acq_num_parse (no copies, no strtod on the fast path) straight into the
- * block, channel-major, already multiplied by each channel's factor to SI.
+ * The input goes through one buffer of BUF_BYTES (+ a sentinel and ACQ_CSV_PAD bytes the
+ * row scanner and the number parser may read past the data); a line must fit in it.
+ * Rows are parsed in place (no copies, no strtod on the fast path) straight into the
+ * block, channel-major, already multiplied by each channel's factor to SI: plain rows
+ * by acq_csv_fast_row (separators and line end found 64 bytes at a time), the others,
+ * and every row with an error, line by line by acq_csv_row_parse.
  */
 #include "acq_csv.h"
 
@@ -13,6 +15,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "acq_csv_fast.h"
 #include "acq_csv_row.h"
 #include "acq_meta.h"
 #include "acq_num.h"
@@ -87,7 +90,7 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
             c->pos = 0;
         }
         if (c->len == c->bufcap && c->bufcap < BUF_BYTES) {   /* the input grew */
-            char *nb = amb_realloc(c->buf, BUF_BYTES + 1 + ACQ_NUM_PAD, 1);
+            char *nb = amb_realloc(c->buf, BUF_BYTES + 1 + ACQ_CSV_PAD, 1);
             if (!nb)
                 return AMB_ENOMEM;
             c->buf = nb;
@@ -106,7 +109,7 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
             c->eof = 1;
         c->len += got;
         /* a sentinel: the last line ends in a non-number byte; then the row parser's pad */
-        memset(c->buf + c->len, '\n', 1 + ACQ_NUM_PAD);
+        memset(c->buf + c->len, '\n', 1 + ACQ_CSV_PAD);
     }
 }
 
@@ -139,6 +142,20 @@ static int check_time(csv *c, const acq_csv_row *row, double t, const char *ls, 
     c->prev_t = t;
     c->have_prev = 1;
     return AMB_OK;
+}
+
+/* The time of row n of b, parsed by the fast path, passes check_time (which then takes
+ * it as the latest)? 0: check_time on the same row will say why not. */
+static int time_ok(csv *c, const acq_block *b, size_t n)
+{
+    if (c->tcol < 0)
+        return 1;
+    double t = b->x[(size_t)c->tcol * b->stride + n], dt = t - c->prev_t;
+    if (!c->have_prev || !(fabs(t) <= ACQ_TIME_MAX)
+        || !(c->dt_hi > 0 ? dt >= c->dt_lo && dt <= c->dt_hi : dt > 0))
+        return 0;
+    c->prev_t = t;
+    return 1;
 }
 
 /* Fill b with up to c->blk rows. AMB_OK (b->nsamp >= 1), AMB_EOF (no rows left), or an
@@ -182,13 +199,25 @@ static int fill_block(csv *c, acq_block *b, amb_diag *d)
     b->gap_before = 0;
     const acq_csv_row row = { c->name, c->sep, c->dec ? c->dec : '.',
                               c->nfield ? c->nfield : c->ncol, c->skip, c->ncol, c->to_si,
-                              c->chan };
+                              c->chan, acq_csv_row_small_si(c->to_si, c->ncol) };
     size_t n = 0;
     while (n < c->blk) {
         const char *ls, *le;
         if (n == b->stride && (rc = grow_block(c, b, n)) != AMB_OK)
             goto fail;
-        rc = next_line(c, &ls, &le, d);
+        const char *next;
+        if (c->pos < c->len
+            && acq_csv_fast_row(&row, c->buf + c->pos, c->buf + c->len, b->x + n, b->stride,
+                                &next)
+            && time_ok(c, b, n)) {   /* a plain row, its time step as expected */
+            c->pos = (size_t)(next - c->buf);
+            c->line++;
+            if (c->first_lines)
+                c->first_lines[n] = c->line;
+            n++;
+            continue;
+        }
+        rc = next_line(c, &ls, &le, d);   /* any other row: line by line, with messages */
         if (rc == AMB_EOF)
             break;
         if (rc != AMB_OK)
@@ -637,7 +666,7 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
     c->bufcap = BUF_BYTES;
     if (acq_input_size(in) >= 0 && acq_input_size(in) < (long long)BUF_BYTES)
         c->bufcap = (size_t)acq_input_size(in) + 1;
-    c->buf = amb_alloc(c->bufcap + 1 + ACQ_NUM_PAD, 1);   /* + the sentinel, the pad */
+    c->buf = amb_alloc(c->bufcap + 1 + ACQ_CSV_PAD, 1);   /* + the sentinel, the pad */
     if (!c->buf)
         goto fail;
 

@@ -1,8 +1,8 @@
 /* acq_csv_row.c - one CSV data row into numbers (see acq_csv_row.h). */
 #include "acq_csv_row.h"
 
+#include "acq_csv_fast.h"
 #include "acq_num.h"
-#include "acq_num_fast.h"
 
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -40,6 +40,14 @@ long acq_csv_row_col(const acq_csv_row *r, const char *ls, const char *le, size_
             if (!r->skip[f] && k-- == 0)
                 break;
     return (long)(field_start(ls, le, r->sep, f) - ls) + 1;
+}
+
+int acq_csv_row_small_si(const double *to_si, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        if (!(to_si[k] < 1e300))
+            return 0;
+    return 1;
 }
 
 size_t acq_csv_row_nfields(const char *ls, const char *le, char sep)
@@ -186,8 +194,8 @@ static size_t find_seps(const char *ls, const char *le, char sep, unsigned *at, 
 }
 
 /* The rows as loggers write them (no blanks, no skipped fields, every field a number
- * that ends at its separator): the separators first, then each field on its own, so
- * the fields' parses do not wait on each other. 0 if the row is not such a row. */
+ * that ends at its separator): the separators first, then each field on its own
+ * (acq_csv_fast.h). 0 if the row is not such a row. */
 static int parse_plain(const acq_csv_row *r, const char *ls, const char *le, double *dst,
                        size_t stride)
 {
@@ -197,22 +205,9 @@ static int parse_plain(const acq_csv_row *r, const char *ls, const char *le, dou
         || find_seps(ls, le, r->sep, at, nf - 1) != nf - 1)
         return 0;
     at[nf - 1] = (unsigned)(le - ls);
-    const char *p = ls;
-    for (size_t f = 0; f < nf; f++) {
-        double v = 0, s = r->to_si[f];
-        const char *q = NULL, *e = ls + at[f];
-        /* a field of at most 8 bytes is below 1e8: times a unit's factor (< 1e300) it
-         * stays finite, so only the other numbers are checked (1e308 Hz in rad/s is not
-         * finite: parse_seq then says so); no flag carried from field to field */
-        if (acq_num_fast_field(p, e, r->dec, &v) != ACQ_NUM_OK || !(s < 1e300)) {
-            if (acq_num_parse_padded(p, r->dec, &v, &q) != ACQ_NUM_OK || q != e
-                || !(v * s - v * s == 0))
-                return 0;
-        }
-        dst[f * stride] = v * s;
-        p = ls + at[f] + 1;
-    }
-    return 1;
+    acq_csv_row plain = *r;
+    plain.small_si = acq_csv_row_small_si(r->to_si, r->nchan);
+    return acq_csv_fast_fields(&plain, ls, at, dst, stride);
 }
 #endif
 

@@ -31,7 +31,12 @@ typedef struct acq_csv_row {
     size_t nchan;               /* stored fields: nfield less the skipped ones */
     const double *to_si;        /* nchan factors to SI (1 for SI units) */
     const acq_channel *chan;    /* nchan channels (their names go into messages) */
+    int small_si;               /* 1: every to_si below 1e300, so a number of at most 8
+                                   bytes stays finite in SI (acq_csv_row_small_si) */
 } acq_csv_row;
+
+/* 1 if each of the n factors to_si[k] is below 1e300, else 0. */
+int acq_csv_row_small_si(const double *to_si, size_t n);
 
 /* Parse the row [ls, le) on line `line` into dst[k * stride], k = 0 .. nchan-1. le[0]
  * must not be part of a number ('\n' or NUL): the fast parser stops on it; it reads up

@@ -67,46 +67,51 @@ static inline int acq_num_fast(const char *p, char dec, double *v, const char **
     }
     if (ni + nf == 0 || (*s | 0x20) == 'e')
         return ACQ_NUM_SYNTAX;
-    double r = (double)m / d10[nf];
+    double r = (double)(int64_t)m / d10[nf];   /* m < 10^14: a signed conversion */
     *v = neg ? -r : r;
     *end = s;
     return ACQ_NUM_OK;
 }
-/* The number that is all of [p, e) (a CSV field between its separators): a sign, then
- * at most 8 bytes of digits with at most one dec among them, no exponent. One 8-byte load: the dec
- * byte is found as a zero byte of w ^ dec (the lowest one is exact), the fraction digits
- * are moved down over it, all the digits are checked at once and summed. ACQ_NUM_OK, or
- * ACQ_NUM_SYNTAX for anything else (longer numbers go to acq_num_fast). Reads the 9 bytes
- * from p. */
+/* The number that is all of [p, e) (a CSV field between its separators): a '-' or not,
+ * then at most 8 bytes of digits with at most one dec among them, no exponent.
+ * ACQ_NUM_OK, or ACQ_NUM_SYNTAX for anything else (a '+', longer numbers: the caller
+ * takes acq_num_parse_padded). Reads the 9 bytes from p.
+ *
+ * Branch-light, in one 8-byte word: the digits become their values (xor '0') and are
+ * shifted to the word's top, so the bytes below are zeros, leading zero digits; the
+ * dec byte is found as the lowest zero byte of the word xor dec (exact for the lowest),
+ * the digits below it move up one byte over it (a table of masks, none when there is no
+ * dec); one test checks that every byte is a digit (values above 9 set the top bit when
+ * 0x76 is added: a carry can only flag a good neighbour too, never hide a bad byte);
+ * then the SWAR sum of eight digits in three multiplications (fast_float's
+ * parse_eight_digits_unrolled) and one division of two exact doubles (< 10^8 and
+ * 10^k, k <= 7), which rounds correctly (Clinger): strtod's result. */
 static inline int acq_num_fast_field(const char *p, const char *e, char dec, double *v)
 {
-    static const double d10[9] = { 1, 10, 100, 1000, 10000, 100000, 1000000, 10000000,
-                                   100000000 };
+    /* by the dec's byte j (8: none): the divisor, the bytes kept, those that move up */
+    static const double div[9] = { 1e7, 1e6, 1e5, 1e4, 1e3, 1e2, 1e1, 1, 1 };
+    static const uint64_t keep[9] = { 0xFFFFFFFFFFFFFF00ULL, 0xFFFFFFFFFFFF0000ULL,
+        0xFFFFFFFFFF000000ULL, 0xFFFFFFFF00000000ULL, 0xFFFFFF0000000000ULL,
+        0xFFFF000000000000ULL, 0xFF00000000000000ULL, 0, ~0ULL };
+    static const uint64_t move[9] = { 0, 0xFFULL, 0xFFFFULL, 0xFFFFFFULL, 0xFFFFFFFFULL,
+        0xFFFFFFFFFFULL, 0xFFFFFFFFFFFFULL, 0xFFFFFFFFFFFFFFULL, 0 };
     const uint64_t ones = 0x0101010101010101ULL;
-    const char *s = p;
-    int neg = *s == '-';
-    s += neg | (*s == '+');
-    size_t len = (size_t)(e - s);
-    if (e < s || len == 0 || len > 8)
-        return ACQ_NUM_SYNTAX;
-    uint64_t keep = len == 8 ? ~0ULL : (1ULL << (8 * len)) - 1;
-    uint64_t w = acq_num_load8(s) & keep;
-    uint64_t dm = w ^ (ones * (unsigned char)dec);
-    uint64_t z = (dm - ones) & ~dm & 0x8080808080808080ULL & keep;
-    unsigned nd = (unsigned)len, nf = 0;
-    if (z) {   /* the dec at byte k: bytes above it move down one */
-        unsigned k = (unsigned)__builtin_ctzll(z) >> 3;
-        uint64_t lo = k ? (1ULL << (8 * k)) - 1 : 0;
-        w = (w & lo) | ((w >> 8) & ~lo);
-        nd--;
-        nf = nd - k;
-    }
-    uint64_t x;
-    if (nd == 0 || acq_num_lead_digits(w, &x) < nd)   /* the bytes above nd are 0 */
-        return ACQ_NUM_SYNTAX;
-    uint64_t m = nd == 8 ? acq_num_digits_value(x, 7) * 10 + (x >> 56)
-                         : acq_num_digits_value(x, nd);
-    double r = (double)m / d10[nf];
+    int neg = *p == '-';
+    const char *s = p + neg;
+    uint64_t len = (uint64_t)(e - s);   /* huge when e < s */
+    if (len - 1 > 7)
+        return ACQ_NUM_SYNTAX;          /* empty, or more than 8 bytes */
+    uint64_t t = (acq_num_load8(s) ^ (ones * '0')) << (64 - 8 * len);
+    uint64_t dm = t ^ (ones * (unsigned char)(dec ^ '0'));
+    uint64_t z = (dm - ones) & ~dm & 0x8080808080808080ULL;
+    unsigned j = z ? (unsigned)__builtin_ctzll(z) >> 3 : 8;
+    t = (t & keep[j]) | ((t & move[j]) << 8);
+    if ((((t + 0x7676767676767676ULL) | t) & 0x8080808080808080ULL) || len - (j < 8) == 0)
+        return ACQ_NUM_SYNTAX;          /* a byte that is no digit, or only the dec */
+    t = t * 10 + (t >> 8);
+    t = (((t & 0x000000FF000000FFULL) * (100 + (1000000ULL << 32)))
+         + (((t >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32)))) >> 32;
+    double r = (double)(int64_t)(uint32_t)t / div[j];
     *v = neg ? -r : r;
     return ACQ_NUM_OK;
 }

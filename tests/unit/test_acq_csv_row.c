@@ -32,7 +32,7 @@ static int parse(const acq_csv_row *r, const char *text, double *dst, amb_diag *
 static void test_decimal_comma(void **state)
 {
     (void)state;
-    acq_csv_row r = { "row.csv", ';', ',', 3, NULL, 3, to_si, chan };
+    acq_csv_row r = { "row.csv", ';', ',', 3, NULL, 3, to_si, chan, 1 };
     double x[3] = { 0 };
     amb_diag d;
     assert_int_equal(parse(&r, "0,0002; -1,25e1 ;5", x, &d), AMB_OK);
@@ -63,7 +63,7 @@ static void test_skipped_index(void **state)
     (void)state;
     /* a pandas index in front: 4 fields, the first one no channel */
     static const unsigned char skip[4] = { 1, 0, 0, 0 };
-    acq_csv_row r = { "row.csv", ',', '.', 4, skip, 3, to_si, chan };
+    acq_csv_row r = { "row.csv", ',', '.', 4, skip, 3, to_si, chan, 1 };
     double x[3] = { 0 };
     amb_diag d;
     assert_int_equal(parse(&r, "17,0.25,3.5,-1", x, &d), AMB_OK);
@@ -86,7 +86,7 @@ static void test_skipped_index(void **state)
 
     /* a skipped field in the middle and at the end, with a decimal comma */
     static const unsigned char mid[5] = { 0, 1, 0, 0, 1 };
-    acq_csv_row m = { "row.csv", ';', ',', 5, mid, 3, to_si, chan };
+    acq_csv_row m = { "row.csv", ';', ',', 5, mid, 3, to_si, chan, 1 };
     assert_int_equal(parse(&m, "1,5;zz;2;3;end", x, &d), AMB_OK);
     assert_true(x[0] == 1.5 && x[1] == 2 * 1e-3 && x[2] == 3.0);
     assert_int_equal(acq_csv_row_col(&m, "1,5;zz;2;3;end", "1,5;zz;2;3;end" + 14, 2), 10);

@@ -1,0 +1,164 @@
+/* acq_csv_fast.c - the CSV reader's fast path: a plain row found and parsed in one pass
+ * (acq_csv_fast.h). */
+#include "acq_csv_fast.h"
+
+#include "acq_num_fast.h"
+
+#if defined(__SSE2__) || defined(__x86_64__)
+#include <emmintrin.h>
+#define CSV_FAST_SIMD 1
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define CSV_FAST_AVX2 1
+#endif
+
+int acq_csv_fast_fields(const acq_csv_row *r, const char *ls, const unsigned *at,
+                        double *dst, size_t stride)
+{
+    const size_t nf = r->nfield;
+    const char dec = r->dec;
+    const double *to_si = r->to_si;
+    const int small = r->small_si;
+    const char *p = ls;
+    for (size_t f = 0; f < nf; f++) {
+        const char *e = ls + at[f];
+        double v, s = to_si[f];
+        /* a field of at most 8 bytes is below 1e8: times a factor below 1e300 it stays
+         * finite; other numbers are checked (1e308 Hz is no finite rad/s) */
+        if (!((acq_num_fast_field(p, e, dec, &v) == ACQ_NUM_OK) & small)) {
+            const char *q;
+            if (acq_num_parse_padded(p, dec, &v, &q) != ACQ_NUM_OK || q != e
+                || !(v * s - v * s == 0))
+                return 0;
+        }
+        dst[f * stride] = v * s;
+        p = e + 1;
+    }
+    return 1;
+}
+
+/* The separators of the line at ls into at[] (at most max of them) and its '\n' into
+ * *nl, 64 bytes a step: 1, or 0 if there are more separators than max or no '\n' before
+ * lim. Reads up to 63 bytes past lim. */
+typedef int scan_fn(const char *ls, const char *lim, char sep, size_t max, unsigned *at,
+                    size_t *nsep, const char **nl);
+
+/* The separators of one 64-byte step (sm) before its first '\n' (nm) into at[]. */
+static inline int take_seps(uint64_t sm, uint64_t nm, unsigned base, size_t max,
+                            unsigned *at, size_t *n)
+{
+    if (nm)
+        sm &= (nm & (0 - nm)) - 1;   /* below the lowest '\n' */
+    while (sm) {
+        if (*n == max)
+            return 0;
+        at[(*n)++] = base + (unsigned)__builtin_ctzll(sm);
+        sm &= sm - 1;
+    }
+    return 1;
+}
+
+#ifdef CSV_FAST_SIMD
+static int scan_sse2(const char *ls, const char *lim, char sep, size_t max, unsigned *at,
+                     size_t *nsep, const char **nl)
+{
+    const __m128i vs = _mm_set1_epi8(sep), vn = _mm_set1_epi8('\n');
+    size_t n = 0;
+    for (const char *p = ls; p < lim; p += 64) {
+        uint64_t sm = 0, nm = 0;
+        for (int k = 0; k < 4; k++) {
+            __m128i c = _mm_loadu_si128((const __m128i *)(const void *)(p + 16 * k));
+            sm |= (uint64_t)(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c, vs)) << (16 * k);
+            nm |= (uint64_t)(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c, vn)) << (16 * k);
+        }
+        if (!take_seps(sm, nm, (unsigned)(p - ls), max, at, &n))
+            return 0;
+        if (nm) {
+            *nl = p + __builtin_ctzll(nm);
+            *nsep = n;
+            return 1;
+        }
+    }
+    return 0;
+}
+#endif
+
+#ifdef CSV_FAST_AVX2
+__attribute__((target("avx2,bmi"))) static int scan_avx2(const char *ls, const char *lim,
+                                                         char sep, size_t max, unsigned *at,
+                                                         size_t *nsep, const char **nl)
+{
+    const __m256i vs = _mm256_set1_epi8(sep), vn = _mm256_set1_epi8('\n');
+    size_t n = 0;
+    for (const char *p = ls; p < lim; p += 64) {
+        __m256i c0 = _mm256_loadu_si256((const __m256i *)(const void *)p);
+        __m256i c1 = _mm256_loadu_si256((const __m256i *)(const void *)(p + 32));
+        uint64_t sm = (uint64_t)(unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(c0, vs))
+                    | (uint64_t)(unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(c1, vs)) << 32;
+        uint64_t nm = (uint64_t)(unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(c0, vn))
+                    | (uint64_t)(unsigned)_mm256_movemask_epi8(_mm256_cmpeq_epi8(c1, vn)) << 32;
+        if (!take_seps(sm, nm, (unsigned)(p - ls), max, at, &n))
+            return 0;
+        if (nm) {
+            *nl = p + __builtin_ctzll(nm);
+            *nsep = n;
+            return 1;
+        }
+    }
+    return 0;
+}
+#endif
+
+#ifndef CSV_FAST_SIMD
+/* The portable form: byte by byte. */
+static int scan_bytes(const char *ls, const char *lim, char sep, size_t max, unsigned *at,
+                      size_t *nsep, const char **nl)
+{
+    size_t n = 0;
+    for (const char *p = ls; p < lim; p++) {
+        if (*p == '\n') {
+            *nl = p;
+            *nsep = n;
+            return 1;
+        }
+        if (*p == sep) {
+            if (n == max)
+                return 0;
+            at[n++] = (unsigned)(p - ls);
+        }
+    }
+    return 0;
+}
+#endif
+
+static scan_fn *pick_scan(void)
+{
+#ifdef CSV_FAST_AVX2
+    if (__builtin_cpu_supports("avx2"))
+        return scan_avx2;
+#endif
+#ifdef CSV_FAST_SIMD
+    return scan_sse2;
+#else
+    return scan_bytes;
+#endif
+}
+
+int acq_csv_fast_row(const acq_csv_row *r, const char *ls, const char *lim, double *dst,
+                     size_t stride, const char **next)
+{
+    unsigned at[ACQ_CHAN_MAX + 1];
+    const size_t nf = r->nfield;
+    size_t ns;
+    const char *nl;
+    if (r->skip || nf == 0 || nf > ACQ_CHAN_MAX + 1
+        || !pick_scan()(ls, lim, r->sep, nf - 1, at, &ns, &nl) || nl >= lim || ns != nf - 1)
+        return 0;
+    const char *le = nl > ls && nl[-1] == '\r' ? nl - 1 : nl;
+    at[nf - 1] = (unsigned)(le - ls);
+    if (!acq_csv_fast_fields(r, ls, at, dst, stride))
+        return 0;
+    *next = nl + 1;
+    return 1;
+}
