@@ -72,10 +72,10 @@ static inline int acq_num_fast(const char *p, char dec, double *v, const char **
     *end = s;
     return ACQ_NUM_OK;
 }
-/* The number that is all of [p, e) (a CSV field between its separators): a '-' or not,
+/* The number that is all of [p, e) (a CSV field between its separators): a sign or not,
  * then at most 8 bytes of digits with at most one dec among them, no exponent.
- * ACQ_NUM_OK, or ACQ_NUM_SYNTAX for anything else (a '+', longer numbers: the caller
- * takes acq_num_parse_padded). Reads the 9 bytes from p.
+ * ACQ_NUM_OK, or ACQ_NUM_SYNTAX for anything else (longer numbers: the caller takes
+ * acq_num_parse_padded). Reads the 9 bytes from p.
  *
  * Branch-light, in one 8-byte word: the digits become their values (xor '0') and are
  * shifted to the word's top, so the bytes below are zeros, leading zero digits; the
@@ -97,7 +97,7 @@ static inline int acq_num_fast_field(const char *p, const char *e, char dec, dou
         0xFFFFFFFFFFULL, 0xFFFFFFFFFFFFULL, 0xFFFFFFFFFFFFFFULL, 0 };
     const uint64_t ones = 0x0101010101010101ULL;
     int neg = *p == '-';
-    const char *s = p + neg;
+    const char *s = p + (neg | (*p == '+'));
     uint64_t len = (uint64_t)(e - s);   /* huge when e < s */
     if (len - 1 > 7)
         return ACQ_NUM_SYNTAX;          /* empty, or more than 8 bytes */
