@@ -13,28 +13,42 @@
 #define CSV_FAST_AVX2 1
 #endif
 
+/* Field f of the row at ls, ending at ls + at[f], into *dst (times its factor). */
+static int one_field(const acq_csv_row *r, const char *ls, const unsigned *at, size_t f,
+                     double *dst)
+{
+    const char *p = ls + (at[(ptrdiff_t)f - 1] + 1u), *e = ls + at[f];
+    double v, s = r->to_si[f];
+    /* a field of at most 8 bytes is below 1e8: times a factor below 1e300 it stays
+     * finite; other numbers are checked (1e308 Hz is no finite rad/s) */
+    if (!((acq_num_fast_field(p, e, r->dec, &v) == ACQ_NUM_OK) & r->small_si)) {
+        const char *q;
+        if (acq_num_parse_padded(p, r->dec, &v, &q) != ACQ_NUM_OK || q != e
+            || !(v * s - v * s == 0))
+            return 0;
+    }
+    *dst = v * s;
+    return 1;
+}
+
 int acq_csv_fast_fields(const acq_csv_row *r, const char *ls, const unsigned *at,
                         double *dst, size_t stride)
 {
     const size_t nf = r->nfield;
-    const char dec = r->dec;
-    const double *to_si = r->to_si;
-    const int small = r->small_si;
-    const char *p = ls;
-    for (size_t f = 0; f < nf; f++) {
-        const char *e = ls + at[f];
-        double v, s = to_si[f];
-        /* a field of at most 8 bytes is below 1e8: times a factor below 1e300 it stays
-         * finite; other numbers are checked (1e308 Hz is no finite rad/s) */
-        if (!((acq_num_fast_field(p, e, dec, &v) == ACQ_NUM_OK) & small)) {
-            const char *q;
-            if (acq_num_parse_padded(p, dec, &v, &q) != ACQ_NUM_OK || q != e
-                || !(v * s - v * s == 0))
+    size_t f = 0;
+#ifdef CSV_FAST_AVX2
+    if (r->small_si && __builtin_cpu_supports("avx2"))
+        for (; f + 4 <= nf; f += 4)
+            if (!acq_csv_lanes4(ls, at + f, r->dec, r->to_si + f, dst + f * stride, stride)
+                && !(one_field(r, ls, at, f, dst + f * stride)
+                     && one_field(r, ls, at, f + 1, dst + (f + 1) * stride)
+                     && one_field(r, ls, at, f + 2, dst + (f + 2) * stride)
+                     && one_field(r, ls, at, f + 3, dst + (f + 3) * stride)))
                 return 0;
-        }
-        dst[f * stride] = v * s;
-        p = e + 1;
-    }
+#endif
+    for (; f < nf; f++)
+        if (!one_field(r, ls, at, f, dst + f * stride))
+            return 0;
     return 1;
 }
 
@@ -148,7 +162,7 @@ static scan_fn *pick_scan(void)
 int acq_csv_fast_row(const acq_csv_row *r, const char *ls, const char *lim, double *dst,
                      size_t stride, const char **next)
 {
-    unsigned at[ACQ_CHAN_MAX + 1];
+    unsigned at_[ACQ_CHAN_MAX + 2], *at = at_ + 1;   /* at[-1] + 1: field 0's start */
     const size_t nf = r->nfield;
     size_t ns;
     const char *nl;
@@ -156,6 +170,7 @@ int acq_csv_fast_row(const acq_csv_row *r, const char *ls, const char *lim, doub
         || !pick_scan()(ls, lim, r->sep, nf - 1, at, &ns, &nl) || nl >= lim || ns != nf - 1)
         return 0;
     const char *le = nl > ls && nl[-1] == '\r' ? nl - 1 : nl;
+    at[-1] = (unsigned)-1;
     at[nf - 1] = (unsigned)(le - ls);
     if (!acq_csv_fast_fields(r, ls, at, dst, stride))
         return 0;

@@ -199,8 +199,9 @@ static size_t find_seps(const char *ls, const char *le, char sep, unsigned *at, 
 static int parse_plain(const acq_csv_row *r, const char *ls, const char *le, double *dst,
                        size_t stride)
 {
-    unsigned at[ACQ_CHAN_MAX + 1];
+    unsigned at_[ACQ_CHAN_MAX + 2], *at = at_ + 1;   /* at[-1] + 1: field 0's start */
     size_t nf = r->nfield;
+    at[-1] = (unsigned)-1;
     if (nf > ACQ_CHAN_MAX + 1 || r->skip || (size_t)(le - ls) > 0xffffffffu
         || find_seps(ls, le, r->sep, at, nf - 1) != nf - 1)
         return 0;

@@ -33,10 +33,17 @@ int acq_csv_fast_row(const acq_csv_row *r, const char *ls, const char *lim, doub
                      size_t stride, const char **next);
 
 /* The fields of a row [ls, ls + at[nfield-1]) whose field f ends at ls + at[f] (the
- * separators, then the row's end), each a number ending there: 1 and into
- * dst[k * stride], or 0 (a field that is not such a number). */
+ * separators, then the row's end) and starts at ls + at[f-1] + 1 (at[-1] must be
+ * (unsigned)-1), each a number ending there: 1 and into dst[k * stride], or 0 (a field
+ * that is not such a number). Four fields at a time where the CPU has AVX2. */
 int acq_csv_fast_fields(const acq_csv_row *r, const char *ls, const unsigned *at,
                         double *dst, size_t stride);
+
+/* Fields 0..3 of at (the same at[-1] rule) at once, each of at most 8 bytes with its
+ * sign (acq_csv_lanes.c; only where the CPU has AVX2): 1 and to_si[k] times field k
+ * into dst[k * stride], or 0 and nothing stored (the scalar path takes them). */
+int acq_csv_lanes4(const char *ls, const unsigned *at, char dec, const double *to_si,
+                   double *dst, size_t stride);
 
 #ifdef __cplusplus
 }
