@@ -186,14 +186,35 @@ static int grow_block(csv *c, acq_block *b, size_t n)
     return AMB_OK;
 }
 
+/* Rows the input can still hold at most (a row of nfield fields takes at least 2 bytes
+ * a field), or (size_t)-1 when its size is not known (a pipe). */
+static size_t rows_left(const csv *c)
+{
+    long long size = acq_input_size(c->in);
+    if (size < 0)
+        return (size_t)-1;
+    long long bytes = size - acq_input_offset(c->in) + (long long)(c->len - c->pos);
+    size_t nf = c->nfield ? c->nfield : c->ncol;
+    return bytes < 0 ? 1 : (size_t)(bytes / (long long)(2 * nf)) + 1;
+}
+
 static int fill_block(csv *c, acq_block *b, amb_diag *d)
 {
-    size_t start = c->rows_hint < 256 ? 256 : c->rows_hint;
+    size_t start = c->rows_hint < 256 ? 256 : c->rows_hint, most = rows_left(c);
     if (b->cap >= c->ncol * c->blk)
         start = c->blk;   /* the room is there anyway */
+    else if (most != (size_t)-1)
+        start = most;     /* a file: room for all its rows (no growing, no copies) */
     int rc = acq_block_reserve(b, c->ncol, start < c->blk ? start : c->blk);
     if (rc != AMB_OK)
         return rc;
+    if (c->first_lines && c->first_cap < b->stride) {
+        long *fl = amb_realloc(c->first_lines, b->stride, sizeof *fl);
+        if (!fl)
+            return AMB_ENOMEM;
+        c->first_lines = fl;
+        c->first_cap = b->stride;
+    }
     b->first = c->nrow;
     b->seq = c->seq;
     b->gap_before = 0;
