@@ -1,20 +1,21 @@
 /* acq_csv_fast.c - the CSV reader's fast path: a plain row found and parsed in one pass
- * (acq_csv_fast.h). */
+ * (acq_csv_fast.h). Two forms of the same loop: for any x86-64 (SSE2) or other CPU, and
+ * for AVX2 (32-byte compares, four fields at a time: acq_csv_lanes.h), chosen per call
+ * by what the CPU has. */
 #include "acq_csv_fast.h"
 
+#include "acq_csv_lanes.h"
 #include "acq_num_fast.h"
 
-#if defined(__SSE2__) || defined(__x86_64__)
+#if (defined(__SSE2__) || defined(__x86_64__)) && !defined(ACQ_CSV_NO_SIMD)
 #include <emmintrin.h>
-#define CSV_FAST_SIMD 1
-#endif
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#define CSV_FAST_AVX2 1
+#define CSV_FAST_SSE2 1
 #endif
 
+#define INLINE static inline __attribute__((always_inline))
+
 /* Field f of the row at ls, ending at ls + at[f], into *dst (times its factor). */
-static int one_field(const acq_csv_row *r, const char *ls, const unsigned *at, size_t f,
+INLINE int one_field(const acq_csv_row *r, const char *ls, const unsigned *at, size_t f,
                      double *dst)
 {
     const char *p = ls + (at[(ptrdiff_t)f - 1] + 1u), *e = ls + at[f];
@@ -31,36 +32,20 @@ static int one_field(const acq_csv_row *r, const char *ls, const unsigned *at, s
     return 1;
 }
 
-int acq_csv_fast_fields(const acq_csv_row *r, const char *ls, const unsigned *at,
-                        double *dst, size_t stride)
+/* Fields f .. nf-1, one at a time. */
+INLINE int fields_from(const acq_csv_row *r, const char *ls, const unsigned *at, size_t f,
+                       double *dst, size_t stride)
 {
-    const size_t nf = r->nfield;
-    size_t f = 0;
-#ifdef CSV_FAST_AVX2
-    if (r->small_si && __builtin_cpu_supports("avx2"))
-        for (; f + 4 <= nf; f += 4)
-            if (!acq_csv_lanes4(ls, at + f, r->dec, r->to_si + f, dst + f * stride, stride)
-                && !(one_field(r, ls, at, f, dst + f * stride)
-                     && one_field(r, ls, at, f + 1, dst + (f + 1) * stride)
-                     && one_field(r, ls, at, f + 2, dst + (f + 2) * stride)
-                     && one_field(r, ls, at, f + 3, dst + (f + 3) * stride)))
-                return 0;
-#endif
-    for (; f < nf; f++)
+    for (; f < r->nfield; f++)
         if (!one_field(r, ls, at, f, dst + f * stride))
             return 0;
     return 1;
 }
 
-/* The separators of the line at ls into at[] (at most max of them) and its '\n' into
- * *nl, 64 bytes a step: 1, or 0 if there are more separators than max or no '\n' before
- * lim. Reads up to 63 bytes past lim. */
-typedef int scan_fn(const char *ls, const char *lim, char sep, size_t max, unsigned *at,
-                    size_t *nsep, const char **nl);
-
-/* The separators of one 64-byte step (sm) before its first '\n' (nm) into at[]. */
-static inline int take_seps(uint64_t sm, uint64_t nm, unsigned base, size_t max,
-                            unsigned *at, size_t *n)
+/* The separators of one 64-byte step (sm) before its first '\n' (nm) into at[] (at
+ * most max in all). */
+INLINE int take_seps(uint64_t sm, uint64_t nm, unsigned base, size_t max, unsigned *at,
+                     size_t *n)
 {
     if (nm)
         sm &= (nm & (0 - nm)) - 1;   /* below the lowest '\n' */
@@ -73,37 +58,39 @@ static inline int take_seps(uint64_t sm, uint64_t nm, unsigned base, size_t max,
     return 1;
 }
 
-#ifdef CSV_FAST_SIMD
-static int scan_sse2(const char *ls, const char *lim, char sep, size_t max, unsigned *at,
-                     size_t *nsep, const char **nl)
+/* The row's end: '\r' before its '\n' is not part of the last field. */
+INLINE const char *row_end(const char *ls, const char *nl)
 {
-    const __m128i vs = _mm_set1_epi8(sep), vn = _mm_set1_epi8('\n');
-    size_t n = 0;
-    for (const char *p = ls; p < lim; p += 64) {
-        uint64_t sm = 0, nm = 0;
-        for (int k = 0; k < 4; k++) {
-            __m128i c = _mm_loadu_si128((const __m128i *)(const void *)(p + 16 * k));
-            sm |= (uint64_t)(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c, vs)) << (16 * k);
-            nm |= (uint64_t)(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c, vn)) << (16 * k);
-        }
-        if (!take_seps(sm, nm, (unsigned)(p - ls), max, at, &n))
-            return 0;
-        if (nm) {
-            *nl = p + __builtin_ctzll(nm);
-            *nsep = n;
-            return 1;
-        }
-    }
-    return 0;
+    return nl > ls && nl[-1] == '\r' ? nl - 1 : nl;
 }
-#endif
 
-#ifdef CSV_FAST_AVX2
-__attribute__((target("avx2,bmi"))) static int scan_avx2(const char *ls, const char *lim,
-                                                         char sep, size_t max, unsigned *at,
-                                                         size_t *nsep, const char **nl)
+#ifdef ACQ_CSV_LANES
+__attribute__((target("avx2,bmi"))) static int fields_avx2(const acq_csv_row *r,
+                                                           const char *ls, const unsigned *at,
+                                                           double *dst, size_t stride)
 {
-    const __m256i vs = _mm256_set1_epi8(sep), vn = _mm256_set1_epi8('\n');
+    size_t f = 0;
+    if (r->small_si)
+        for (; f + 4 <= r->nfield; f += 4)
+            if (!acq_csv_lanes4(ls, at + f, r->dec, r->to_si + f, dst + f * stride, stride)
+                && !(one_field(r, ls, at, f, dst + f * stride)
+                     && one_field(r, ls, at, f + 1, dst + (f + 1) * stride)
+                     && one_field(r, ls, at, f + 2, dst + (f + 2) * stride)
+                     && one_field(r, ls, at, f + 3, dst + (f + 3) * stride)))
+                return 0;
+    return fields_from(r, ls, at, f, dst, stride);
+}
+
+/* The separators of the line at ls into at[] (at most max) and its '\n' into *nl, 64
+ * bytes a step (reads up to 63 bytes past lim): 1, or 0 if there are more separators
+ * or no '\n' before lim. */
+__attribute__((target("avx2,bmi"))) static int row_avx2(const acq_csv_row *r, const char *ls,
+                                                        const char *lim, double *dst,
+                                                        size_t stride, const char **next)
+{
+    unsigned at_[ACQ_CHAN_MAX + 2], *at = at_ + 1;   /* at[-1] + 1: field 0's start */
+    const __m256i vs = _mm256_set1_epi8(r->sep), vn = _mm256_set1_epi8('\n');
+    const size_t max = r->nfield - 1;
     size_t n = 0;
     for (const char *p = ls; p < lim; p += 64) {
         __m256i c0 = _mm256_loadu_si256((const __m256i *)(const void *)p);
@@ -115,8 +102,14 @@ __attribute__((target("avx2,bmi"))) static int scan_avx2(const char *ls, const c
         if (!take_seps(sm, nm, (unsigned)(p - ls), max, at, &n))
             return 0;
         if (nm) {
-            *nl = p + __builtin_ctzll(nm);
-            *nsep = n;
+            const char *nl = p + __builtin_ctzll(nm);
+            if (nl >= lim || n != max)
+                return 0;
+            at[-1] = (unsigned)-1;
+            at[max] = (unsigned)(row_end(ls, nl) - ls);
+            if (!fields_avx2(r, ls, at, dst, stride))
+                return 0;
+            *next = nl + 1;
             return 1;
         }
     }
@@ -124,56 +117,67 @@ __attribute__((target("avx2,bmi"))) static int scan_avx2(const char *ls, const c
 }
 #endif
 
-#ifndef CSV_FAST_SIMD
-/* The portable form: byte by byte. */
-static int scan_bytes(const char *ls, const char *lim, char sep, size_t max, unsigned *at,
-                      size_t *nsep, const char **nl)
+/* The same for any CPU: 16 bytes a step with SSE2, else byte by byte. */
+static int row_plain(const acq_csv_row *r, const char *ls, const char *lim, double *dst,
+                     size_t stride, const char **next)
 {
+    unsigned at_[ACQ_CHAN_MAX + 2], *at = at_ + 1;
+    const size_t max = r->nfield - 1;
     size_t n = 0;
-    for (const char *p = ls; p < lim; p++) {
-        if (*p == '\n') {
-            *nl = p;
-            *nsep = n;
-            return 1;
+    const char *nl = NULL;
+#ifdef CSV_FAST_SSE2
+    const __m128i vs = _mm_set1_epi8(r->sep), vn = _mm_set1_epi8('\n');
+    for (const char *p = ls; !nl && p < lim; p += 64) {
+        uint64_t sm = 0, nm = 0;
+        for (int k = 0; k < 4; k++) {
+            __m128i c = _mm_loadu_si128((const __m128i *)(const void *)(p + 16 * k));
+            sm |= (uint64_t)(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c, vs)) << (16 * k);
+            nm |= (uint64_t)(unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(c, vn)) << (16 * k);
         }
-        if (*p == sep) {
+        if (!take_seps(sm, nm, (unsigned)(p - ls), max, at, &n))
+            return 0;
+        if (nm)
+            nl = p + __builtin_ctzll(nm);
+    }
+#else
+    for (const char *p = ls; !nl && p < lim; p++) {
+        if (*p == '\n')
+            nl = p;
+        else if (*p == r->sep) {
             if (n == max)
                 return 0;
             at[n++] = (unsigned)(p - ls);
         }
     }
-    return 0;
+#endif
+    if (!nl || nl >= lim || n != max)
+        return 0;
+    at[-1] = (unsigned)-1;
+    at[max] = (unsigned)(row_end(ls, nl) - ls);
+    if (!fields_from(r, ls, at, 0, dst, stride))
+        return 0;
+    *next = nl + 1;
+    return 1;
 }
-#endif
 
-static scan_fn *pick_scan(void)
+int acq_csv_fast_fields(const acq_csv_row *r, const char *ls, const unsigned *at,
+                        double *dst, size_t stride)
 {
-#ifdef CSV_FAST_AVX2
+#ifdef ACQ_CSV_LANES
     if (__builtin_cpu_supports("avx2"))
-        return scan_avx2;
+        return fields_avx2(r, ls, at, dst, stride);
 #endif
-#ifdef CSV_FAST_SIMD
-    return scan_sse2;
-#else
-    return scan_bytes;
-#endif
+    return fields_from(r, ls, at, 0, dst, stride);
 }
 
 int acq_csv_fast_row(const acq_csv_row *r, const char *ls, const char *lim, double *dst,
                      size_t stride, const char **next)
 {
-    unsigned at_[ACQ_CHAN_MAX + 2], *at = at_ + 1;   /* at[-1] + 1: field 0's start */
-    const size_t nf = r->nfield;
-    size_t ns;
-    const char *nl;
-    if (r->skip || nf == 0 || nf > ACQ_CHAN_MAX + 1
-        || !pick_scan()(ls, lim, r->sep, nf - 1, at, &ns, &nl) || nl >= lim || ns != nf - 1)
+    if (r->skip || r->nfield == 0 || r->nfield > ACQ_CHAN_MAX + 1)
         return 0;
-    const char *le = nl > ls && nl[-1] == '\r' ? nl - 1 : nl;
-    at[-1] = (unsigned)-1;
-    at[nf - 1] = (unsigned)(le - ls);
-    if (!acq_csv_fast_fields(r, ls, at, dst, stride))
-        return 0;
-    *next = nl + 1;
-    return 1;
+#ifdef ACQ_CSV_LANES
+    if (__builtin_cpu_supports("avx2"))
+        return row_avx2(r, ls, lim, dst, stride, next);
+#endif
+    return row_plain(r, ls, lim, dst, stride, next);
 }

@@ -39,12 +39,6 @@ int acq_csv_fast_row(const acq_csv_row *r, const char *ls, const char *lim, doub
 int acq_csv_fast_fields(const acq_csv_row *r, const char *ls, const unsigned *at,
                         double *dst, size_t stride);
 
-/* Fields 0..3 of at (the same at[-1] rule) at once, each of at most 8 bytes with its
- * sign (acq_csv_lanes.c; only where the CPU has AVX2): 1 and to_si[k] times field k
- * into dst[k * stride], or 0 and nothing stored (the scalar path takes them). */
-int acq_csv_lanes4(const char *ls, const unsigned *at, char dec, const double *to_si,
-                   double *dst, size_t stride);
-
 #ifdef __cplusplus
 }
 #endif

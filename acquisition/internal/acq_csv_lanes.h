@@ -1,5 +1,5 @@
-/* acq_csv_lanes.c - four fields of a plain CSV row parsed at once, one in each 64-bit
- * lane of an AVX2 register (acq_csv_fast.h).
+/* acq_csv_lanes.h - four fields of a plain CSV row parsed at once, one in each 64-bit
+ * lane of an AVX2 register, inline for the AVX2 form of acq_csv_fast.c's row loop.
  *
  * The same steps as acq_num_fast_field, lane by lane: each field's first 8 bytes
  * loaded; a leading '-' made a '0' (a leading zero digit) and remembered; the digits
@@ -13,24 +13,31 @@
  * group with any field that does not fit (more than 8 bytes with its sign, a '+', an
  * exponent, no digit, a byte that is no digit) is left whole to the scalar path.
  */
-#include "acq_csv_fast.h"
+#ifndef ACQ_CSV_LANES_H
+#define ACQ_CSV_LANES_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(ACQ_CSV_NO_AVX2)
 #include <immintrin.h>
+#define ACQ_CSV_LANES 1
 
-static uint64_t load8(const char *p)
+static inline uint64_t acq_csv_lanes_load8(const char *p)
 {
     uint64_t w;
     memcpy(&w, p, sizeof w);
     return w;
 }
 
-__attribute__((target("avx2,bmi"))) int acq_csv_lanes4(const char *ls, const unsigned *at,
-                                                       char dec, const double *to_si,
-                                                       double *dst, size_t stride)
+/* Fields 0..3 of the row at ls, field k ending at ls + at[k] and starting at
+ * ls + at[k-1] + 1 (at[-1] == (unsigned)-1), each of at most 8 bytes with its sign:
+ * 1 and to_si[k] times field k into dst[k * stride], or 0 and nothing stored (the
+ * scalar path takes them). Only for callers compiled for AVX2. */
+__attribute__((target("avx2,bmi"), always_inline)) static inline int
+acq_csv_lanes4(const char *ls, const unsigned *at, char dec, const double *to_si, double *dst,
+               size_t stride)
 {
     /* by the dec's byte j in a lane (8: none): 10^(7 - j), the fraction's divisor */
     static const double div[9] = { 1e7, 1e6, 1e5, 1e4, 1e3, 1e2, 1e1, 1, 1 };
@@ -40,8 +47,9 @@ __attribute__((target("avx2,bmi"))) int acq_csv_lanes4(const char *ls, const uns
                                 _mm_set1_epi32(1));   /* at[-1] + 1 == 0 */
     __m256i len = _mm256_sub_epi64(_mm256_cvtepu32_epi64(e32), _mm256_cvtepu32_epi64(s32));
     unsigned s0 = at[-1] + 1, s1 = at[0] + 1, s2 = at[1] + 1, s3 = at[2] + 1;
-    __m256i w = _mm256_set_epi64x((long long)load8(ls + s3), (long long)load8(ls + s2),
-                                  (long long)load8(ls + s1), (long long)load8(ls + s0));
+    __m256i w = _mm256_set_epi64x(
+        (long long)acq_csv_lanes_load8(ls + s3), (long long)acq_csv_lanes_load8(ls + s2),
+        (long long)acq_csv_lanes_load8(ls + s1), (long long)acq_csv_lanes_load8(ls + s0));
     /* 1 <= len <= 8 */
     __m256i bad = _mm256_or_si256(_mm256_cmpgt_epi64(len, _mm256_set1_epi64x(8)),
                                   _mm256_cmpgt_epi64(_mm256_set1_epi64x(1), len));
@@ -89,11 +97,5 @@ __attribute__((target("avx2,bmi"))) int acq_csv_lanes4(const char *ls, const uns
     _mm_storeh_pd(dst + 3 * stride, r23);
     return 1;
 }
-#else
-int acq_csv_lanes4(const char *ls, const unsigned *at, char dec, const double *to_si,
-                   double *dst, size_t stride)
-{
-    (void)ls, (void)at, (void)dec, (void)to_si, (void)dst, (void)stride;
-    return 0;   /* no AVX2 here: the scalar path */
-}
+#endif
 #endif
