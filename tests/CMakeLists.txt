@@ -70,3 +70,15 @@ add_executable(bench_model EXCLUDE_FROM_ALL bench/bench_model.c)
 target_link_libraries(bench_model PRIVATE amb_ident)
 target_include_directories(bench_model PRIVATE ${AMB_INTERNAL_INCLUDES}
   ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+
+# csvspeed: the CSV fast path's portable forms, tested whatever this machine's CPU has
+# (the default build of test_acq_csv_fast takes the AVX2 form where the CPU has it).
+foreach(form NO_AVX2 NO_SIMD)
+  string(TOLOWER ${form} lower)
+  add_executable(test_acq_csv_fast_${lower} unit/test_acq_csv_fast.c
+                 ${PROJECT_SOURCE_DIR}/acquisition/acq_csv_fast.c)
+  target_compile_definitions(test_acq_csv_fast_${lower} PRIVATE ACQ_CSV_${form}=1)
+  target_link_libraries(test_acq_csv_fast_${lower} PRIVATE ambkit_core PkgConfig::CMOCKA)
+  target_include_directories(test_acq_csv_fast_${lower} PRIVATE ${AMB_INTERNAL_INCLUDES})
+  add_test(NAME unit.test_acq_csv_fast_${lower} COMMAND test_acq_csv_fast_${lower})
+endforeach()
