@@ -70,14 +70,12 @@ __attribute__((target("avx2,bmi"))) static int fields_avx2(const acq_csv_row *r,
                                                            double *dst, size_t stride)
 {
     size_t f = 0;
+    /* no call in this loop, so the lanes' constants stay in registers; from the first
+     * group they do not take on, the fields go one at a time */
     if (r->small_si)
-        for (; f + 4 <= r->nfield; f += 4)
-            if (!acq_csv_lanes4(ls, at + f, r->dec, r->to_si + f, dst + f * stride, stride)
-                && !(one_field(r, ls, at, f, dst + f * stride)
-                     && one_field(r, ls, at, f + 1, dst + (f + 1) * stride)
-                     && one_field(r, ls, at, f + 2, dst + (f + 2) * stride)
-                     && one_field(r, ls, at, f + 3, dst + (f + 3) * stride)))
-                return 0;
+        while (f + 4 <= r->nfield
+               && acq_csv_lanes4(ls, at + f, r->dec, r->to_si + f, dst + f * stride, stride))
+            f += 4;
     return fields_from(r, ls, at, f, dst, stride);
 }
 

@@ -2,7 +2,9 @@
  * Must never crash, leak or allocate much (scripts/fuzz.sh sets -malloc_limit_mb), and
  * whatever it delivers must hold: finite values, blocks within their limits, sample
  * numbers in order. Short inputs also go through the number parser (its bounded and its
- * padded form), compared bit for bit with strtod whenever the parser takes them whole.
+ * padded form, the field form), compared bit for bit with strtod whenever the parser
+ * takes them whole, and as one row through the reader's fast path (acq_csv_fast_row),
+ * whose every accepted field must be a whole number to strtod, with strtod's value.
  * Every other input goes through a rig's channel map too (patterns, units for unitless
  * columns, renames). */
 #include <math.h>
@@ -13,6 +15,8 @@
 
 #include "acq_chmap.h"
 #include "acq_csv.h"
+#include "acq_csv_fast.h"
+#include "acq_num_fast.h"
 #include "acq_num.h"
 #include "fuzz_source.h"
 
@@ -37,6 +41,52 @@ static void check_number(const uint8_t *data, size_t size)
     if (acq_num_parse_padded(pad, '.', &v, &end) != ACQ_NUM_OK || end != pad + size
         || memcmp(&v, &w, sizeof v) != 0)
         abort();   /* the padded form disagrees with strtod */
+    if (acq_num_fast_field(pad, pad + size, '.', &v) == ACQ_NUM_OK && memcmp(&v, &w, sizeof v))
+        abort();   /* the field form disagrees with strtod */
+}
+
+/* The input up to its first '\n' as one row of the fast path, with ',' and '.' (or ';'
+ * and ',' if it has a ';'): where the fast path takes the row, each field must be all
+ * one number to strtod (with '.') and have strtod's value, bit for bit. */
+static void check_fast_row(const uint8_t *data, size_t size)
+{
+    char buf[256 + ACQ_CSV_PAD];
+    const uint8_t *nl = memchr(data, '\n', size);
+    size_t n = nl ? (size_t)(nl - data) : size;
+    if (n >= 256 || memchr(data, 0, n))
+        return;
+    char sep = memchr(data, ';', n) ? ';' : ',', dec = sep == ';' ? ',' : '.';
+    size_t nf = 1;
+    for (size_t i = 0; i < n; i++)
+        nf += data[i] == (uint8_t)sep;
+    static const double one[16] = { 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1 };
+    if (nf > 16)
+        return;
+    memcpy(buf, data, n);
+    memset(buf + n, '\n', 1 + ACQ_CSV_PAD);
+    acq_csv_row r = { "fuzz.csv", sep, dec, nf, NULL, nf, one, NULL, 1 };
+    double got[16];
+    const char *next;
+    if (acq_csv_fast_row(&r, buf, buf + n + 1, got, 1, &next) != 1)
+        return;
+    if (next != buf + n + 1)
+        abort();   /* the row ends at its '\n' */
+    size_t le = n > 0 && buf[n - 1] == '\r' ? n - 1 : n, fs = 0, f = 0;
+    for (size_t i = 0; i <= le; i++) {
+        if (i < le && buf[i] != sep)
+            continue;
+        char num[256];
+        memcpy(num, buf + fs, i - fs);
+        num[i - fs] = '\0';
+        char *pt = dec != '.' ? strchr(num, dec) : NULL, *end;
+        if (pt)
+            *pt = '.';
+        double w = strtod(num, &end);
+        if (i == fs || *end != '\0' || memcmp(&w, &got[f], sizeof w) != 0 || num[0] == ' ')
+            abort();   /* the fast path took a field that is not this number */
+        f++;
+        fs = i + 1;
+    }
 }
 
 /* A map with patterns and units, none given (so a missing channel is no error). */
@@ -63,6 +113,7 @@ static void fuzz_map(acq_chmap *m, acq_chmap_role *r)
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     check_number(data, size);
+    check_fast_row(data, size);
     acq_input *in = NULL;
     if (acq_input_open_mem(data, size, &in) != AMB_OK)
         return 0;
