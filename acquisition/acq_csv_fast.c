@@ -79,9 +79,8 @@ __attribute__((target("avx2,bmi"))) static int fields_avx2(const acq_csv_row *r,
     return fields_from(r, ls, at, f, dst, stride);
 }
 
-/* The separators of the line at ls into at[] (at most max) and its '\n' into *nl, 64
- * bytes a step (reads up to 63 bytes past lim): 1, or 0 if there are more separators
- * or no '\n' before lim. */
+/* acq_csv_fast_row with AVX2: the row's separators into at[] and its '\n' found 64
+ * bytes a step (reading up to 63 bytes past lim), then its fields. */
 __attribute__((target("avx2,bmi"))) static int row_avx2(const acq_csv_row *r, const char *ls,
                                                         const char *lim, double *dst,
                                                         size_t stride, const char **next)
