@@ -56,6 +56,7 @@ target_link_libraries(amb_linalg INTERFACE ${KLU_LIB} ${UMFPACK_LIB} ${CHOLMOD_L
   ${ARPACK_LIB} amb_lapack)
 
 enable_testing()
+include(scripts/cmake/modules.cmake)   # ambkit_module(): OpenCV and matio, loaded on demand
 
 add_subdirectory(acquisition)
 add_subdirectory(ident)

@@ -5,6 +5,11 @@ file(GLOB ACQ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 if(NOT COMEDI_FOUND)
   list(FILTER ACQ_SOURCES EXCLUDE REGEX "acq_comedi\\.c$")
 endif()
+# The .mat reader and writer over matio are the module ambkit-mat.so (below), which the
+# program loads when a .mat file is read or written (acq_matload.c).
+set(ACQ_MAT_MODULE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/acq_mat.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/acq_mat_writer.c ${CMAKE_CURRENT_SOURCE_DIR}/acq_mat_module.c)
+list(REMOVE_ITEM ACQ_SOURCES ${ACQ_MAT_MODULE_SOURCES})
 # The Eisel-Lemire parser's 128-bit powers of five (acq_num_el.c), computed at build time
 # with exact integer arithmetic by a small C program (nothing pasted).
 add_executable(acq_num_pow5_gen ${CMAKE_CURRENT_SOURCE_DIR}/gen/acq_num_pow5_gen.c)
@@ -20,8 +25,11 @@ target_include_directories(amb_acq PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal ${ACQ_GENERATED})
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)   # crc32 of .amb blocks, folded
-target_link_libraries(amb_acq PUBLIC amb_base PkgConfig::FFTW3 PkgConfig::MATIO PkgConfig::ZLIB
+target_link_libraries(amb_acq PUBLIC amb_base PkgConfig::FFTW3 PkgConfig::ZLIB
                       PkgConfig::ISAL ${MATH_LIB})
+ambkit_module(mat SOURCES ${ACQ_MAT_MODULE_SOURCES}
+  INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/internal
+  LIBS PkgConfig::MATIO ${MATH_LIB})
 if(COMEDI_FOUND)
   target_link_libraries(amb_acq PUBLIC PkgConfig::COMEDI)
   target_compile_definitions(amb_acq PUBLIC AMBKIT_HAVE_COMEDI=1)

@@ -9,7 +9,7 @@
 
 #include "acq_amb.h"
 #include "acq_csv.h"
-#include "acq_mat.h"
+#include "acq_matload.h"
 
 struct acq_source {
     const acq_backend *be;
@@ -49,7 +49,7 @@ static const struct reader {
     int (*open)(const char *path, acq_source **out, amb_diag *diag);
 } readers[] = {
     { "csv", acq_csv_open },        { "txt", acq_csv_open }, { "tsv", acq_csv_open },
-    { "mat", acq_mat_open },        { "amb", acq_amb_reader_open },
+    { "mat", acq_matload_open },    { "amb", acq_amb_reader_open },
 };
 #define NREADER (sizeof readers / sizeof readers[0])
 

@@ -12,6 +12,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "acq_matload.h"
+
 struct acq_writer {
     const acq_writer_backend *be;
     void *impl;
@@ -122,7 +124,7 @@ int acq_writer_open(const char *path, const acq_writer_spec *spec, int force,
     else if (!strcasecmp(ext, "amb"))
         be = &acq_amb_writer;
     else if (!strcasecmp(ext, "mat"))
-        be = &acq_mat_writer;
+        be = &acq_matload_writer;   /* through the module */
     else
         return acq_diag_put(diag, path, 0, 0, -1,
                             "unknown log type '.%s'; expected .csv, .txt, .tsv, .mat or .amb", ext);

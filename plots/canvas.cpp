@@ -1,7 +1,9 @@
-// canvas.cpp - the canvas of canvas.h over OpenCV 4 (imgproc, imgcodecs, freetype).
+// canvas.cpp - the canvas of canvas.h over OpenCV 4 (imgproc, freetype) and libpng, built
+// as the module ambkit-canvas.so (plots/canvas_load.c loads it on the first call).
 // The only C++ in ambkit: every extern "C" function runs its body under guard(), which
 // turns any exception into a status code, so nothing unwinds into C.
 #include "canvas.h"
+#include "canvas_module.h"
 
 #include <opencv2/core.hpp>
 #include <png.h>
@@ -721,5 +723,16 @@ int canvas_png_read(const char *path, int *w, int *h, unsigned char **rgb)
         return AMB_OK;
     });
 }
+
+// The module's one exported symbol (it is built with -fvisibility=hidden): the table
+// plots/canvas_load.c fetches, in canvas_module.h's order.
+__attribute__((visibility("default"))) extern const canvas_module ambkit_canvas_module;
+const canvas_module ambkit_canvas_module = {
+    CANVAS_MODULE_ABI, canvas_create, canvas_free, canvas_width, canvas_height,
+    canvas_font_load, canvas_font_is_truetype, canvas_clip, canvas_line, canvas_polyline,
+    canvas_fill_polygon, canvas_circle, canvas_rect, canvas_text_measure, canvas_text,
+    canvas_blit_rgb, canvas_colormap_viridis, canvas_get_pixel, canvas_write_png,
+    canvas_png_read,
+};
 
 } // extern "C"

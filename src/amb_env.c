@@ -3,9 +3,16 @@
 
 #include <stdarg.h>
 
+#include "amb_module.h"
+
 int amb_env_fail(const amb_env *env, int rc, const amb_diag *d)
 {
     FILE *e = env->err;
+    amb_diag md;
+    if (rc == AMB_EMODULE && amb_module_failure(&md)) {
+        d = &md;   /* the canvas has no diag: the loader remembers what failed */
+        rc = AMB_EINPUT;
+    }
     fprintf(e, "%s: ", env->argv0);
     if (d && d->file[0]) {
         fprintf(e, "%s", d->file);

@@ -20,7 +20,8 @@ typedef struct amb_env {
 enum { EXIT_DONE = 0, EXIT_USAGE = 1, EXIT_INPUT = 2, EXIT_INTERNAL = 3 };
 
 /* Print a diagnostic in the style "ambkit: file:line:col: what" and return the exit
- * status for rc (2 for bad input and I/O, 3 for the rest). */
+ * status for rc (2 for bad input, I/O and a missing or broken module - AMB_EMODULE,
+ * printed with what the module loader remembers -, 3 for the rest). */
 int amb_env_fail(const amb_env *env, int rc, const amb_diag *d);
 
 /* "ambkit <cmd>: message" on stderr; returns EXIT_USAGE. */

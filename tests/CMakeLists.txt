@@ -70,3 +70,15 @@ add_executable(bench_model EXCLUDE_FROM_ALL bench/bench_model.c)
 target_link_libraries(bench_model PRIVATE amb_ident)
 target_include_directories(bench_model PRIVATE ${AMB_INTERNAL_INCLUDES}
   ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+
+# startup (issue 17): the unit tests reach the canvas and the .mat reader through their
+# loaders, which look for the modules (ambkit-canvas.so, ambkit-mat.so) beside the
+# program: for a test program, in the folder the ambkit program is built in.
+get_property(AMB_UNIT_TESTS DIRECTORY PROPERTY TESTS)
+foreach(t ${AMB_UNIT_TESTS})
+  if(t MATCHES "^unit\\.")
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "AMBKIT_MODULE_DIR=${AMBKIT_MODULE_OUT}")
+  endif()
+endforeach()
+# test_acq_mat writes its .mat files with matio itself (the program no longer links it)
+target_link_libraries(test_acq_mat PRIVATE PkgConfig::MATIO)

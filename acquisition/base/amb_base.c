@@ -109,6 +109,7 @@ const char *amb_status_str(int rc)
     case AMB_ESINGULAR: return "singular matrix or no convergence";
     case AMB_EIO: return "input/output error";
     case AMB_EINTERNAL: return "internal error";
+    case AMB_EMODULE: return "a module of ambkit is missing or broken";
     default: return "unknown status";
     }
 }

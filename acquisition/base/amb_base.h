@@ -27,7 +27,8 @@ enum {
     AMB_EINPUT = -2,     /* bad input: the amb_diag says where and what */
     AMB_ESINGULAR = -3,  /* a matrix was singular or a solve did not converge */
     AMB_EIO = -4,        /* the operating system refused a read or write (errno kept) */
-    AMB_EINTERNAL = -5   /* a broken invariant: a bug */
+    AMB_EINTERNAL = -5,  /* a broken invariant: a bug */
+    AMB_EMODULE = -6     /* a loadable module is missing or broken (amb_module.h) */
 };
 
 /* Where bad input was found. line/col are 1-based; 0 means "not known".
