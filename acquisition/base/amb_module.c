@@ -42,10 +42,11 @@ static int search_dirs(char dirs[2][MOD_PATH], const char **why)
     const char *env = getenv("AMBKIT_MODULE_DIR");
     if (env && env[0]) {
         snprintf(dirs[0], MOD_PATH, "%s", env);
-        *why = "AMBKIT_MODULE_DIR";
+        *why = "set by AMBKIT_MODULE_DIR";
         return 1;
     }
-    *why = "the program's folder, then ../lib/ambkit beside it";
+    *why = "beside the program, then in ../lib/ambkit from there; AMBKIT_MODULE_DIR names "
+           "another folder";
     if (!exe_dir(dirs[0], MOD_PATH)) {
         snprintf(dirs[0], MOD_PATH, ".");
         return 1;
@@ -70,9 +71,9 @@ static void *open_module(const amb_module_spec *spec, char *path, size_t cap, am
             return h;
         const char *err = dlerror();
         amb_diag_init(d, path);
-        amb_diag_set(d, 0, 0, "cannot load the module for %s (looked in %s%s%s, from %s): %s",
-                     spec->purpose, dirs[0], nd > 1 ? " and " : "", nd > 1 ? dirs[1] : "",
-                     why, err ? err : "unknown error");
+        amb_diag_set(d, 0, 0, "cannot load the module for %s: %s; looked in %s%s%s (%s)",
+                     spec->purpose, err ? err : "unknown error", dirs[0], nd > 1 ? " and " : "",
+                     nd > 1 ? dirs[1] : "", why);
         return NULL;
     }
     amb_diag_init(d, spec->name);
