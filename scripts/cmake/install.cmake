@@ -1,10 +1,12 @@
 # install.cmake - how ambkit is installed and packaged; included at the end of the
 # top-level CMakeLists.txt (after src/, which defines the ambkit target).
 #   cmake --install build [--prefix DIR]    or    cpack -G DEB (in build/)
-# bin/ambkit; share/ambkit/samples (the sample rig and logs); share/doc/ambkit (README,
+# bin/ambkit; lib/ambkit/ambkit-<module>.so (modules.cmake: install rules there);
+# share/ambkit/samples (the sample rig and logs); share/doc/ambkit (README,
 # docs/*.md); share/man/man1/ambkit.1.gz and ambkit-<command>.1.gz; the bash completion
 # share/bash-completion/completions/ambkit. The binary opens nothing by a path relative
-# to itself or the working directory (its one fixed file is the system's DejaVu font).
+# to the working directory, and only its modules relative to itself (../lib/ambkit);
+# its one fixed file is the system's DejaVu font.
 include(GNUInstallDirs)
 
 set(AMBKIT_SUMMARY "identify magnetic-bearing parameters, balance rotors, draw vibration plots")
