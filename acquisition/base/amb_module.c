@@ -47,11 +47,13 @@ static int search_dirs(char dirs[2][MOD_PATH], const char **why)
     }
     *why = "beside the program, then in ../lib/ambkit from there; AMBKIT_MODULE_DIR names "
            "another folder";
-    if (!exe_dir(dirs[0], MOD_PATH)) {
+    char exe[MOD_PATH];
+    if (!exe_dir(exe, sizeof exe)) {
         snprintf(dirs[0], MOD_PATH, ".");
         return 1;
     }
-    int room = snprintf(dirs[1], MOD_PATH, "%s/../lib/ambkit", dirs[0]);
+    snprintf(dirs[0], MOD_PATH, "%s", exe);
+    int room = snprintf(dirs[1], MOD_PATH, "%s/../lib/ambkit", exe);
     return room > 0 && room < MOD_PATH ? 2 : 1;
 }
 

@@ -37,7 +37,7 @@ endfunction()
 
 ambkit_fuzzer(fuzz_csv SOURCES fuzz_csv.c)
 ambkit_fuzzer(fuzz_amb SOURCES fuzz_amb.c)
-ambkit_fuzzer(fuzz_mat SOURCES fuzz_mat.c)
+ambkit_fuzzer(fuzz_mat SOURCES fuzz_mat.c)   # acq_mat.c itself, not the program's module
 ambkit_fuzzer(fuzz_tcp_block SOURCES fuzz_tcp_block.c)
 # The rig description: rig_load over yaml_doc/qty (libfyaml itself is not instrumented).
 ambkit_fuzzer(fuzz_yaml SOURCES fuzz_yaml.c ${PROJECT_SOURCE_DIR}/src/rig_load.c ${PROJECT_SOURCE_DIR}/src/rig_channels.c ${PROJECT_SOURCE_DIR}/src/yaml_doc.c ${PROJECT_SOURCE_DIR}/src/qty.c ${PROJECT_SOURCE_DIR}/ident/rotor_desc.c LIBS PkgConfig::FYAML)
