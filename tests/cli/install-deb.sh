@@ -47,7 +47,8 @@ R="$TMP/root"
 dpkg-deb -x "$deb" "$R" || fail "dpkg-deb -x"
 for f in usr/bin/ambkit usr/share/ambkit/samples/bath-rig.yaml usr/share/ambkit/samples/runup-kp15900.amb \
          usr/share/doc/ambkit/README.md usr/share/doc/ambkit/rig.md usr/share/man/man1/ambkit.1.gz \
-         usr/share/man/man1/ambkit-plot.1.gz usr/share/bash-completion/completions/ambkit; do
+         usr/share/man/man1/ambkit-plot.1.gz usr/share/bash-completion/completions/ambkit \
+         usr/lib/ambkit/ambkit-canvas.so usr/lib/ambkit/ambkit-mat.so; do
   [ -f "$R/$f" ] && ok || fail "$f not in the package"
 done
 A="$R/usr/bin/ambkit"
@@ -59,6 +60,9 @@ expect_status 0 "$A" rig "$R/usr/share/ambkit/samples/bath-rig.yaml" --json
 if jq -e '.nodes | length > 0' "$TMP/out" >/dev/null; then ok; else fail "rig --json of the packaged rig"; fi
 expect_status 0 "$A" sync "$R/usr/share/ambkit/samples/bath-rig.yaml" \
   "$R/usr/share/ambkit/samples/balance-ref-2400rpm.amb" --revs 10
+# the modules, found in ../lib/ambkit from the binary: a picture and a .mat file
+expect_status 0 "$A" plot modes "$R/usr/share/ambkit/samples/bath-rig.yaml" -o "$TMP/deb-modes.png"
+expect_status 0 "$A" convert "$R/usr/share/ambkit/samples/balance-ref-2400rpm.amb" -o "$TMP/deb.mat"
 # stripped (CPACK_STRIP_FILES): no debugging sections in the packaged binary
 if readelf -S "$A" | grep -q '\.debug_info'; then fail "packaged binary not stripped"; else ok; fi
 # the packaged pages name /usr, where dpkg puts the files
