@@ -5,6 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "amb_module.h"
 #include "commands.h"
 #include "qty.h"
 #include "report_page.h"
@@ -115,6 +116,10 @@ int cmd_report(int argc, char **argv, const amb_env *env)
     fflush(pg.err);
     if (pg.err_s && pg.err_n)      /* the command's messages also where the user sees them */
         fwrite(pg.err_s, 1, pg.err_n, env->err);
+    amb_diag md;   /* a module is missing: no page without its pictures */
+    if (status == EXIT_DONE && amb_module_failure(&md))
+        status = pg.err_s && strstr(pg.err_s, md.what) ? EXIT_INPUT   /* said above */
+                                                       : amb_env_fail(env, AMB_EMODULE, NULL);
     if (status == EXIT_DONE) {
         if (report_page_write(&pg, out, ident ? "ambkit identify: ki and ks of the magnetic "
                               "bearings" : "ambkit balance: influence-coefficient balancing",

@@ -49,6 +49,10 @@ missing canvas "$AMBKIT" plot orbit "$RIG" "$LOG" --speed 3000rpm -o orbit.png
 missing mat "$AMBKIT" convert "$LOG" -o run2.mat
 [ -z "$(ls run2.mat* 2>/dev/null)" ] && ok || fail "a missing module left $(ls run2.mat*)"
 missing mat "$AMBKIT" info run.mat
+# a report page is not written without its pictures
+missing canvas "$AMBKIT" report identify "$RIG" "$S/runup-kp12400.amb" "$S/runup-kp15900.amb" \
+  "$S/runup-kp18400.amb" -o page.html
+[ ! -e page.html ] && ok || fail "report wrote a page without its pictures"
 # the other commands do not need them
 AMBKIT_MODULE_DIR="$TMP/empty" expect_status 0 "$AMBKIT" info "$LOG"
 
