@@ -82,3 +82,14 @@ foreach(form NO_AVX2 NO_SIMD)
   target_include_directories(test_acq_csv_fast_${lower} PRIVATE ${AMB_INTERNAL_INCLUDES})
   add_test(NAME unit.test_acq_csv_fast_${lower} COMMAND test_acq_csv_fast_${lower})
 endforeach()
+# startup (issue 17): the unit tests reach the canvas and the .mat reader through their
+# loaders, which look for the modules (ambkit-canvas.so, ambkit-mat.so) beside the
+# program: for a test program, in the folder the ambkit program is built in.
+get_property(AMB_UNIT_TESTS DIRECTORY PROPERTY TESTS)
+foreach(t ${AMB_UNIT_TESTS})
+  if(t MATCHES "^unit\\.")
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "AMBKIT_MODULE_DIR=${AMBKIT_MODULE_OUT}")
+  endif()
+endforeach()
+# test_acq_mat writes its .mat files with matio itself (the program no longer links it)
+target_link_libraries(test_acq_mat PRIVATE PkgConfig::MATIO)
