@@ -6,13 +6,23 @@
 
 #define NPIV_STACK 64
 
-/* OpenBLAS's thread count, when the BLAS linked is OpenBLAS (weak: absent elsewhere). */
+/* OpenBLAS's thread count and the end of its thread pool, when the BLAS linked is
+ * OpenBLAS (weak: absent elsewhere). */
 extern void openblas_set_num_threads(int n) __attribute__((weak));
+extern void blas_thread_shutdown_(void) __attribute__((weak));
 
+/* One BLAS thread: the program parallelises its own work (AMBKIT_THREADS). OpenBLAS
+ * starts its pool when it is loaded, and each idle thread of it spins (sched_yield)
+ * for some 10^8 cycles before it sleeps: on two cores that took a core from the
+ * program's own second thread for the first ~0.1 s of every command (measured on
+ * `ambkit info` of a 115 MB .amb: 9 % of its samples in OpenBLAS's sched_yield). With
+ * one thread set, OpenBLAS never uses the pool again, so it is ended here. */
 void zdense_blas_serial(void)
 {
     if (openblas_set_num_threads)
         openblas_set_num_threads(1);
+    if (openblas_set_num_threads && blas_thread_shutdown_)
+        blas_thread_shutdown_();
 }
 
 static double cabs1(double complex a)
