@@ -18,7 +18,9 @@
 #include "acq_num.h"
 #include "acq_num_el.h"
 
-#if defined(__SANITIZE_ADDRESS__)
+#include "test_sanitized.h"
+
+#if AMB_TEST_SANITIZED
 #define NRAND 200000    /* the sanitizers make each call 20x slower */
 #else
 #define NRAND 2000000

@@ -31,18 +31,9 @@
 #include "ident_match.h"
 #include "ident_coverage_set.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SANITIZED 1
-#endif
-#endif
-#ifndef SANITIZED
-#define SANITIZED 0
-#endif
+#include "test_sanitized.h"
 
-#define NREP (SANITIZED ? 2 : 20)
+#define NREP (AMB_TEST_SANITIZED ? 2 : 20)
 
 typedef struct tally {
     int hit[2][2][2];     /* [method][axis][ki, ks] */
@@ -133,7 +124,7 @@ static void test_coverage(void **state)
         simdata_release(&sd);
     }
     static const char *const meth[2] = { "Method 1", "Method 2" };
-    int need = SANITIZED ? 1 : 17;
+    int need = AMB_TEST_SANITIZED ? 1 : 17;
     for (int m = 0; m < 2; m++)
         for (int a = 0; a < 2; a++)
             print_message("coverage %s axis %s: ki %d/%d, ks %d/%d\n", meth[m], ax[a],
@@ -174,7 +165,7 @@ static void test_order(void **state)
     ident_run orig[3];
     memcpy(orig, sd.run, sizeof orig);
     double ref[2][6];
-    for (int q = 0; q < (SANITIZED ? 2 : 3); q++) {
+    for (int q = 0; q < (AMB_TEST_SANITIZED ? 2 : 3); q++) {
         for (int j = 0; j < 3; j++)
             sd.run[j] = orig[perm[q][j]];
         amb_diag d;

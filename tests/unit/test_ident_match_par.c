@@ -15,6 +15,7 @@
 
 #include "ident_match.h"
 #include "ident_modelrun.h"
+#include "test_sanitized.h"
 
 enum { NRUN = 3, NV = 600 };
 #define KI modelrun_ki
@@ -90,7 +91,7 @@ static void test_threads_alloc_failures(void **state)
     amb_alloc_fail_after(-1);
     assert_true(ident_match_solve(&p, &d->pb, d->r, &r, &dg) >= 0);
     ident_match_result_release(&r);
-#ifdef __SANITIZE_ADDRESS__
+#if AMB_TEST_SANITIZED
     const long npoint = 3;
 #else
     const long npoint = 6;

@@ -20,14 +20,9 @@
 #include "rotor_refine.h"
 #include "unbalance_resp.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SANITIZED 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SANITIZED 1
-#endif
-#endif
-#ifdef SANITIZED
+#include "test_sanitized.h"
+
+#if AMB_TEST_SANITIZED
 enum { NW = 100 };   /* 4 chunks: 10x slower under ASan + UBSan, the same checks */
 #else
 enum { NW = 250 };
