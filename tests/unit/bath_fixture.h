@@ -7,6 +7,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "amb_base.h"
+#include "fe_assemble.h"
+#include "fe_damping.h"
 #include "rotor_desc.h"
 
 /* OpenBLAS's threads spin on a loaded two-core machine and buy nothing on matrices of a
@@ -92,6 +95,24 @@ static inline void bath_fixture_init(bath_fixture *f, int sensors)
     f->d.nsensor = 2;
     f->d.sensor = f->sensor;
     f->d.damping.modal_ratio = 0.005;
+}
+
+/* The thesis rig initialised as above (sensors: BATH_OUTBOARD or BATH_INBOARD) with its
+ * FE model and structural damping created: the set-up of the response and mode tests.
+ * AMB_OK, or the first failing status with *m and *dm NULL (nothing left allocated).
+ * Free with fe_damping_free(*dm) and fe_model_free(*m); f must outlive them. */
+static inline int bath_fixture_model(bath_fixture *f, int sensors, fe_model **m,
+                                     fe_damping **dm)
+{
+    bath_fixture_init(f, sensors);
+    *m = NULL;
+    *dm = NULL;
+    int rc = fe_model_create(&f->d, m, NULL);
+    if (rc == AMB_OK && (rc = fe_damping_create(*m, &f->d.damping, 0, dm, NULL)) != AMB_OK) {
+        fe_model_free(*m);
+        *m = NULL;
+    }
+    return rc;
 }
 
 #endif

@@ -148,11 +148,9 @@ static void test_reduction(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     fe_model *m = NULL;
     fe_damping *dm = NULL;
-    assert_int_equal(fe_model_create(&f.d, &m, NULL), AMB_OK);
-    assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
+    assert_int_equal(bath_fixture_model(&f, BATH_OUTBOARD, &m, &dm), AMB_OK);
     fe_modes_opts o = { 0 };
     o.kind = CLOSED_LOOP_CONTROLLER;
     o.count = 5;

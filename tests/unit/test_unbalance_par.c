@@ -117,11 +117,9 @@ static void test_fault_injection(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     fe_model *m = NULL;
     fe_damping *dm = NULL;
-    assert_int_equal(fe_model_create(&f.d, &m, NULL), AMB_OK);
-    assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
+    assert_int_equal(bath_fixture_model(&f, BATH_OUTBOARD, &m, &dm), AMB_OK);
     rotor_unbalance u = { 1, 7e-3, 0.035, 0.0 };
     enum { NF = 40 };   /* two chunks, two workers */
     double om[NW];

@@ -94,11 +94,9 @@ static void test_dense_vs_sparse(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     fe_model *m = NULL;
     fe_damping *dm = NULL;
-    assert_int_equal(fe_model_create(&f.d, &m, NULL), AMB_OK);
-    assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
+    assert_int_equal(bath_fixture_model(&f, BATH_OUTBOARD, &m, &dm), AMB_OK);
     unbalance_resp *pl[3] = { NULL, NULL, NULL };
     unbalance_resp_work *wk[3] = { NULL, NULL, NULL };
     for (int k = 0; k < 3; k++) {   /* dense, KLU, UMFPACK */
@@ -146,11 +144,9 @@ static void test_modal_vs_full(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     fe_model *m = NULL;
     fe_damping *dm = NULL;
-    assert_int_equal(fe_model_create(&f.d, &m, NULL), AMB_OK);
-    assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
+    assert_int_equal(bath_fixture_model(&f, BATH_OUTBOARD, &m, &dm), AMB_OK);
     unbalance_resp *pd = NULL, *pm = NULL;
     unbalance_resp_work *wd = NULL, *wm = NULL;
     unbalance_resp_opts o = { NULL, 0, 1, 0, 0, 0, 0 };
@@ -190,11 +186,9 @@ static void test_table_overrides(void **state)
 {
     (void)state;
     bath_fixture f;
-    bath_fixture_init(&f, BATH_OUTBOARD);
     fe_model *m = NULL;
     fe_damping *dm = NULL;
-    assert_int_equal(fe_model_create(&f.d, &m, NULL), AMB_OK);
-    assert_int_equal(fe_damping_create(m, &f.d.damping, 0, &dm, NULL), AMB_OK);
+    assert_int_equal(bath_fixture_model(&f, BATH_OUTBOARD, &m, &dm), AMB_OK);
     amb_axis ax[4];
     amb_model_axes(&f.d, ax);
     ax[0].ki = 92; ax[1].ki = 101; ax[2].ki = 95; ax[3].ki = 99;
