@@ -20,6 +20,7 @@
 #include "ident_noise.h"
 #include "ident_sweep.h"
 #include "ident_match.h"
+#include "ident_match_suggest.h"
 #include "ident_resp.h"
 #include "fe_assemble.h"
 #include "fe_damping.h"
@@ -66,6 +67,8 @@ typedef struct report {
     double c_read, c_model;       /* s, CPU time of each stage (all threads) */
     int update_from;              /* 1 or 2: the method whose values were written */
     int kp_range_from_model[2];   /* 1: the suggested kp lie in the model's stable range */
+    ident_match_next next;        /* Method 1 joint's next run (ok 0: not formed) */
+    int next_range_from_model;    /* 1: its range is the model's usable one, 0: --kp-range */
 } report;
 
 static const char *flag_words(unsigned f, char *buf, size_t n)
@@ -206,8 +209,14 @@ notes_done:
                           "speed range; design ki/ks where not identified"
                         : o->kp_lo > 0 ? "--kp-range" : "0.6..1.4 x the runs' kp, ke >= ks/2 "
                                                         "(a rule of thumb)");
+            if (!m->fit[a].separable)
+                fprintf(f, "  (this suggestion is the ke line's%s)\n", R->next.ok
+                        ? "; Method 1 joint's next run, from every run's peaks, follows below"
+                        : ": Method 1 joint was not formed");
         }
         identify_joint_print(f, &m->joint, o->axes);
+        identify_joint_print_next(f, &R->next, R->next_range_from_model,
+                                  R->next.ok ? R->lg[R->next.ref_run].name : NULL, o->axes);
     } else if ((o->method & IDENTIFY_MATCH) && R->rc_m1 < 0) {
         fprintf(f, "\nMethod 1 failed: %s\n", amb_status_str(R->rc_m1));
     }
@@ -307,6 +316,12 @@ static json_t *report_json(const report *R)
                 : json_null());
         }
         json_object_set_new(o, "joint", identify_joint_json(&m->joint));
+        json_object_set_new(o, "next_run", identify_joint_next_json(&R->next,
+                                                                    R->next_range_from_model));
+        int unsep = (m->npairs[0] && !m->fit[0].separable) ||
+                        (m->npairs[1] && !m->fit[1].separable);
+        json_object_set_new(o, "suggest_from", json_string(R->next.ok ? "joint" : unsep
+                                                           ? "line" : "none"));
         json_object_set_new(doc, "match", o);
     }
     if (R->have_m2) {
@@ -590,19 +605,17 @@ static int ilog_method2(ilog *L)
     return EXIT_DONE;
 }
 
-/* Compute: an axis Method 1 could not separate gets suggested kp inside the model's stable
- * range, refitted. */
-static void ilog_suggest_kp(ilog *L, int a)
+/* The usable kp range of axis a (A/m) with bearings ki, ks (both axes): where the
+ * model's closed loop is stable at the runs' top speed with ke >= ks/2, and the same
+ * run-up still passes every used peak of the axis 3% inside its speed range. 0 if it
+ * cannot be told. */
+static int ilog_kp_range(const ilog *L, int a, const double ki[2], const double ks[2],
+                         double *lo, double *hi)
 {
-    const rig *r = L->r;
     const ident_run *runs = L->runs;
     size_t nrun = L->o->nrun;
-    report *R = &L->R;
-    double ki[2], ks[2], kp0 = 0, wtop = 0, lo, hi;
-    for (int b = 0; b < 2; b++) {
-        ki[b] = R->m1.fit[b].separable ? R->m1.fit[b].ki : r->rotor.amb[0].ki[b];
-        ks[b] = R->m1.fit[b].separable ? R->m1.fit[b].ks : r->rotor.amb[0].ks[b];
-    }
+    const report *R = &L->R;
+    double kp0 = 0, wtop = 0;
     for (size_t j = 0; j < nrun; j++) {
         kp0 += runs[j].pid[a].kp / (double)nrun;
         for (size_t i = 0; i < runs[j].n; i++)
@@ -623,12 +636,28 @@ static void ilog_suggest_kp(ilog *L, int a)
         kelo = fmax(kelo, kej * pow(1.03 * wlo / pk->nc, 2));
         kehi = fmin(kehi, kej * pow(0.97 * wtop / pk->nc, 2));
     }
-    if (!stable_kp_range(r, runs[0].pid, ki, ks, kp0, wtop, &lo, &hi))
-        return;
+    if (!stable_kp_range(L->r, runs[0].pid, ki, ks, kp0, wtop, lo, hi))
+        return 0;
     if (isfinite(kehi) && kehi > kelo) {
-        lo = fmax(lo, (kelo + ks[a]) / ki[a]);
-        hi = fmin(hi, (kehi + ks[a]) / ki[a]);
+        *lo = fmax(*lo, (kelo + ks[a]) / ki[a]);
+        *hi = fmin(*hi, (kehi + ks[a]) / ki[a]);
     }
+    return 1;
+}
+
+/* Compute: an axis Method 1 could not separate gets suggested kp inside the model's stable
+ * range, refitted. */
+static void ilog_suggest_kp(ilog *L, int a)
+{
+    const rig *r = L->r;
+    report *R = &L->R;
+    double ki[2], ks[2], lo, hi;
+    for (int b = 0; b < 2; b++) {
+        ki[b] = R->m1.fit[b].separable ? R->m1.fit[b].ki : r->rotor.amb[0].ki[b];
+        ks[b] = R->m1.fit[b].separable ? R->m1.fit[b].ks : r->rotor.amb[0].ks[b];
+    }
+    if (!ilog_kp_range(L, a, ki, ks, &lo, &hi))
+        return;
     kefit_params kp = L->mp.fit;
     kp.ki_design = r->rotor.amb[0].ki[a];
     kp.ks_design = r->rotor.amb[0].ks[a];
@@ -637,6 +666,25 @@ static void ilog_suggest_kp(ilog *L, int a)
     kefit_solve(&kp, R->m1.pairs[a], R->m1.npairs[a], &R->m1.fit[a], R->m1.resid[a],
                 R->m1.lev[a]);
     R->kp_range_from_model[a] = 1;
+}
+
+/* Compute: where an axis is not separable by the line and Method 1 joint was formed, the
+ * next run's kp from the joint's covariance (ident_match_suggest.h), over --kp-range or
+ * each axis's usable range with the joint's ki, ks. */
+static void ilog_suggest_joint(ilog *L)
+{
+    report *R = &L->R;
+    ident_match_design dp;
+    memset(&dp, 0, sizeof dp);
+    for (int a = 0; a < 2; a++)
+        if (L->o->kp_lo > 0) {
+            dp.kp_lo[a] = L->o->kp_lo;
+            dp.kp_hi[a] = L->o->kp_hi;
+        } else if (!ilog_kp_range(L, a, R->m1.joint.ki, R->m1.joint.ks, &dp.kp_lo[a],
+                                  &dp.kp_hi[a]))
+            return;
+    ident_match_suggest(&dp, &L->pb, &R->m1, &R->next);
+    R->next_range_from_model = !(L->o->kp_lo > 0);
 }
 
 /* --update-rig: the whole response's values if it ran, else Method 1's separable axes. */
@@ -734,6 +782,9 @@ int identify_logs(const identify_opts *o, const amb_env *env)
         for (int a = 0; a < 2; a++)
             if (L.R.m1.npairs[a] > 0 && !L.R.m1.fit[a].separable)
                 ilog_suggest_kp(&L, a);
+    if (status == EXIT_DONE && L.R.have_m1 && L.R.m1.joint.ok &&
+        (!L.R.m1.fit[0].separable || !L.R.m1.fit[1].separable))
+        ilog_suggest_joint(&L);
     L.R.t_model = now_s() - t0;
     L.R.c_model = cpu_s() - c0;
     if (status == EXIT_DONE && o->update_rig)
