@@ -95,6 +95,26 @@ static size_t nearest_run(const ident_problem *pb, const size_t *ord, const doub
     return best;
 }
 
+/* L' of a new run at kp from the reference run's L (ident_match_suggest.h): its peaks
+ * measured to the same relative precision u(Nc)/Nc and a peak's speed going with
+ * sqrt(ke), the ke columns of J scale by ke_ref/ke', the ki columns stay; -1 if a ke is
+ * not positive */
+static int transplant(const ident_match_run *ref, const ident_match_joint *jr,
+                      const double kp[2], double Ln[4][4])
+{
+    double d[4] = { 1, 1, 1, 1 };
+    for (int a = 0; a < 2; a++) {
+        double ke = kp[a] * jr->ki[a] - jr->ks[a];   /* N/m, thesis eq. 5.1 */
+        if (!(ke > 0 && ref->x0[a] > 0))
+            return -1;
+        d[a] = fmin(1, ref->x0[a] / ke);
+    }
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 4; b++)
+            Ln[a][b] = ref->jtj[a][b] * d[a] * d[b];
+    return 0;
+}
+
 static int valid_range(const ident_match_design *p)
 {
     for (int a = 0; a < 2; a++)
@@ -150,12 +170,13 @@ int ident_match_suggest(const ident_match_design *p, const ident_problem *pb,
             double kp[2], T[4][4], N1[4][4], d1[4];
             kp[0] = p->kp_lo[0] + (p->kp_hi[0] - p->kp_lo[0]) * i / (ng - 1);
             kp[1] = p->kp_lo[1] + (p->kp_hi[1] - p->kp_lo[1]) * k / (ng - 1);
-            if (!(kp[0] * jr->ki[0] - jr->ks[0] > 0 && kp[1] * jr->ki[1] - jr->ks[1] > 0))
-                continue;               /* no positive ke: no suspension */
             size_t ref = nearest_run(pb, ord, kp);
+            double Ln[4][4];
+            if (transplant(&res->run[ref], jr, kp, Ln) != 0)
+                continue;
             memcpy(N1, N, sizeof N1);
             tmat(kp, T);
-            add_info(N1, T, res->run[ref].jtj);
+            add_info(N1, T, Ln);
             if (inv_diag(N1, d1) != 0)
                 continue;
             double score = 0;

@@ -64,7 +64,8 @@ void identify_joint_print_next(FILE *f, const ident_match_next *nx, int from_mod
                "A/m (%s)\n", nx->kp[0], nx->kp[1], nx->ke[0] * 1e-6, nx->ke[1] * 1e-6,
             nx->kp_lo[0], nx->kp_hi[0], nx->kp_lo[1], nx->kp_hi[1], from_model
             ? "where the model's closed loop is stable with ke >= ks/2 and the run-up still "
-              "passes the peaks 3% inside its speed range" : "--kp-range");
+              "passes the peaks 3% inside its speed range for any ki, ks within two standard "
+              "errors" : "--kp-range");
     fprintf(f, "  the new run is assumed to give its peaks the sensitivities and u(Nc) of run "
                "%zu (%s), the nearest in kp\n", nx->ref_run + 1, ref_name ? ref_name : "");
     fprintf(f, "  axis        std. error now   predicted with the run   factor\n");

@@ -607,10 +607,11 @@ static int ilog_method2(ilog *L)
 
 /* The usable kp range of axis a (A/m) with bearings ki, ks (both axes): where the
  * model's closed loop is stable at the runs' top speed with ke >= ks/2, and the same
- * run-up still passes every used peak of the axis 3% inside its speed range. 0 if it
- * cannot be told. */
+ * run-up still passes every used peak of the axis 3% inside its speed range; with u
+ * (NULL: none) the standard errors of ki_a, ks_a, for every ki, ks within 2 u of them. 0
+ * if it cannot be told. */
 static int ilog_kp_range(const ilog *L, int a, const double ki[2], const double ks[2],
-                         double *lo, double *hi)
+                         const double *u, double *lo, double *hi)
 {
     const ident_run *runs = L->runs;
     size_t nrun = L->o->nrun;
@@ -638,9 +639,10 @@ static int ilog_kp_range(const ilog *L, int a, const double ki[2], const double 
     }
     if (!stable_kp_range(L->r, runs[0].pid, ki, ks, kp0, wtop, lo, hi))
         return 0;
-    if (isfinite(kehi) && kehi > kelo) {
-        *lo = fmax(*lo, (kelo + ks[a]) / ki[a]);
-        *hi = fmin(*hi, (kehi + ks[a]) / ki[a]);
+    double dki = u ? 2 * u[0] : 0, dks = u ? 2 * u[1] : 0;
+    if (isfinite(kehi) && kehi > kelo && ki[a] > dki) {
+        *lo = fmax(*lo, (kelo + ks[a] + dks) / (ki[a] - dki));
+        *hi = fmin(*hi, (kehi + ks[a] - dks) / (ki[a] + dki));
     }
     return 1;
 }
@@ -656,7 +658,7 @@ static void ilog_suggest_kp(ilog *L, int a)
         ki[b] = R->m1.fit[b].separable ? R->m1.fit[b].ki : r->rotor.amb[0].ki[b];
         ks[b] = R->m1.fit[b].separable ? R->m1.fit[b].ks : r->rotor.amb[0].ks[b];
     }
-    if (!ilog_kp_range(L, a, ki, ks, &lo, &hi))
+    if (!ilog_kp_range(L, a, ki, ks, NULL, &lo, &hi))
         return;
     kefit_params kp = L->mp.fit;
     kp.ki_design = r->rotor.amb[0].ki[a];
@@ -670,19 +672,22 @@ static void ilog_suggest_kp(ilog *L, int a)
 
 /* Compute: where an axis is not separable by the line and Method 1 joint was formed, the
  * next run's kp from the joint's covariance (ident_match_suggest.h), over --kp-range or
- * each axis's usable range with the joint's ki, ks. */
+ * each axis's usable range for every ki, ks within two of the joint's standard errors
+ * (near the range's ends a wrong ks moves the peaks out of the run-up). */
 static void ilog_suggest_joint(ilog *L)
 {
     report *R = &L->R;
     ident_match_design dp;
     memset(&dp, 0, sizeof dp);
-    for (int a = 0; a < 2; a++)
+    const ident_match_joint *jr = &R->m1.joint;
+    for (int a = 0; a < 2; a++) {
+        double u[2] = { jr->se_ki[a], jr->se_ks[a] };
         if (L->o->kp_lo > 0) {
             dp.kp_lo[a] = L->o->kp_lo;
             dp.kp_hi[a] = L->o->kp_hi;
-        } else if (!ilog_kp_range(L, a, R->m1.joint.ki, R->m1.joint.ks, &dp.kp_lo[a],
-                                  &dp.kp_hi[a]))
+        } else if (!ilog_kp_range(L, a, jr->ki, jr->ks, u, &dp.kp_lo[a], &dp.kp_hi[a]))
             return;
+    }
     ident_match_suggest(&dp, &L->pb, &R->m1, &R->next);
     R->next_range_from_model = !(L->o->kp_lo > 0);
 }
