@@ -95,19 +95,17 @@ static size_t nearest_run(const ident_problem *pb, const size_t *ord, const doub
     return best;
 }
 
-/* L' of a new run at kp from the reference run's L (ident_match_suggest.h): its peaks
- * measured to the same relative precision u(Nc)/Nc and a peak's speed going with
- * sqrt(ke), the ke columns of J scale by ke_ref/ke', the ki columns stay; -1 if a ke is
- * not positive */
+/* L' of a new run at kp from the reference run's L (ident_match_suggest.h): every column
+ * of axis a (ke_a, ki_a) scaled by (ke'_a / ke_ref_a)^(1/4); -1 if a ke is not positive */
 static int transplant(const ident_match_run *ref, const ident_match_joint *jr,
                       const double kp[2], double Ln[4][4])
 {
-    double d[4] = { 1, 1, 1, 1 };
+    double d[4];
     for (int a = 0; a < 2; a++) {
         double ke = kp[a] * jr->ki[a] - jr->ks[a];   /* N/m, thesis eq. 5.1 */
         if (!(ke > 0 && ref->x0[a] > 0))
             return -1;
-        d[a] = fmin(1, ref->x0[a] / ke);
+        d[a] = d[2 + a] = pow(ke / ref->x0[a], 0.25);
     }
     for (int a = 0; a < 4; a++)
         for (int b = 0; b < 4; b++)

@@ -4,11 +4,11 @@
 # one more run from the joint fit's covariance (JSON match.next_run, suggest_from
 # "joint") with the standard errors it predicts; that run is then simulated at the
 # suggested kp_r, kp_s and added. Checked: every standard error of the joint (ki, ks,
-# both axes) shrinks, by the predicted factor within a factor of 4 (the prediction gives
-# the new run the information of the measured run nearest in kp, which a run at the
-# range's low end does not have: measured on these sets, the actual factor is 0.54-0.92
-# times the predicted one where the suggested kp lies above the runs' and 3.7 times it on
-# the heavy rotor's s axis, suggested at kp_s 6306 A/m below the runs' 10800-11200), and
+# both axes) shrinks, by the predicted factor within a factor of 3 (the prediction gives
+# the new run the information of the measured run nearest in kp, scaled with ke for a
+# rigid mode: measured on these sets, the actual factor is 0.48-0.50 times the
+# predicted one on the thesis rig, 1.1-2.5 times on the heavy rotor and 0.70-1.03 times
+# on the overhung rotor; shrink factors 0.14-0.20, 0.075-0.12 and 0.50-0.68), and
 # the four-run joint's 95 % intervals hold the truth (the simulator's input). Both
 # documents validate against docs/json/identify.schema.json (next_run not null).
 # The run-ups are made as the rig records them: the step keyphasor (the default),
@@ -50,7 +50,7 @@ for ax in "rs":
               f"(predicted {pred:.3f}, ratio {got / pred:.2f}); 95% [{lo_ci:.6g}, {hi_ci:.6g}]"
               f" truth {t:.6g}")
         assert got < 1, (p, ax, "did not shrink")
-        assert 1 / 4 <= got / pred <= 4, (p, ax, got, pred)
+        assert 1 / 3 <= got / pred <= 3, (p, ax, got, pred)
         assert lo_ci <= t <= hi_ci, (p, ax, "interval misses the truth")
 PY
 }

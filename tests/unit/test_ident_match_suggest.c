@@ -66,15 +66,16 @@ static void synth_init(synth *s, const int *perm)
     }
 }
 
-/* rows J T(kp) of a run (J scaled by d in its ke columns) appended to A */
+/* rows J T(kp) of a run (J's columns of axis a, ke_a and ki_a, scaled by d[a]) appended
+ * to A */
 static size_t stack_rows(double A[][4], size_t n, const double J[NROW][4], const double kp[2],
                          const double d[2])
 {
     for (int m = 0; m < NROW; m++, n++)
         for (int a = 0; a < 2; a++) {
             /* x = (kp_r ki_r - ks_r, kp_s ki_s - ks_s, ki_r, ki_s) */
-            A[n][a] = J[m][a] * d[a] * kp[a] + J[m][2 + a];
-            A[n][2 + a] = -J[m][a] * d[a];
+            A[n][a] = d[a] * (J[m][a] * kp[a] + J[m][2 + a]);
+            A[n][2 + a] = -d[a] * J[m][a];
         }
     return n;
 }
@@ -136,8 +137,8 @@ static void independent(const synth *s, const double kp[2], double d0[4], double
         }
     }
     double d[2];
-    for (int a = 0; a < 2; a++)     /* the ke columns scaled by ke_ref / ke, at most 1 */
-        d[a] = fmin(1, s->mr[*ref].x0[a] / (kp[a] * KI[a] - KS[a]));
+    for (int a = 0; a < 2; a++)     /* the axis's rows scaled by (ke / ke_ref)^(1/4) */
+        d[a] = pow((kp[a] * KI[a] - KS[a]) / s->mr[*ref].x0[a], 0.25);
     n = stack_rows(A, n, s->J[*ref], kp, d);
     diag_inv(A, n, d1);
 }
