@@ -5,11 +5,18 @@
  * its normal matrix is N = sum_j T_j^T L_j T_j, with L_j = J_j^T J_j the run's normal
  * matrix in its local unknowns x_j = (ke_r, ke_s, ki_r, ki_s) (J weighted by 1/u(Nc)) and
  * T_j the map x_j = T_j theta (ke_a = kp_a ki_a - ks_a). A new run at kp = (kp_r, kp_s)
- * would add T(kp)^T L' T(kp). Its L' is not measured yet: it is taken as that of the
- * measured run nearest in kp (the distance sum_a ln(kp_a / kp_ja)^2), i.e. the new run is
- * assumed to give its peaks the same sensitivities and u(Nc) as that run; kp changes how
- * that information is shared between ki and ks (the lever arm kp of ki in ke). The
- * predicted covariance is (N + T^T L' T)^-1, times the same Birge factor as the joint's
+ * would add T(kp)^T L' T(kp). Its L' is not measured yet: it is that of the measured run
+ * nearest in kp (the distance sum_a ln(kp_a / kp_ja)^2), scaled for the new ke: for a
+ * rigid mode on the same run-up (the same unbalance, damping ki kd and acceleration) a
+ * peak's speed goes with sqrt(ke), its half-power width stays, its height grows with
+ * sqrt(ke) and so do the revolutions across it, so u(Nc) goes with ke^(-3/4), while
+ * d Nc / d ke (Nc / 2 ke) and d Nc / d ki at fixed ke (the damping's shift of the peak,
+ * Nc zeta^2) go with ke^(-1/2): both columns of J / u of axis a scale by
+ * (ke'_a / ke_ref_a)^(1/4). kp then changes how that information is shared between ki
+ * and ks (the lever arm kp of ki in ke). What it cannot know: a peak lost near the
+ * run's ends, or r and s peaks that come together (measured, tests/cli/identify_next.sh:
+ * the actual standard errors 0.48-2.5 times the predicted ones). The predicted
+ * covariance is (N + T^T L' T)^-1, times the same Birge factor as the joint's
  * (sqrt(chi2/dof) where above 1): the predicted standard error of each parameter is the
  * joint's times sqrt of the ratio of the diagonal entries after and before.
  *

@@ -47,7 +47,8 @@ for ax in "rs":
         lo_ci, hi_ci = j[f"ci_{p}_{unit}"][ax]
         t = truth[f"{p}_{ax}"]
         print(f"  {p}_{ax}: se {now:.4g} -> {j[f'se_{p}_{unit}'][ax]:.4g}, factor {got:.3f} "
-              f"(predicted {pred:.3f}, ratio {got / pred:.2f}); 95% [{lo_ci:.6g}, {hi_ci:.6g}]"
+              f"(predicted {pred:.3f}, ratio {got / pred:.2f}); four runs "
+              f"{100 * (j[f'{p}_{unit}'][ax] / t - 1):+.2f} %, 95% [{lo_ci:.6g}, {hi_ci:.6g}]"
               f" truth {t:.6g}")
         assert got < 1, (p, ax, "did not shrink")
         assert 1 / 3 <= got / pred <= 3, (p, ax, got, pred)
