@@ -155,15 +155,21 @@ static void set_se(synth *s)
     }
 }
 
+/* the runs in their order, the joint's standard errors set */
+static void synth_ready(synth *s)
+{
+    static const int id[NRUN] = { 0, 1, 2 };
+    synth_init(s, id);
+    set_se(s);
+}
+
 /* a narrow range above the runs and one below: the prediction as computed independently
  * (1e-9 relative), the reference run the nearest */
 static void test_prediction(void **state)
 {
     (void)state;
-    static const int id[NRUN] = { 0, 1, 2 };
     synth s;
-    synth_init(&s, id);
-    set_se(&s);
+    synth_ready(&s);
     const double at[2][2] = { { 16000, 15000 }, { 8000, 7900 } };
     for (int k = 0; k < 2; k++) {
         ident_match_design p = { { at[k][0], at[k][1] }, { at[k][0] + 1, at[k][1] + 1 }, 2 };
@@ -192,10 +198,8 @@ static void test_prediction(void **state)
 static void test_choice(void **state)
 {
     (void)state;
-    static const int id[NRUN] = { 0, 1, 2 };
     synth s;
-    synth_init(&s, id);
-    set_se(&s);
+    synth_ready(&s);
     enum { NG = 11 };
     ident_match_design p = { { 6000, 6000 }, { 20000, 18000 }, NG };
     ident_match_next nx;
@@ -223,11 +227,10 @@ static void test_choice(void **state)
 static void test_order(void **state)
 {
     (void)state;
-    static const int id[NRUN] = { 0, 1, 2 }, rev[NRUN] = { 2, 0, 1 };
+    static const int rev[NRUN] = { 2, 0, 1 };
     synth a, b;
-    synth_init(&a, id);
+    synth_ready(&a);
     synth_init(&b, rev);
-    set_se(&a);
     b.res.joint = a.res.joint;
     ident_match_design p = { { 6000, 6000 }, { 20000, 18000 }, 0 };
     ident_match_next na, nb;
@@ -243,10 +246,8 @@ static void test_order(void **state)
 static void test_bad_input(void **state)
 {
     (void)state;
-    static const int id[NRUN] = { 0, 1, 2 };
     synth s;
-    synth_init(&s, id);
-    set_se(&s);
+    synth_ready(&s);
     ident_match_design p = { { 6000, 6000 }, { 20000, 18000 }, 0 };
     ident_match_next nx;
     s.res.joint.ok = 0;
