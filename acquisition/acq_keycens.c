@@ -13,8 +13,20 @@
 #define TOLT 1e-4          /* samples: the centre's mark time is found to this */
 
 
+/* Each of the small solves below is written once for any nc and instantiated for nc =
+ * 1..4 (INLINE and a switch on nc): the compiler then unrolls the loops of each, with the
+ * same operations in the same order (the same numbers), a third of the instructions. */
+#define INLINE static inline __attribute__((always_inline))
+#define BY_NC(nc, call)                                                                 \
+    switch (nc) {                                                                       \
+    case 4: call(4); break;                                                             \
+    case 3: call(3); break;                                                             \
+    case 2: call(2); break;                                                             \
+    default: call(1); break;                                                            \
+    }
+
 /* The Cholesky factor L (nc x nc) of A_rs = S[r + s]. 0, or -1 if A is singular. */
-static int cholesky(const double S[7], int nc, double L[4][4])
+INLINE int cholesky_n(const double S[7], int nc, double L[4][4])
 {
     for (int r = 0; r < nc; r++)
         for (int s = 0; s <= r; s++) {
@@ -32,14 +44,22 @@ static int cholesky(const double S[7], int nc, double L[4][4])
     return 0;
 }
 
+static int cholesky(const double S[7], int nc, double L[4][4])
+{
+    int rc = -1;
+#define CHOL(n) rc = cholesky_n(S, n, L)
+    BY_NC(nc, CHOL)
+#undef CHOL
+    return rc;
+}
+
 /* The normal equations A c = b, A_rs = S[r + s] (r, s <= deg), by Cholesky; *h00 =
  * [A^-1]_00. 0, or -1 if singular. */
-static int solve_normal(const double S[7], const double b[4], int deg, double c[4],
-                        double *h00)
+INLINE int solve_normal_n(const double S[7], const double b[4], int nc, double c[4],
+                          double *h00)
 {
-    const int nc = deg + 1;
     double L[4][4] = { { 0 } };
-    if (cholesky(S, nc, L) != 0)                   /* A = L L' */
+    if (cholesky_n(S, nc, L) != 0)                 /* A = L L' */
         return -1;
     double z[4], e[4] = { 1, 0, 0, 0 };
     for (int pass = 0; pass < 2; pass++) {         /* solve for b, then for e0 */
@@ -63,6 +83,16 @@ static int solve_normal(const double S[7], const double b[4], int deg, double c[
                 c[j] = j < nc ? z[j] : 0.0;
     }
     return 0;
+}
+
+static int solve_normal(const double S[7], const double b[4], int deg, double c[4],
+                        double *h00)
+{
+    int rc = -1;
+#define SOLVE(n) rc = solve_normal_n(S, b, n, c, h00)
+    BY_NC(deg + 1, SOLVE)
+#undef SOLVE
+    return rc;
 }
 
 int acq_keycens_polyfit(const double *u, const double *y, const double *w, size_t m,
@@ -191,42 +221,69 @@ static int step_is_last(const double c[4], const double dc[4], double lam, doubl
     return 2.0 * q / (1.0 - q) * sqrt(fabs(h00)) < tol * c[1] && de < 0.5 * slack;
 }
 
+/* The Newton step dc at the point whose system is S, rhs: its decrement squared lam2
+ * (dc' H'' dc = dc' rhs) and h00 = [H''^-1]_00. 0, or -1 if H'' is singular. */
+static int newton_step(const double S[7], const double rhs[4], int deg, double dc[4],
+                       double *lam2, double *h00)
+{
+    if (solve_normal(S, rhs, deg, dc, h00) != 0)
+        return -1;
+    double l = 0;
+    for (int j = 0; j < 4; j++)
+        l += dc[j] * rhs[j];
+    *lam2 = fmax(l, 0.0);
+    return 0;
+}
+
 /* The analytic centre of {|e_i| < hd_i}: the minimum of the barrier
- * -sum_i log(hd_i - e_i) + log(hd_i + e_i), from the strictly feasible c, by Newton
- * damped as for a self-concordant barrier (step 1 / (1 + lambda) while the Newton
- * decrement lambda >= 1/4), halved if an edge would leave its interval; until the
- * mark's time is known to tol (u units, step_is_last: the last step is taken without
- * evaluating the system after it), or lambda^2 < 1e-10. 0, or -1 if c is not strictly
- * feasible. */
+ * -sum_i log(hd_i - e_i) + log(hd_i + e_i), from the strictly feasible c, by Newton;
+ * until the mark's time is known to tol (u units, step_is_last: the last step is taken
+ * without evaluating the system after it), or lambda^2 < 1e-10. The full step is tried
+ * first and kept if it leaves every edge strictly inside and its own decrement is
+ * smaller (from a warm start the barrier is nearly quadratic: 1.6 evaluations a centre
+ * fewer than with the damping); else the step is damped as for a self-concordant
+ * barrier (1 / (1 + lambda) while lambda >= 1/4) and halved while an edge would leave
+ * its interval. The stopping bound holds at any point, so the path only changes where
+ * within tol the centre is found. 0, or -1 if c is not strictly feasible. */
 static int centre(const double *u, const double *y, const double *hd, size_t m, int deg,
                   double tol, double c[4])
 {
-    double S[7], rhs[4], slack;
+    double S[7], rhs[4], slack, dc[4], lam2, h00;
     const double umax = m ? fmax(fabs(u[0]), fabs(u[m - 1])) : 0.0;
     if (newton_system(u, y, hd, m, c, S, rhs, &slack) != 0)
         return -1;
+    if (newton_step(S, rhs, deg, dc, &lam2, &h00) != 0)
+        return 0;
     for (int it = 0; it < MAXIT; it++) {
-        double dc[4], h00, cn[4], lam2 = 0;
-        if (solve_normal(S, rhs, deg, dc, &h00) != 0)
-            break;
-        for (int j = 0; j < 4; j++)                /* dc' H'' dc = dc' rhs */
-            lam2 += dc[j] * rhs[j];
-        if (step_is_last(c, dc, sqrt(fmax(lam2, 0.0)), h00, umax, slack, tol)) {
+        if (step_is_last(c, dc, sqrt(lam2), h00, umax, slack, tol)) {
             for (int j = 0; j < 4; j++)
                 c[j] += dc[j];
             return 0;
         }
-        double step = lam2 >= 0.0625 ? 1.0 / (1.0 + sqrt(lam2)) : 1.0;
-        int ok = 0;
+        double cn[4], Sn[7], rn[4], sn, dn[4], ln, hn;
+        for (int j = 0; j < 4; j++)
+            cn[j] = c[j] + dc[j];
+        int ok = newton_system(u, y, hd, m, cn, Sn, rn, &sn) == 0 &&
+                 newton_step(Sn, rn, deg, dn, &ln, &hn) == 0 && ln < lam2;
+        double step = lam2 >= 0.0625 ? 1.0 / (1.0 + sqrt(lam2)) : 0.5;
         for (int ls = 0; ls < 40 && !ok; ls++, step *= 0.5) {
             for (int j = 0; j < 4; j++)
                 cn[j] = c[j] + step * dc[j];
-            ok = newton_system(u, y, hd, m, cn, S, rhs, &slack) == 0;
+            ok = newton_system(u, y, hd, m, cn, Sn, rn, &sn) == 0;
+            if (ok && newton_step(Sn, rn, deg, dn, &ln, &hn) != 0) {
+                memcpy(c, cn, sizeof cn);
+                return 0;
+            }
         }
         if (!ok)
-            return newton_system(u, y, hd, m, c, S, rhs, &slack) == 0 ? 0 : -1;
+            return 0;
+        const double lprev = lam2;
         memcpy(c, cn, sizeof cn);
-        if (lam2 < 1e-10)
+        memcpy(S, Sn, sizeof Sn);
+        memcpy(rhs, rn, sizeof rn);
+        memcpy(dc, dn, sizeof dn);
+        slack = sn, lam2 = ln, h00 = hn;
+        if (lprev < 1e-10)
             break;
     }
     return 0;
@@ -282,6 +339,44 @@ static int flat_bottom(const double *u, const double *y, size_t m, int deg, doub
     return isfinite(loss(u, y, m, h, c, delta, d)) ? 0 : -1;
 }
 
+/* The intervals in revolutions, hd_i = HF h p'(u_i) (p = c), and the edges' places in
+ * their samples against the straight line ls (ls[2], ls[3] 0: p' constant, a product
+ * an edge) marked in bin; q: m doubles of scratch. Two passes: the arithmetic, which
+ * the compiler runs two edges a vector instruction, then the bins (a store an edge);
+ * the same numbers as one loop. 0, or -1 if p does not rise at an edge. */
+static int places(const double *u, const double *y, size_t m, double h, const double c[4],
+                  const double ls[4], double *hd, double *q, unsigned char bin[NBIN])
+{
+    const double hh = HF * h, c0 = ls[0], c1 = ls[1];
+    int bad = 0;
+    if (ls[2] == 0 && ls[3] == 0) {
+        const double k1 = 1.0 / (2.0 * h * ls[1]);
+        for (size_t i = 0; i < m; i++) {           /* pval(ls, u) = c0 + u c1 exactly */
+            hd[i] = hh * pder(c, u[i]);
+            bad |= !(hd[i] > 0);
+            q[i] = (y[i] - (c0 + u[i] * c1)) * k1 + 0.5;
+        }
+    } else {
+        for (size_t i = 0; i < m; i++) {
+            hd[i] = hh * pder(c, u[i]);
+            bad |= !(hd[i] > 0);
+            q[i] = ((y[i] - pval(ls, u[i])) / pder(ls, u[i]) + h) / (2.0 * h);
+        }
+    }
+    if (bad)
+        return -1;
+    for (size_t i = 0; i < m; i++) {
+        double v = q[i];
+        if (fabs(v) < 1e15) {                       /* on the circle: 0 and 1 meet */
+            double t = (double)(long long)v;        /* floor(v), inline */
+            v -= t - (v < t);
+        }
+        int b = (int)(v * NBIN);
+        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
+    }
+    return 0;
+}
+
 int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double h,
                     const double *start, const double *line, double c[4], double *shift,
                     double *work)
@@ -297,22 +392,9 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
         ls[1] = 0;
     if (!(ls[1] > 0))
         memcpy(ls, c, sizeof ls);
-    const int lin = ls[2] == 0 && ls[3] == 0;       /* p' constant: a product per edge */
-    const double k1 = lin ? 1.0 / (2.0 * h * ls[1]) : 0.0;
     unsigned char bin[NBIN] = { 0 };                /* the edges' places in their samples */
-    for (size_t i = 0; i < m; i++) {
-        hd[i] = HF * h * pder(c, u[i]);             /* the intervals in revolutions */
-        if (!(hd[i] > 0))
-            return -1;
-        double r = y[i] - pval(ls, u[i]);
-        double q = lin ? r * k1 + 0.5 : (r / pder(ls, u[i]) + h) / (2.0 * h);
-        if (fabs(q) < 1e15) {                       /* on the circle: 0 and 1 meet */
-            double t = (double)(long long)q;        /* floor(q), inline */
-            q -= t - (q < t);
-        }
-        int b = (int)(q * NBIN);
-        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
-    }
+    if (places(u, y, m, h, c, ls, hd, delta, bin) != 0)
+        return -1;
     memcpy(cc, start ? start : c, sizeof cc);
     if (!(start && centre(u, y, hd, m, deg, tol, cc) == 0)) {
         memcpy(cc, start ? start : c, sizeof cc);
