@@ -10,6 +10,10 @@
 #define MAXIT 30           /* Newton steps at most */
 #define NBIN 64            /* bins of the place within a sample (the gap's resolution) */
 #define HF 1.02            /* the centre's intervals: h HF (a strictly feasible start) */
+#define NREP 8             /* edges a warm start may leave outside, repaired */
+#define FREP 2.0           /* by less than this times their half-width */
+#define MAXREP 4           /* steps of the repair at most (an empty set: many) */
+#define WREP 1.02           /* the widened intervals: the edge this close to their end */
 #define TOLT 1e-4          /* samples: the centre's mark time is found to this */
 
 
@@ -289,6 +293,79 @@ static int centre(const double *u, const double *y, const double *hd, size_t m, 
     return 0;
 }
 
+/* 1 if every edge is strictly inside hd at c (|y_i - p(u_i)| < hd_i). */
+static int inside(const double *u, const double *y, const double *hd, size_t m,
+                  const double c[4])
+{
+    int bad = 0;
+    for (size_t i = 0; i < m; i++)
+        bad |= !(fabs(y[i] - pval(c, u[i])) < hd[i]);
+    return !bad;
+}
+
+/* A warm start c that leaves a few edges (at most NREP) outside their intervals hd, by
+ * less than FREP times their half-width (the newest edges of a window whose cubic the
+ * last one extrapolates: 7 % of the windows of a long run-up), moved inside: Newton on
+ * the barrier of the intervals with those edges' widened to 1.5 |e_i| (c strictly
+ * inside them), the full step halved until it stays inside, the widened ones narrowed
+ * again after each step, until every edge is inside its own interval. A cheap start
+ * for the centring (2 or 3 evaluations of its system) instead of the flat-bottomed
+ * loss's minimum (about 12 passes over the edges). hr: m doubles. 0 with c strictly
+ * inside hd, or -1 (c unchanged). */
+static int repair(const double *u, const double *y, const double *hd, size_t m, int deg,
+                  double c[4], double *hr)
+{
+    size_t out[NREP];
+    int nv = 0;
+    double over0 = 0;                               /* the largest excess, of hd */
+    for (size_t i = 0; i < m; i++) {
+        const double e = fabs(y[i] - pval(c, u[i]));
+        hr[i] = hd[i];
+        if (!(e < hd[i])) {
+            if (nv == NREP || !(e < FREP * hd[i]))
+                return -1;
+            out[nv++] = i;
+            over0 = fmax(over0, e / hd[i] - 1.0);
+            hr[i] = WREP * e;
+        }
+    }
+    double x[4];
+    memcpy(x, c, sizeof x);
+    for (int it = 0; it < MAXREP; it++) {
+        double S[7], rhs[4], slack, dc[4], lam2, h00, xn[4];
+        if (newton_system(u, y, hr, m, x, S, rhs, &slack) != 0 ||
+            newton_step(S, rhs, deg, dc, &lam2, &h00) != 0)
+            return -1;
+        double step = 1.0;
+        int ok = 0;
+        for (int ls = 0; ls < 40 && !ok; ls++, step *= 0.5) {
+            for (int j = 0; j < 4; j++)
+                xn[j] = x[j] + step * dc[j];
+            ok = inside(u, y, hr, m, xn);
+        }
+        if (!ok)
+            return -1;
+        memcpy(x, xn, sizeof x);
+        int left = 0;                               /* the widened ones narrowed again */
+        double over = 0;
+        for (int v = 0; v < nv; v++) {
+            const size_t i = out[v];
+            const double e = fabs(y[i] - pval(x, u[i]));
+            left += !(e < hd[i]);
+            over = fmax(over, e / hd[i] - 1.0);
+            hr[i] = e < hd[i] ? hd[i] : WREP * e;
+        }
+        if (!left) {
+            memcpy(c, x, sizeof x);
+            return 0;
+        }
+        if (!(over < 0.9 * over0))                  /* no progress: the set may be empty */
+            return -1;
+        over0 = over;
+    }
+    return -1;
+}
+
 /* The flat-bottomed loss's minimum by Newton on the pieces: with the edges outside their
  * intervals as the active set, the loss is the quadratic sum_i w_i (delta_i - s_i)^2
  * (inside: w = lambda, s = 0; outside: w = 1 + lambda, s = h sign(delta_i) /
@@ -396,7 +473,10 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
     if (places(u, y, m, h, c, ls, hd, delta, bin) != 0)
         return -1;
     memcpy(cc, start ? start : c, sizeof cc);
-    if (!(start && centre(u, y, hd, m, deg, tol, cc) == 0)) {
+    int done = start && centre(u, y, hd, m, deg, tol, cc) == 0;
+    if (!done && start && repair(u, y, hd, m, deg, cc, d) == 0)
+        done = centre(u, y, hd, m, deg, tol, cc) == 0;
+    if (!done) {
         memcpy(cc, start ? start : c, sizeof cc);
         if (flat_bottom(u, y, m, deg, h, cc, delta, d, wt) != 0) {
             memcpy(cc, c, sizeof cc);                 /* a start that did not rise */
