@@ -144,12 +144,23 @@ static double pder(const double c[4], double u)
 static double loss(const double *u, const double *y, size_t m, double h, const double c[4],
                    double *delta, double *d)
 {
-    double s = 0;
-    for (size_t i = 0; i < m; i++) {
+    int bad = 0;
+    size_t i = 0;
+    for (; i + 2 <= m; i += 2)                      /* two edges a vector instruction */
+        for (int l = 0; l < 2; l++) {
+            d[i + l] = pder(c, u[i + l]);
+            bad |= !(d[i + l] > 0);
+            delta[i + l] = (y[i + l] - pval(c, u[i + l])) / d[i + l];
+        }
+    for (; i < m; i++) {
         d[i] = pder(c, u[i]);
-        if (!(d[i] > 0))
-            return INFINITY;
+        bad |= !(d[i] > 0);
         delta[i] = (y[i] - pval(c, u[i])) / d[i];
+    }
+    if (bad)
+        return INFINITY;
+    double s = 0;                                   /* in the order of the edges */
+    for (i = 0; i < m; i++) {
         double a = fabs(delta[i]), o = a > h ? a - h : 0.0;
         s += o * o + LAMBDA * delta[i] * delta[i];
     }
@@ -412,8 +423,8 @@ static int flat_bottom(const double *u, const double *y, size_t m, int deg, doub
             memcpy(best, cur, sizeof best);
         }
     }
-    memcpy(c, best, sizeof best);
-    return isfinite(loss(u, y, m, h, c, delta, d)) ? 0 : -1;
+    memcpy(c, best, sizeof best);                   /* its loss was finite */
+    return 0;
 }
 
 /* The intervals in revolutions, hd_i = HF h p'(u_i) (p = c), and the edges' places in
@@ -485,7 +496,7 @@ int acq_keycens_fit(const double *u, const double *y, size_t m, int deg, double 
         }
         double cf[4];                               /* exact edges: the centre */
         memcpy(cf, cc, sizeof cf);
-        if (centre(u, y, hd, m, deg, tol, cf) == 0)
+        if (inside(u, y, hd, m, cf) && centre(u, y, hd, m, deg, tol, cf) == 0)
             memcpy(cc, cf, sizeof cc);
     }
     memcpy(c, cc, sizeof cc);

@@ -406,6 +406,31 @@ static int reuse_mark(acq_keyfit *f, long long kc, double tc, size_t ic, int rea
     return finish_mark(f, tk, kc, w, f->sv_shift);
 }
 
+/* The widest symmetric window at most h0 whose period test passes: h0 if it passes
+ * there (or cannot be fitted), else found by bisection down to HMIN + 1 (the period's
+ * change across a window grows with its width, so the widths above one that fails fail
+ * too): the width the search of search_window, one width at a time, would first reach
+ * with a passing test, for about 7 fits instead of one a width (a fast run-up from the
+ * widest window: up to 100 fits a mark). If it tried h0 and the test passed, its
+ * result in *r0 and *w0 (else *r0 is -3). */
+static long long widest_dw(const acq_keyfit *f, long long kc, double tc, double Pc,
+                           long long h0, double sref, int *r0, wfit *w0)
+{
+    wfit w;
+    *r0 = -3;
+    if (h0 <= HMIN + 1 || (*r0 = try_window(f, kc, tc, Pc, -h0, h0, sref, 1, w0)) != -2)
+        return h0;
+    long long a = HMIN, b = h0;                     /* the test fails at b */
+    while (b - a > 1) {
+        const long long h = a + (b - a) / 2;
+        if (try_window(f, kc, tc, Pc, -h, h, sref, h > HMIN, &w) == -2)
+            b = h;
+        else
+            a = h;
+    }
+    return a;
+}
+
 /* The window of mark kc: the widest (half-width h <= HMAX revolutions) whose period
  * changes by at most DW and whose residuals the key's scatter explains; a kink in the
  * speed curve (an acceleration step) shows as residuals: then the windows of the same
@@ -420,7 +445,11 @@ static int search_window(const acq_keyfit *f, long long kc, double tc, double Pc
     int fitted = 0, dwfail = 0;
     *hsym = 0;
     *hdw = 0;
-    for (long long h = h0; h >= HMIN && !fitted; h--) {
+    int r0;
+    wfit w0;
+    const long long hs = widest_dw(f, kc, tc, Pc, h0, sref, &r0, &w0);
+    dwfail = hs < h0;
+    for (long long h = hs; h >= HMIN && !fitted; h--) {
         size_t lo, hi;
         if (window(f, kc, tc, -h, h, &lo, &hi) != 0)
             break;
@@ -429,7 +458,11 @@ static int search_window(const acq_keyfit *f, long long kc, double tc, double Pc
         double bs = INFINITY;
         int any = 0, bwin = -1;
         for (int w = 0; w < 3 && !fitted; w++) {
-            int r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN, &cand);
+            int r;
+            if (w == 0 && h == h0 && r0 != -3)      /* tried by widest_dw */
+                r = r0, cand = w0;
+            else
+                r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN, &cand);
             if (r == -2) {                          /* the speed changes too much: narrower */
                 dwfail = 1;
                 break;
