@@ -2,6 +2,7 @@
 #include "acq_keyfit.h"
 
 #include "acq_keycens.h"
+#include "acq_keyfit_chi.h"
 #include "acq_polysum.h"
 
 #include <math.h>
@@ -22,6 +23,7 @@
 #define GRID_TOL 1e-6      /* samples: an edge this near the first's offset is on its grid */
 #define STRIDE 8           /* a full window's fit gives this many marks: its own, the next */
 #define HSTRIDE 60         /* revolutions each side at least, for a window to be reused */
+#define CHI_MARGIN 1e-6    /* relative: the moments decide the window test this clear of it */
 #define HUP 3              /* the window search starts this far above the last mark's width */
 
 struct acq_keyfit {
@@ -196,34 +198,51 @@ typedef struct wfit {
     double S[7];           /* its moments sum u^j (acq_polysum): A_rs = S[r + s] */
     double b[4];           /*   and sum y u^j */
     double h00;            /* [A^-1]_00: the leverage of an edge at u = 0 */
-    double s2;             /* s^2, the residual variance in time; NaN: too few edges */
+    double yy;             /*   and sum y^2 */
+    double s2;             /* s^2, the residual variance in time (try_window: where the
+                              moments decided the test, the bound on its side); NaN: too
+                              few edges */
     size_t lo, hi;         /* the buffer edges fitted */
     int deg;
 } wfit;
 
 /* Fit buffer edges lo..hi (hi > lo) with u = (t - tc)/Pc, y = k - kc: the degree from
- * their number, the residual variance (in time, at each edge's own speed). 0, or -1. */
+ * their number (the residual variance: window_s2, or the moments' bounds). 0, or -1. */
 static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
                       size_t hi, wfit *w)
 {
-    double u[BUFN], y[BUFN], *c = w->c;
+    double u[BUFN], y[BUFN], *c = w->c, yy = 0;
     const size_t m = hi - lo + 1;
     const double iP = 1.0 / Pc;
     for (size_t i = 0; i < m; i++) {
         u[i] = (f->t[lo + i] - tc) * iP;
         y[i] = (double)(f->k[lo + i] - kc);
+        yy += y[i] * y[i];                          /* whole numbers: exact */
     }
-    w->lo = lo, w->hi = hi;
+    w->lo = lo, w->hi = hi, w->yy = yy, w->s2 = NAN;
     w->deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
     acq_polysum(u, y, NULL, m, w->deg + 1, w->S, w->b);
     if (acq_keycens_solve(w->S, w->b, w->deg, c, &w->h00) != 0 || !(c[1] > 0))
         return -1;
-    /* the residual in revolutions to time at the edge's own speed: at the mark's, the
-     * residuals far out in a window across a large speed change came out up to DW too
-     * large, and the chi-square test then rejected windows the key's scatter explains
-     * (the first marks of a run-up left on a few edges, 0.2-0.4 sample off). Two lanes
-     * (even and odd edges), as in acq_keycens.c: the same sum on every machine, two
-     * edges a vector instruction. */
+    return 0;
+}
+
+/* The residual variance of w's fit (s^2), edge by edge: the residual in revolutions to
+ * time at the edge's own speed. At the mark's, the residuals far out in a window across
+ * a large speed change came out up to DW too large, and the chi-square test then
+ * rejected windows the key's scatter explains (the first marks of a run-up left on a
+ * few edges, 0.2-0.4 sample off). Two lanes (even and odd edges), as in acq_keycens.c:
+ * the same sum on every machine, two edges a vector instruction. */
+static double window_s2(const acq_keyfit *f, long long kc, double tc, double Pc,
+                        const wfit *w)
+{
+    double u[BUFN], y[BUFN];
+    const double *c = w->c, iP = 1.0 / Pc;
+    const size_t m = w->hi - w->lo + 1;
+    for (size_t i = 0; i < m; i++) {                /* as fit_window */
+        u[i] = (f->t[w->lo + i] - tc) * iP;
+        y[i] = (double)(f->k[w->lo + i] - kc);
+    }
     double ss[2] = { 0, 0 };
     size_t i = 0;
     for (; i + 2 <= m; i += 2)
@@ -236,8 +255,7 @@ static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, s
         const double d = pder(c, u[i]), r = (y[i] - pval(c, u[i])) * Pc / (d > 0 ? d : c[1]);
         ss[0] += r * r;
     }
-    w->s2 = (int)m - w->deg - 1 >= 3 ? (ss[0] + ss[1]) / (double)((int)m - w->deg - 1) : NAN;
-    return 0;
+    return (ss[0] + ss[1]) / (double)((int)m - w->deg - 1);
 }
 
 /* 1 if every edge so far lies on one sample grid: a sampled step (acq_keycens.h) */
@@ -326,13 +344,14 @@ static double scatter_ref(const acq_keyfit *f)
 /* Try the window kc + ka .. kc + kb: fit it; 1 if its residuals are no larger than the
  * key's scatter sref explains (chi-square at about 3 sigma) and (dw set) the fitted period
  * changes by at most DW Pc between its end edges, with the fit and its
- * residual variance in w. 0 if it fails the chi-square test, -2 the period's, -1 if it
+ * residual variance in w (exact set: summed edge by edge; else decided from the fit's
+ * moments where their bounds lie clear of the threshold, acq_keyfit_chi.h). 0 if it fails the chi-square test, -2 the period's, -1 if it
  * cannot be fitted. The period
  * is the fit's, not a difference of two edges: those of a sampled key are whole samples,
  * and a test of whole samples against DW Pc can sit exactly on its threshold, where the
  * least change of the input would flip the window. */
 static int try_window(const acq_keyfit *f, long long kc, double tc, double Pc, long long ka,
-                      long long kb, double sref, int dw, wfit *w)
+                      long long kb, double sref, int dw, int exact, wfit *w)
 {
     size_t lo, hi;
     if (window(f, kc, tc, ka, kb, &lo, &hi) != 0 || fit_window(f, kc, tc, Pc, lo, hi, w) != 0)
@@ -342,10 +361,21 @@ static int try_window(const acq_keyfit *f, long long kc, double tc, double Pc, l
         if (!(dl > 0 && dh > 0) || fabs(Pc / dh - Pc / dl) > DW * Pc)
             return -2;
     }
-    if (isnan(w->s2))
-        return 1;
-    double dof = (double)(hi - lo + 1) - w->deg - 1;
-    return w->s2 <= sref * sref * (1.0 + 3.0 * sqrt(2.0 / dof)) + 1e-26;
+    const size_t m = hi - lo + 1;
+    if ((int)m - w->deg - 1 < 3)
+        return 1;                                   /* too few edges to test */
+    double dof = (double)m - w->deg - 1, blo, bhi, iP = 1.0 / Pc;
+    const double thr = sref * sref * (1.0 + 3.0 * sqrt(2.0 / dof)) + 1e-26;
+    if (!exact && acq_keyfit_chi_bounds(w->S, w->b, w->yy, m, w->deg, w->c,
+                                        (f->t[lo] - tc) * iP, (f->t[hi] - tc) * iP, Pc,
+                                        &blo, &bhi) == 0) {
+        if (bhi <= thr * (1.0 - CHI_MARGIN))        /* decided by the moments */
+            return w->s2 = bhi, 1;
+        if (blo > thr * (1.0 + CHI_MARGIN))
+            return w->s2 = blo, 0;
+    }
+    w->s2 = window_s2(f, kc, tc, Pc, w);
+    return w->s2 <= thr;
 }
 
 /* The root of p near x0 (periods) by Newton, in *x: 1, or 0 if there is none within a
@@ -418,12 +448,12 @@ static long long widest_dw(const acq_keyfit *f, long long kc, double tc, double 
 {
     wfit w;
     *r0 = -3;
-    if (h0 <= HMIN + 1 || (*r0 = try_window(f, kc, tc, Pc, -h0, h0, sref, 1, w0)) != -2)
+    if (h0 <= HMIN + 1 || (*r0 = try_window(f, kc, tc, Pc, -h0, h0, sref, 1, 0, w0)) != -2)
         return h0;
     long long a = HMIN, b = h0;                     /* the test fails at b */
     while (b - a > 1) {
         const long long h = a + (b - a) / 2;
-        if (try_window(f, kc, tc, Pc, -h, h, sref, h > HMIN, &w) == -2)
+        if (try_window(f, kc, tc, Pc, -h, h, sref, h > HMIN, 0, &w) == -2)
             b = h;
         else
             a = h;
@@ -462,7 +492,8 @@ static int search_window(const acq_keyfit *f, long long kc, double tc, double Pc
             if (w == 0 && h == h0 && r0 != -3)      /* tried by widest_dw */
                 r = r0, cand = w0;
             else
-                r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN, &cand);
+                r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN,
+                               h == HMIN, &cand);
             if (r == -2) {                          /* the speed changes too much: narrower */
                 dwfail = 1;
                 break;
