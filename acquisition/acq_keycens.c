@@ -1,6 +1,7 @@
 /* acq_keycens.c - plain and interval-censored polynomial fits of key edges. */
 #include "acq_keycens.h"
 
+#include "acq_keycens_sys.h"
 #include "acq_polysum.h"
 
 #include <math.h>
@@ -167,53 +168,13 @@ static double loss(const double *u, const double *y, size_t m, double h, const d
     return s;
 }
 
-/* The centre's Newton system at c, in revolutions: edge i's residual e_i = y_i - p(u_i)
- * must lie strictly inside +-hd_i (its interval, H times the slope p' there); with the
- * barrier's derivatives g, hh in e (de/dc_j = -u^j) the step's normal equations
- * (H'' dc = -grad) have the moments S_j = sum hh u^j and rhs_j = sum g u^j. *slack: the
- * least distance of a residual from its interval's ends (revolutions). 0, or -1 if an
- * edge is not strictly inside. */
-/* The sums of newton_system, one lane of them: s[0..6] the moments, s[7..10] the
- * right-hand side, s[11] the least slack. */
-static inline void newton_edge(double x, double yi, double hdi, const double c[4],
-                               double *s0, double *s1, double *s2, double *s3, double *s4,
-                               double *s5, double *s6, double *r0, double *r1, double *r2,
-                               double *r3, double *sm)
-{
-    const double ei = yi - pval(c, x), a = hdi - ei, b = hdi + ei;
-    const double iab = 1.0 / (a * b), ia = b * iab, ib = a * iab;
-    const double w = ia * ia + ib * ib, g = ia - ib, x2 = x * x, x3 = x2 * x;
-    const double sl = a < b ? a : b;
-    *sm = sl < *sm ? sl : *sm;
-    *s0 += w, *s1 += w * x, *s2 += w * x2, *s3 += w * x3;
-    *s4 += w * x2 * x2, *s5 += w * x2 * x3, *s6 += w * x3 * x3;
-    *r0 += g, *r1 += g * x, *r2 += g * x2, *r3 += g * x3;
-}
-
+/* The centre's Newton system at c (acq_keycens_sys.h): the moments S, the right-hand
+ * side rhs of the step's normal equations, the least slack. 0, or -1 if an edge is not
+ * strictly inside. */
 static int newton_system(const double *u, const double *y, const double *hd, size_t m,
                          const double c[4], double S[7], double rhs[4], double *slack)
 {
-    /* two lanes, the even and the odd edges, summed apart and added at the end: the
-     * same numbers on every machine, and a loop the compiler can run two edges a
-     * vector instruction (no -ffast-math needed to reorder the sums) */
-    double s0[2] = { 0, 0 }, s1[2] = { 0, 0 }, s2[2] = { 0, 0 }, s3[2] = { 0, 0 };
-    double s4[2] = { 0, 0 }, s5[2] = { 0, 0 }, s6[2] = { 0, 0 }, r0[2] = { 0, 0 };
-    double r1[2] = { 0, 0 }, r2[2] = { 0, 0 }, r3[2] = { 0, 0 }, sm[2] = { INFINITY, INFINITY };
-    size_t i = 0;
-    for (; i + 2 <= m; i += 2)
-        for (int l = 0; l < 2; l++)
-            newton_edge(u[i + l], y[i + l], hd[i + l], c, &s0[l], &s1[l], &s2[l], &s3[l],
-                        &s4[l], &s5[l], &s6[l], &r0[l], &r1[l], &r2[l], &r3[l], &sm[l]);
-    if (i < m)                                      /* an odd edge at the end: lane 0 */
-        newton_edge(u[i], y[i], hd[i], c, &s0[0], &s1[0], &s2[0], &s3[0], &s4[0], &s5[0],
-                    &s6[0], &r0[0], &r1[0], &r2[0], &r3[0], &sm[0]);
-    S[0] = s0[0] + s0[1], S[1] = s1[0] + s1[1], S[2] = s2[0] + s2[1];
-    S[3] = s3[0] + s3[1], S[4] = s4[0] + s4[1], S[5] = s5[0] + s5[1];
-    S[6] = s6[0] + s6[1];
-    rhs[0] = r0[0] + r0[1], rhs[1] = r1[0] + r1[1], rhs[2] = r2[0] + r2[1];
-    rhs[3] = r3[0] + r3[1];
-    *slack = sm[0] < sm[1] ? sm[0] : sm[1];
-    return *slack > 0 && isfinite(S[0]) ? 0 : -1;
+    return acq_keycens_sys(u, y, hd, m, c, S, rhs, slack, ACQ_KEYCENS_SYS_AUTO);
 }
 
 /* 1 if the Newton step dc from c (decrement lam, [H''^-1]_00 = h00) leaves the mark's
