@@ -221,7 +221,10 @@ static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, s
     }
     w->lo = lo, w->hi = hi, w->yy = yy, w->s2 = NAN;
     w->deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
-    acq_polysum(u, y, NULL, m, w->deg + 1, w->S, w->b);
+    if (w->deg == 3)                                /* four lanes, AVX where it runs */
+        acq_polysum_lanes(u, y, m, w->S, w->b, -1);
+    else
+        acq_polysum(u, y, NULL, m, w->deg + 1, w->S, w->b);
     if (acq_keycens_solve(w->S, w->b, w->deg, c, &w->h00) != 0 || !(c[1] > 0))
         return -1;
     return 0;

@@ -63,3 +63,52 @@ void acq_polysum(const double *u, const double *y, const double *w, size_t m, in
     else
         sums_any(u, y, w, m, nc, S, b);
 }
+
+/* The cubic's sums with unit weights in four lanes (acq_polysum_lanes): edge i into lane
+ * i mod 4, the lanes added as (0 + 1) + (2 + 3). */
+static inline __attribute__((always_inline)) void lanes4(const double *u, const double *y,
+                                                         size_t m, double S[7], double b[4])
+{
+    double s[11][4] = { { 0 } };
+    size_t i = 0;
+    for (; i + 4 <= m; i += 4)
+        for (int l = 0; l < 4; l++) {
+            const double x = u[i + l], p2 = x * x, p3 = p2 * x, yi = y[i + l];
+            s[0][l] += 1.0, s[1][l] += x, s[2][l] += p2, s[3][l] += p3;
+            s[4][l] += p3 * x, s[5][l] += p3 * p2, s[6][l] += p3 * p3;
+            s[7][l] += yi, s[8][l] += x * yi, s[9][l] += p2 * yi, s[10][l] += p3 * yi;
+        }
+    for (int l = 0; i < m; i++, l++) {              /* the last m mod 4 */
+        const double x = u[i], p2 = x * x, p3 = p2 * x, yi = y[i];
+        s[0][l] += 1.0, s[1][l] += x, s[2][l] += p2, s[3][l] += p3;
+        s[4][l] += p3 * x, s[5][l] += p3 * p2, s[6][l] += p3 * p3;
+        s[7][l] += yi, s[8][l] += x * yi, s[9][l] += p2 * yi, s[10][l] += p3 * yi;
+    }
+    for (int j = 0; j < 11; j++) {
+        const double v = (s[j][0] + s[j][1]) + (s[j][2] + s[j][3]);
+        if (j < 7)
+            S[j] = v;
+        else
+            b[j - 7] = v;
+    }
+}
+
+__attribute__((target("avx"))) static void lanes4_avx(const double *u, const double *y,
+                                                      size_t m, double S[7], double b[4])
+{
+    lanes4(u, y, m, S, b);
+}
+
+static void lanes4_sse2(const double *u, const double *y, size_t m, double S[7], double b[4])
+{
+    lanes4(u, y, m, S, b);
+}
+
+void acq_polysum_lanes(const double *u, const double *y, size_t m, double S[7], double b[4],
+                       int avx)
+{
+    if (avx > 0 || (avx < 0 && __builtin_cpu_supports("avx")))
+        lanes4_avx(u, y, m, S, b);
+    else
+        lanes4_sse2(u, y, m, S, b);
+}

@@ -24,6 +24,14 @@ extern "C" {
 void acq_polysum(const double *u, const double *y, const double *w, size_t m, int nc,
                  double S[7], double b[4]);
 
+/* The cubic's sums (nc = 4) with unit weights, summed in four fixed lanes (point i in
+ * lane i mod 4, the lanes added as (0 + 1) + (2 + 3); u^4.. formed as u^3 u, u^3 u^2,
+ * u^3 u^3): not the bits of acq_polysum, but the same bits in both of its forms, AVX
+ * (four points a vector instruction; avx > 0, or < 0 where the CPU has it) and SSE2
+ * (avx 0). The key fit's full windows (acq_keyfit.c), a third of the instructions. */
+void acq_polysum_lanes(const double *u, const double *y, size_t m, double S[7], double b[4],
+                       int avx);
+
 #ifdef __cplusplus
 }
 #endif
