@@ -15,6 +15,8 @@
 #define LOOK 6.0           /* s, farthest edge from a mark in a window of HMAX */
 #define DW 0.3             /* largest relative period change across a window */
 #define BUFN (2 * HMAX + 24) /* edges kept: the window of the oldest pending mark + newer */
+#define TRIM 64            /* edges no mark needs any more, moved out of the buffer at once */
+#define NKEPT(f) ((f)->n - (f)->first)   /* the edges still needed */
 #define NPRED 8            /* edges in the prediction of the next one */
 #define TOLF 0.10          /* tolerance, fraction of a period */
 #define TOLS 6.0           /* tolerance, samples */
@@ -30,9 +32,10 @@ struct acq_keyfit {
     acq_keyfit_params p;
     long long hmax;        /* revolutions each side of a mark (p.window, <= HMAX) */
     double look;           /* s, LOOK scaled to hmax, plus half a sample */
-    double t[BUFN];        /* real edges of the current run, oldest first */
-    long long k[BUFN];     /* their revolution numbers */
-    size_t n;
+    double t[BUFN + TRIM]; /* real edges of the current run, oldest first (the first
+                              `first` of them no longer needed: moved out TRIM at a time) */
+    long long k[BUFN + TRIM]; /* their revolution numbers */
+    size_t n, first;
     long long knext;       /* next mark to emit */
     long long kbase;       /* revolution number of the next run's first edge */
     int run_started;       /* a mark of this run was emitted */
@@ -165,10 +168,11 @@ static double period_at(const acq_keyfit *f, size_t i)
 static size_t near_edge(const acq_keyfit *f, long long kc, double *tc)
 {
     size_t best;
-    FIRST_WHERE(f, 0, f->k[i] >= kc, best);
-    if (best == f->n || (best > 0 && llabs(f->k[best - 1] - kc) <= llabs(f->k[best] - kc)))
-        best = best > 0 ? best - 1 : 0;
-    *tc = f->t[best] + (double)(kc - f->k[best]) * (f->n > 1 ? period_at(f, best) : 0.0);
+    FIRST_WHERE(f, f->first, f->k[i] >= kc, best);
+    if (best == f->n ||
+        (best > f->first && llabs(f->k[best - 1] - kc) <= llabs(f->k[best] - kc)))
+        best = best > f->first ? best - 1 : f->first;
+    *tc = f->t[best] + (double)(kc - f->k[best]) * (NKEPT(f) > 1 ? period_at(f, best) : 0.0);
     return best;
 }
 
@@ -180,7 +184,7 @@ static int window(const acq_keyfit *f, long long kc, double tc, long long ka, lo
                   size_t *lo, size_t *hi)
 {
     size_t a, b;   /* the first edge in range, the first one after it */
-    FIRST_WHERE(f, 0, f->k[i] - kc >= ka && !(f->t[i] - tc < -f->look), a);
+    FIRST_WHERE(f, f->first, f->k[i] - kc >= ka && !(f->t[i] - tc < -f->look), a);
     FIRST_WHERE(f, a, f->k[i] - kc > kb || f->t[i] - tc > f->look, b);
     if (a >= b) {
         *lo = f->n;
@@ -332,7 +336,7 @@ static double scatter_ref(const acq_keyfit *f)
         return q;
     double d4[BUFN];
     size_t m = 0;
-    for (size_t i = 0; i + 4 < f->n; i++)
+    for (size_t i = f->first; i + 4 < f->n; i++)
         if (f->k[i + 4] - f->k[i] == 4)
             d4[m++] = fabs(f->t[i + 4] - 4 * f->t[i + 3] + 6 * f->t[i + 2] -
                            4 * f->t[i + 1] + f->t[i]);
@@ -580,10 +584,21 @@ static int emit_mark(acq_keyfit *f, long long kc)
     return finish_mark(f, tk, kc, w, shift);
 }
 
+/* Move the edges no longer needed out of the buffer: the first kept one to index 0. */
+static void compact(acq_keyfit *f)
+{
+    if (f->first > 0) {
+        memmove(f->t, f->t + f->first, (f->n - f->first) * sizeof *f->t);
+        memmove(f->k, f->k + f->first, (f->n - f->first) * sizeof *f->k);
+        f->n -= f->first;
+        f->first = 0;
+    }
+}
+
 /* Emit every mark whose window is complete; all of them if the run ends. */
 static int emit_ready(acq_keyfit *f, int all)
 {
-    if (f->n < 2)
+    if (NKEPT(f) < 2)
         return AMB_OK;
     const long long knew = f->k[f->n - 1];
     const double tnew = f->t[f->n - 1];
@@ -597,16 +612,14 @@ static int emit_ready(acq_keyfit *f, int all)
             return rc;
         f->knext++;
     }
-    size_t drop = 0;                                /* edges no pending mark needs */
+    size_t drop = f->first;                         /* edges no pending mark needs */
     while (drop < f->n && f->k[drop] < f->knext - f->hmax - 1)
         drop++;
     if (drop + 2 > f->n)
         drop = f->n >= 2 ? f->n - 2 : 0;
-    if (drop > 0) {
-        memmove(f->t, f->t + drop, (f->n - drop) * sizeof *f->t);
-        memmove(f->k, f->k + drop, (f->n - drop) * sizeof *f->k);
-        f->n -= drop;
-    }
+    f->first = drop > f->first ? drop : f->first;
+    if (f->first >= TRIM)                           /* moved out TRIM or more at a time */
+        compact(f);
     return AMB_OK;
 }
 
@@ -614,13 +627,14 @@ static int emit_ready(acq_keyfit *f, int all)
 static int close_run(acq_keyfit *f, int brk)
 {
     int rc = AMB_OK;
-    if (f->n >= 2)
+    if (NKEPT(f) >= 2)
         rc = emit_ready(f, 1);
     if (f->n > 0) {
         f->kbase = f->k[f->n - 1] + 1;
         f->st.nbreak += brk;
     }
     f->n = 0;
+    f->first = 0;
     f->run_started = 0;
     f->have_pred = 0;
     f->sv_ok = 0;
@@ -643,6 +657,7 @@ static void start_run(acq_keyfit *f, double t)
     f->k[0] = f->kbase;
     f->knext = f->kbase;
     f->n = 1;
+    f->first = 0;
     f->run_started = 0;
     f->have_pred = 0;
     f->ws_ok = 0;
@@ -653,7 +668,7 @@ static void start_run(acq_keyfit *f, double t)
 /* Predicted time of revolution k_newest + j (j >= 1) from the last edges. */
 static double predict(const acq_keyfit *f, long long j)
 {
-    const size_t m = f->n < NPRED ? f->n : NPRED, o = f->n - m;
+    const size_t m = NKEPT(f) < NPRED ? NKEPT(f) : NPRED, o = f->n - m;
     const double t0 = f->t[f->n - 1];
     const long long k0 = f->k[f->n - 1];
     double u[NPRED], y[NPRED], c[4], h00;
@@ -669,7 +684,7 @@ static double predict(const acq_keyfit *f, long long j)
 /* An extra edge at t: keep the nearer of it and the newest edge to the prediction. */
 static void extra_edge(acq_keyfit *f, double t)
 {
-    double tl = f->t[f->n - 1], P = f->n >= 2 ? period_at(f, f->n - 1) : INFINITY;
+    double tl = f->t[f->n - 1], P = NKEPT(f) >= 2 ? period_at(f, f->n - 1) : INFINITY;
     double dropped = t;
     if (f->have_pred && fabs(t - f->pred) < fabs(tl - f->pred)) {
         dropped = tl;
@@ -702,7 +717,7 @@ int acq_keyfit_push(acq_keyfit *f, double t)
         extra_edge(f, t);
         return AMB_OK;
     }
-    if (f->n == 1) {                                /* no period known yet */
+    if (NKEPT(f) == 1) {                            /* no period known yet */
         f->t[1] = t;
         f->k[1] = f->k[0] + 1;
         f->n = 2;
@@ -717,9 +732,10 @@ int acq_keyfit_push(acq_keyfit *f, double t)
     }
     double pj = j == 1 ? p1 : j <= 1 + MAXMISS ? predict(f, j) : 0.0;
     int ok = j <= 1 + MAXMISS && fabs(t - pj) <= fmin(tol * (j > 1 ? 1.5 : 1.0), 0.3 * P) &&
-             (j == 1 || f->n >= 3);
+             (j == 1 || NKEPT(f) >= 3);
     if (!ok) {
-        if (f->n == 2) {                            /* the run's first edge was bad */
+        if (NKEPT(f) == 2) {                        /* the run's first edge was bad */
+            compact(f);
             f->t[0] = f->t[1];
             f->n = 1;
             f->st.nbreak++;
@@ -736,7 +752,7 @@ int acq_keyfit_push(acq_keyfit *f, double t)
     }
     for (long long m = 1; m < j; m++)
         add_fault(f, predict(f, m), ACQ_KEY_MISSED);
-    if (f->n == BUFN) {                             /* cannot happen: emit_ready trims */
+    if (f->n - f->first == BUFN) {                  /* cannot happen: emit_ready trims */
         int rc = emit_ready(f, 1);
         if (rc != AMB_OK)
             return rc;
