@@ -39,6 +39,7 @@ struct acq_keyfit {
     long long knext;       /* next mark to emit */
     long long kbase;       /* revolution number of the next run's first edge */
     int run_started;       /* a mark of this run was emitted */
+    double w1[NPRED];      /* the next edge's time from the last NPRED (predict) */
     int have_pred;         /* pred: the time the newest edge was checked against */
     double pred;
     acq_keyfit_mark *q;    /* ready marks */
@@ -64,6 +65,22 @@ struct acq_keyfit {
     long long offgrid;     /* edges not at that offset (a key with sub-sample edges) */
 };
 
+static int polyfit(const double *u, const double *y, size_t m, int deg, double c[4],
+                   double *h00)
+{
+    return acq_keycens_polyfit(u, y, NULL, m, deg, c, h00);
+}
+
+static double pval(const double c[4], double u)
+{
+    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
+}
+
+static double pder(const double c[4], double u)
+{
+    return c[1] + u * (2.0 * c[2] + u * 3.0 * c[3]);
+}
+
 int acq_keyfit_create(const acq_keyfit_params *p, acq_keyfit **out)
 {
     *out = NULL;
@@ -81,6 +98,12 @@ int acq_keyfit_create(const acq_keyfit_params *p, acq_keyfit **out)
      * the limit, where the least change of the input would move it in or out */
     f->look = LOOK * (double)f->hmax / HMAX + (p->fs_hz > 0 ? 0.5 / p->fs_hz : 0.0);
     f->st.scatter_s = NAN;
+    for (int i = 0; i < NPRED; i++) {               /* the next edge's weights: the fit of */
+        double u[NPRED], y[NPRED], c[4], h00;       /* the unit vector's i-th, at u = 1 */
+        for (int l = 0; l < NPRED; l++)
+            u[l] = (double)(l - (NPRED - 1)), y[l] = l == i;
+        f->w1[i] = polyfit(u, y, NPRED, 2, c, &h00) == 0 ? pval(c, 1.0) : 0.0;
+    }
     *out = f;
     return AMB_OK;
 }
@@ -123,22 +146,6 @@ static int push_mark(acq_keyfit *f, double t, long long k, double omega, int sta
     f->q[f->qhead + f->qlen++] = (acq_keyfit_mark){ t, k, omega, start };
     f->st.nknot++;
     return AMB_OK;
-}
-
-static int polyfit(const double *u, const double *y, size_t m, int deg, double c[4],
-                   double *h00)
-{
-    return acq_keycens_polyfit(u, y, NULL, m, deg, c, h00);
-}
-
-static double pval(const double c[4], double u)
-{
-    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
-}
-
-static double pder(const double c[4], double u)
-{
-    return c[1] + u * (2.0 * c[2] + u * 3.0 * c[3]);
 }
 
 /* Period (s per revolution) next to buffer edge i. */
@@ -545,11 +552,9 @@ static int choose_window(acq_keyfit *f, long long kc, double tc, double Pc, wfit
  * mark's fit where that may be reused (STRIDE), else the window's fit (choose_window;
  * two edges when no window fits), the censored one for a sampled step key. A fit of a
  * full symmetric window of HSTRIDE revolutions each side or more is kept for the next
- * STRIDE - 1 marks. */
-static int emit_mark(acq_keyfit *f, long long kc)
+ * STRIDE - 1 marks. ic: the buffer edge nearest kc, tc its time or estimate (near_edge). */
+static int emit_mark(acq_keyfit *f, long long kc, size_t ic, double tc)
 {
-    double tc;
-    size_t ic = near_edge(f, kc, &tc);
     const int real = f->k[ic] == kc;
     const double Pc = period_at(f, ic);
     if (f->sv_ok && kc > f->sv_k && kc - f->sv_k < STRIDE)
@@ -604,10 +609,10 @@ static int emit_ready(acq_keyfit *f, int all)
     const double tnew = f->t[f->n - 1];
     while (f->knext <= knew) {
         double tc;
-        near_edge(f, f->knext, &tc);
+        const size_t ic = near_edge(f, f->knext, &tc);
         if (!all && f->knext + f->hmax >= knew && tnew <= tc + f->look)
             break;
-        int rc = emit_mark(f, f->knext);
+        int rc = emit_mark(f, f->knext, ic, tc);
         if (rc != AMB_OK)
             return rc;
         f->knext++;
@@ -665,13 +670,21 @@ static void start_run(acq_keyfit *f, double t)
     f->hdw = 0;
 }
 
-/* Predicted time of revolution k_newest + j (j >= 1) from the last edges. */
+/* Predicted time of revolution k_newest + j (j >= 1) from the last edges: the
+ * quadratic's least-squares fit through them (NPRED edges, one a revolution, and j = 1:
+ * its value there as the fixed combination w1 of the edges' times). */
 static double predict(const acq_keyfit *f, long long j)
 {
     const size_t m = NKEPT(f) < NPRED ? NKEPT(f) : NPRED, o = f->n - m;
     const double t0 = f->t[f->n - 1];
     const long long k0 = f->k[f->n - 1];
     double u[NPRED], y[NPRED], c[4], h00;
+    if (j == 1 && m == NPRED && k0 - f->k[o] == NPRED - 1) {   /* no pulse missed */
+        double p = 0;
+        for (size_t i = 0; i < m; i++)
+            p += f->w1[i] * (f->t[o + i] - t0);
+        return t0 + p;
+    }
     for (size_t i = 0; i < m; i++) {
         u[i] = (double)(f->k[o + i] - k0);
         y[i] = f->t[o + i] - t0;
