@@ -61,6 +61,10 @@ struct acq_keyfit {
     double sv_cls[4];      /*   revolutions, its least-squares fit */
     double sv_S[7];        /*   the least-squares fit's moments (leverages) */
     double sv_shift;       /*   s, the shift its marks' time is left open by */
+    double wu[BUFN], wy[BUFN]; /* the last fit_window's u and y (periods, revolutions), */
+    size_t w_lo, w_hi;     /*   of buffer edges w_lo..w_hi (w_hi < w_lo: none) */
+    long long w_kc;        /*   about revolution w_kc at */
+    double w_tc, w_P;      /*   s, time w_tc, in periods of w_P s */
     double grid;           /* samples, the first edge's offset from the sample grid */
     long long offgrid;     /* edges not at that offset (a key with sub-sample edges) */
 };
@@ -219,12 +223,13 @@ typedef struct wfit {
 
 /* Fit buffer edges lo..hi (hi > lo) with u = (t - tc)/Pc, y = k - kc: the degree from
  * their number (the residual variance: window_s2, or the moments' bounds). 0, or -1. */
-static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
+static int fit_window(acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
                       size_t hi, wfit *w)
 {
-    double u[BUFN], y[BUFN], *c = w->c, yy = 0;
+    double *u = f->wu, *y = f->wy, *c = w->c, yy = 0;
     const size_t m = hi - lo + 1;
     const double iP = 1.0 / Pc;
+    f->w_lo = lo, f->w_hi = hi, f->w_kc = kc, f->w_tc = tc, f->w_P = Pc;
     for (size_t i = 0; i < m; i++) {
         u[i] = (f->t[lo + i] - tc) * iP;
         y[i] = (double)(f->k[lo + i] - kc);
@@ -241,6 +246,23 @@ static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, s
     return 0;
 }
 
+/* u and y of buffer edges lo..hi about (kc, tc, Pc) as fit_window forms them: its
+ * arrays if its last fit was of these, else formed in the room u, y given. */
+static void window_uy(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
+                      size_t hi, double *u, double *y, const double **uo, const double **yo)
+{
+    if (f->w_lo == lo && f->w_hi == hi && f->w_kc == kc && f->w_tc == tc && f->w_P == Pc) {
+        *uo = f->wu, *yo = f->wy;
+        return;
+    }
+    const double iP = 1.0 / Pc;
+    for (size_t i = 0; i + lo <= hi; i++) {
+        u[i] = (f->t[lo + i] - tc) * iP;
+        y[i] = (double)(f->k[lo + i] - kc);
+    }
+    *uo = u, *yo = y;
+}
+
 /* The residual variance of w's fit (s^2), edge by edge: the residual in revolutions to
  * time at the edge's own speed. At the mark's, the residuals far out in a window across
  * a large speed change came out up to DW too large, and the chi-square test then
@@ -250,13 +272,10 @@ static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, s
 static double window_s2(const acq_keyfit *f, long long kc, double tc, double Pc,
                         const wfit *w)
 {
-    double u[BUFN], y[BUFN];
-    const double *c = w->c, iP = 1.0 / Pc;
+    double ub[BUFN], yb[BUFN];
+    const double *c = w->c, *u, *y;
     const size_t m = w->hi - w->lo + 1;
-    for (size_t i = 0; i < m; i++) {                /* as fit_window */
-        u[i] = (f->t[w->lo + i] - tc) * iP;
-        y[i] = (double)(f->k[w->lo + i] - kc);
-    }
+    window_uy(f, kc, tc, Pc, w->lo, w->hi, ub, yb, &u, &y);
     double ss[2] = { 0, 0 };
     size_t i = 0;
     for (; i + 2 <= m; i += 2)
@@ -295,16 +314,13 @@ static void warm_start(const acq_keyfit *f, long long kc, double tc, double Pc, 
 static void censor(acq_keyfit *f, long long kc, double tc, double Pc, const wfit *fw,
                    double c[4], double *shift)
 {
-    double u[BUFN], y[BUFN], work[4 * BUFN], sh, s[4], line[4];
-    const size_t lo = fw->lo, m = fw->hi - fw->lo + 1;
+    double ub[BUFN], yb[BUFN], work[4 * BUFN], sh, s[4], line[4];
+    const double *u, *y;
+    const size_t m = fw->hi - fw->lo + 1;
     const int deg = fw->deg;
-    const double iP = 1.0 / Pc;
     if ((int)m < deg + 2)
         return;
-    for (size_t i = 0; i < m; i++) {                /* as fit_window */
-        u[i] = (f->t[lo + i] - tc) * iP;
-        y[i] = (double)(f->k[lo + i] - kc);
-    }
+    window_uy(f, kc, tc, Pc, fw->lo, fw->hi, ub, yb, &u, &y);
     const int warm = f->ws_ok && f->ws_deg == deg, haveline =
         acq_keycens_solve(fw->S, fw->b, 1, line, &sh) == 0;   /* the same moments */
     if (warm)
@@ -364,7 +380,7 @@ static double scatter_ref(const acq_keyfit *f)
  * is the fit's, not a difference of two edges: those of a sampled key are whole samples,
  * and a test of whole samples against DW Pc can sit exactly on its threshold, where the
  * least change of the input would flip the window. */
-static int try_window(const acq_keyfit *f, long long kc, double tc, double Pc, long long ka,
+static int try_window(acq_keyfit *f, long long kc, double tc, double Pc, long long ka,
                       long long kb, double sref, int dw, int exact, wfit *w)
 {
     size_t lo, hi;
@@ -457,7 +473,7 @@ static int reuse_mark(acq_keyfit *f, long long kc, double tc, size_t ic, int rea
  * with a passing test, for about 7 fits instead of one a width (a fast run-up from the
  * widest window: up to 100 fits a mark). If it tried h0 and the test passed, its
  * result in *r0 and *w0 (else *r0 is -3). */
-static long long widest_dw(const acq_keyfit *f, long long kc, double tc, double Pc,
+static long long widest_dw(acq_keyfit *f, long long kc, double tc, double Pc,
                            long long h0, double sref, int *r0, wfit *w0)
 {
     wfit w;
@@ -482,7 +498,7 @@ static long long widest_dw(const acq_keyfit *f, long long kc, double tc, double 
  * ones. At HMIN the best of the three is taken. The search starts at h0: *hdw is the
  * first h whose period test passed (0 if none failed it: h0 itself). 1 with its fit in
  * *best and in *hsym its half-width if it is the symmetric one (else 0); 0 if none. */
-static int search_window(const acq_keyfit *f, long long kc, double tc, double Pc,
+static int search_window(acq_keyfit *f, long long kc, double tc, double Pc,
                          long long h0, wfit *best, long long *hsym, long long *hdw)
 {
     const double sref = scatter_ref(f);
@@ -555,6 +571,7 @@ static int choose_window(acq_keyfit *f, long long kc, double tc, double Pc, wfit
  * STRIDE - 1 marks. ic: the buffer edge nearest kc, tc its time or estimate (near_edge). */
 static int emit_mark(acq_keyfit *f, long long kc, size_t ic, double tc)
 {
+    f->w_lo = 1, f->w_hi = 0;                       /* no fit_window arrays of this mark yet */
     const int real = f->k[ic] == kc;
     const double Pc = period_at(f, ic);
     if (f->sv_ok && kc > f->sv_k && kc - f->sv_k < STRIDE)
