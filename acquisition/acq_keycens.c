@@ -114,12 +114,16 @@ int acq_keycens_solve(const double S[7], const double b[4], int deg, double c[4]
     return solve_normal(S, b, deg, c, h00);
 }
 
-double acq_keycens_leverage(const double S[7], int deg, double x)
+int acq_keycens_chol(const double S[7], int deg, double L[4][4])
+{
+    memset(L, 0, 16 * sizeof L[0][0]);
+    return cholesky(S, deg + 1, L);
+}
+
+double acq_keycens_leverage_chol(const double L[4][4], int deg, double x)
 {
     const int nc = deg + 1;
-    double L[4][4] = { { 0 } }, z[4], p = 1.0, lev = 0.0;
-    if (cholesky(S, nc, L) != 0)
-        return NAN;
+    double z[4], p = 1.0, lev = 0.0;
     for (int r = 0; r < nc; r++, p *= x) {         /* x' A^-1 x = |L^-1 x|^2 */
         double v = p;
         for (int j = 0; j < r; j++)
@@ -128,6 +132,14 @@ double acq_keycens_leverage(const double S[7], int deg, double x)
         lev += z[r] * z[r];
     }
     return lev;
+}
+
+double acq_keycens_leverage(const double S[7], int deg, double x)
+{
+    double L[4][4];
+    if (acq_keycens_chol(S, deg, L) != 0)
+        return NAN;
+    return acq_keycens_leverage_chol(L, deg, x);
 }
 
 static double pval(const double c[4], double u)

@@ -58,6 +58,10 @@ int acq_keycens_solve(const double S[7], const double b[4], int deg, double c[4]
  * degree deg: the share of that point's own value in the fit's value there. NaN if A is
  * singular. */
 double acq_keycens_leverage(const double S[7], int deg, double x);
+/* The same in two steps, for many x of one fit: the Cholesky factor of A (0, or -1 if A
+ * is singular), then the leverage at x from it (the same numbers). */
+int acq_keycens_chol(const double S[7], int deg, double L[4][4]);
+double acq_keycens_leverage_chol(const double L[4][4], int deg, double x);
 
 /* The censored fit above of the m edges (u_i, y_i), intervals u_i +- h (h > 0), degree
  * deg; c holds the least-squares fit on entry and the censored one on return. Where the

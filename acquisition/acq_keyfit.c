@@ -59,7 +59,8 @@ struct acq_keyfit {
     double sv_tc, sv_P;    /*   s, its time and period (u = (t - sv_tc) / sv_P) */
     double sv_c[4];        /*   revolutions, the fit (censored for a sampled step key) */
     double sv_cls[4];      /*   revolutions, its least-squares fit */
-    double sv_S[7];        /*   the least-squares fit's moments (leverages) */
+    double sv_L[4][4];     /*   the Cholesky factor of its moments (leverages) */
+    int sv_Lok;            /*   0: they are singular */
     double sv_shift;       /*   s, the shift its marks' time is left open by */
     double wu[BUFN], wy[BUFN]; /* the last fit_window's u and y (periods, revolutions), */
     size_t w_lo, w_hi;     /*   of buffer edges w_lo..w_hi (w_hi < w_lo: none) */
@@ -459,7 +460,8 @@ static int reuse_mark(acq_keyfit *f, long long kc, double tc, size_t ic, int rea
     }
     if (real) {
         const double *cl = f->sv_cls, u = (f->t[ic] - f->sv_tc) / f->sv_P;
-        double lev = acq_keycens_leverage(f->sv_S, 3, u), d = pder(cl, u);
+        double lev = f->sv_Lok ? acq_keycens_leverage_chol(f->sv_L, 3, u) : NAN;
+        double d = pder(cl, u);
         if (lev < 0.95 && d > 0)
             add_resid(f, (j - pval(cl, u)) / d * f->sv_P, lev);
     }
@@ -599,7 +601,7 @@ static int emit_mark(acq_keyfit *f, long long kc, size_t ic, double tc)
             f->k[fw.hi] == kc + hsym) {             /* a full window: kept (STRIDE) */
             memcpy(f->sv_c, c, sizeof c);
             memcpy(f->sv_cls, fw.c, sizeof c);
-            memcpy(f->sv_S, fw.S, sizeof fw.S);
+            f->sv_Lok = acq_keycens_chol(fw.S, 3, f->sv_L) == 0;
             f->sv_ok = 1, f->sv_k = kc, f->sv_tc = tc, f->sv_P = Pc, f->sv_shift = shift;
         }
     }
