@@ -157,23 +157,11 @@ static double pder(const double c[4], double u)
 static double loss(const double *u, const double *y, size_t m, double h, const double c[4],
                    double *delta, double *d)
 {
-    int bad = 0;
-    size_t i = 0;
-    for (; i + 2 <= m; i += 2)                      /* two edges a vector instruction */
-        for (int l = 0; l < 2; l++) {
-            d[i + l] = pder(c, u[i + l]);
-            bad |= !(d[i + l] > 0);
-            delta[i + l] = (y[i + l] - pval(c, u[i + l])) / d[i + l];
-        }
-    for (; i < m; i++) {
-        d[i] = pder(c, u[i]);
-        bad |= !(d[i] > 0);
-        delta[i] = (y[i] - pval(c, u[i])) / d[i];
-    }
+    const int bad = acq_keycens_sys_delta(u, y, m, c, delta, d, ACQ_KEYCENS_SYS_AUTO);
     if (bad)
         return INFINITY;
     double s = 0;                                   /* in the order of the edges */
-    for (i = 0; i < m; i++) {
+    for (size_t i = 0; i < m; i++) {
         double a = fabs(delta[i]), o = a > h ? a - h : 0.0;
         s += o * o + LAMBDA * delta[i] * delta[i];
     }
@@ -281,10 +269,7 @@ static int centre(const double *u, const double *y, const double *hd, size_t m, 
 static int inside(const double *u, const double *y, const double *hd, size_t m,
                   const double c[4])
 {
-    int bad = 0;
-    for (size_t i = 0; i < m; i++)
-        bad |= !(fabs(y[i] - pval(c, u[i])) < hd[i]);
-    return !bad;
+    return acq_keycens_sys_inside(u, y, hd, m, c, ACQ_KEYCENS_SYS_AUTO);
 }
 
 /* A warm start c that leaves a few edges (at most NREP) outside their intervals hd, by
@@ -412,11 +397,8 @@ static int places(const double *u, const double *y, size_t m, double h, const do
     int bad = 0;
     if (ls[2] == 0 && ls[3] == 0) {
         const double k1 = 1.0 / (2.0 * h * ls[1]);
-        for (size_t i = 0; i < m; i++) {           /* pval(ls, u) = c0 + u c1 exactly */
-            hd[i] = hh * pder(c, u[i]);
-            bad |= !(hd[i] > 0);
-            q[i] = (y[i] - (c0 + u[i] * c1)) * k1 + 0.5;
-        }
+        bad = acq_keycens_sys_places(u, y, m, hh, c, c0, c1, k1, hd, q,   /* pval(ls, u) */
+                                     ACQ_KEYCENS_SYS_AUTO);   /* = c0 + u c1 exactly */
     } else {
         for (size_t i = 0; i < m; i++) {
             hd[i] = hh * pder(c, u[i]);

@@ -60,6 +60,139 @@ static int sys_sse2(const double *u, const double *y, const double *hd, size_t m
     return sys(u, y, hd, m, c, S, rhs, slack, 2);
 }
 
+/* Element by element (no sums across the edges), four edges a block: the same numbers in
+ * either form. */
+#define BLOCKS(m, ...)                                                                  \
+    do {                                                                                \
+        size_t i_ = 0;                                                                  \
+        for (; i_ + NL <= (m); i_ += NL)                                                \
+            for (size_t i = i_; i < i_ + NL; i++)                                       \
+                __VA_ARGS__;                                                            \
+        for (size_t i = i_; i < (m); i++)                                               \
+            __VA_ARGS__;                                                                \
+    } while (0)
+
+static inline __attribute__((always_inline)) double pv(const double c[4], double x)
+{
+    return c[0] + x * (c[1] + x * (c[2] + x * c[3]));
+}
+
+static inline __attribute__((always_inline)) double pd(const double c[4], double x)
+{
+    return c[1] + x * (2.0 * c[2] + x * 3.0 * c[3]);
+}
+
+static inline __attribute__((always_inline)) int delta_(const double *restrict u,
+                                                        const double *restrict y, size_t m,
+                                                        const double c[4],
+                                                        double *restrict delta,
+                                                        double *restrict d)
+{
+    const double k0 = c[0], k1 = c[1], k2 = c[2], k3 = c[3];
+    int bad = 0;
+    BLOCKS(m, {
+        const double x = u[i], di = k1 + x * (2.0 * k2 + x * 3.0 * k3);
+        bad |= !(di > 0);
+        d[i] = di;
+        delta[i] = (y[i] - (k0 + x * (k1 + x * (k2 + x * k3)))) / di;
+    });
+    return bad;
+}
+
+static inline __attribute__((always_inline)) int inside_(const double *u, const double *y,
+                                                         const double *hd, size_t m,
+                                                         const double c[4])
+{
+    int bad = 0;
+    BLOCKS(m, bad |= !(fabs(y[i] - pv(c, u[i])) < hd[i]));
+    return !bad;
+}
+
+static inline __attribute__((always_inline)) int places_(const double *restrict u,
+                                                         const double *restrict y, size_t m,
+                                                         double hh, const double c[4],
+                                                         double c0, double c1, double k1,
+                                                         double *restrict hd,
+                                                         double *restrict q)
+{
+    const double a1 = c[1], a2 = c[2], a3 = c[3];
+    int bad = 0;
+    BLOCKS(m, {
+        const double x = u[i], h = hh * (a1 + x * (2.0 * a2 + x * 3.0 * a3));
+        bad |= !(h > 0);
+        hd[i] = h;
+        q[i] = (y[i] - (c0 + x * c1)) * k1 + 0.5;
+    });
+    return bad;
+}
+
+__attribute__((target("avx"))) static int delta_avx(const double *u, const double *y,
+                                                    size_t m, const double c[4],
+                                                    double *delta, double *d)
+{
+    return delta_(u, y, m, c, delta, d);
+}
+
+static int delta_sse2(const double *u, const double *y, size_t m, const double c[4],
+                      double *delta, double *d)
+{
+    return delta_(u, y, m, c, delta, d);
+}
+
+__attribute__((target("avx"))) static int inside_avx(const double *u, const double *y,
+                                                     const double *hd, size_t m,
+                                                     const double c[4])
+{
+    return inside_(u, y, hd, m, c);
+}
+
+static int inside_sse2(const double *u, const double *y, const double *hd, size_t m,
+                       const double c[4])
+{
+    return inside_(u, y, hd, m, c);
+}
+
+__attribute__((target("avx"))) static int places_avx(const double *u, const double *y,
+                                                     size_t m, double hh, const double c[4],
+                                                     double c0, double c1, double k1,
+                                                     double *hd, double *q)
+{
+    return places_(u, y, m, hh, c, c0, c1, k1, hd, q);
+}
+
+static int places_sse2(const double *u, const double *y, size_t m, double hh,
+                       const double c[4], double c0, double c1, double k1, double *hd,
+                       double *q)
+{
+    return places_(u, y, m, hh, c, c0, c1, k1, hd, q);
+}
+
+static int use_avx(acq_keycens_sys_form form)
+{
+    return form == ACQ_KEYCENS_SYS_AVX ||
+           (form == ACQ_KEYCENS_SYS_AUTO && __builtin_cpu_supports("avx"));
+}
+
+int acq_keycens_sys_delta(const double *u, const double *y, size_t m, const double c[4],
+                          double *delta, double *d, acq_keycens_sys_form form)
+{
+    return use_avx(form) ? delta_avx(u, y, m, c, delta, d) : delta_sse2(u, y, m, c, delta, d);
+}
+
+int acq_keycens_sys_inside(const double *u, const double *y, const double *hd, size_t m,
+                           const double c[4], acq_keycens_sys_form form)
+{
+    return use_avx(form) ? inside_avx(u, y, hd, m, c) : inside_sse2(u, y, hd, m, c);
+}
+
+int acq_keycens_sys_places(const double *u, const double *y, size_t m, double hh,
+                           const double c[4], double c0, double c1, double k1, double *hd,
+                           double *q, acq_keycens_sys_form form)
+{
+    return use_avx(form) ? places_avx(u, y, m, hh, c, c0, c1, k1, hd, q)
+                         : places_sse2(u, y, m, hh, c, c0, c1, k1, hd, q);
+}
+
 int acq_keycens_sys_has_avx(void)
 {
     return __builtin_cpu_supports("avx");
@@ -69,7 +202,7 @@ int acq_keycens_sys(const double *u, const double *y, const double *hd, size_t m
                     const double c[4], double S[7], double rhs[4], double *slack,
                     acq_keycens_sys_form form)
 {
-    if (form == ACQ_KEYCENS_SYS_AVX || (form == ACQ_KEYCENS_SYS_AUTO && acq_keycens_sys_has_avx()))
+    if (use_avx(form))
         return sys_avx(u, y, hd, m, c, S, rhs, slack);
     return sys_sse2(u, y, hd, m, c, S, rhs, slack);
 }

@@ -34,6 +34,20 @@ int acq_keycens_sys(const double *u, const double *y, const double *hd, size_t m
                     const double c[4], double S[7], double rhs[4], double *slack,
                     acq_keycens_sys_form form);
 
+/* The element-by-element loops of the censored fit in the same two forms (no sums
+ * across the edges: the same numbers in both, and as the plain loops'):
+ * delta: d_i = p'(u_i), delta_i = (y_i - p(u_i)) / d_i; 1 if some d_i is not > 0.
+ * inside: 1 if every |y_i - p(u_i)| < hd_i.
+ * places: hd_i = hh p'(u_i), q_i = (y_i - (c0 + u_i c1)) k1 + 1/2 (an edge's place in its
+ * sample on the straight line c0 + c1 u); 1 if some hd_i is not > 0. */
+int acq_keycens_sys_delta(const double *u, const double *y, size_t m, const double c[4],
+                          double *delta, double *d, acq_keycens_sys_form form);
+int acq_keycens_sys_inside(const double *u, const double *y, const double *hd, size_t m,
+                           const double c[4], acq_keycens_sys_form form);
+int acq_keycens_sys_places(const double *u, const double *y, size_t m, double hh,
+                           const double c[4], double c0, double c1, double k1, double *hd,
+                           double *q, acq_keycens_sys_form form);
+
 /* 1 if this CPU runs the AVX form. */
 int acq_keycens_sys_has_avx(void);
 
