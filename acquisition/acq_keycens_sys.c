@@ -167,6 +167,24 @@ static int places_sse2(const double *u, const double *y, size_t m, double hh,
     return places_(u, y, m, hh, c, c0, c1, k1, hd, q);
 }
 
+static inline __attribute__((always_inline)) void scale_(const double *restrict t, size_t m,
+                                                         double t0, double k,
+                                                         double *restrict u)
+{
+    BLOCKS(m, u[i] = (t[i] - t0) * k);
+}
+
+__attribute__((target("avx"))) static void scale_avx(const double *t, size_t m, double t0,
+                                                    double k, double *u)
+{
+    scale_(t, m, t0, k, u);
+}
+
+static void scale_sse2(const double *t, size_t m, double t0, double k, double *u)
+{
+    scale_(t, m, t0, k, u);
+}
+
 static int use_avx(acq_keycens_sys_form form)
 {
     return form == ACQ_KEYCENS_SYS_AVX ||
@@ -191,6 +209,15 @@ int acq_keycens_sys_places(const double *u, const double *y, size_t m, double hh
 {
     return use_avx(form) ? places_avx(u, y, m, hh, c, c0, c1, k1, hd, q)
                          : places_sse2(u, y, m, hh, c, c0, c1, k1, hd, q);
+}
+
+void acq_keycens_sys_scale(const double *t, size_t m, double t0, double k, double *u,
+                           acq_keycens_sys_form form)
+{
+    if (use_avx(form))
+        scale_avx(t, m, t0, k, u);
+    else
+        scale_sse2(t, m, t0, k, u);
 }
 
 int acq_keycens_sys_has_avx(void)

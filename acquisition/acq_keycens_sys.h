@@ -48,6 +48,10 @@ int acq_keycens_sys_places(const double *u, const double *y, size_t m, double hh
                            const double c[4], double c0, double c1, double k1, double *hd,
                            double *q, acq_keycens_sys_form form);
 
+/* scale: u_i = (t_i - t0) k (a window's times in periods about its mark). */
+void acq_keycens_sys_scale(const double *t, size_t m, double t0, double k, double *u,
+                           acq_keycens_sys_form form);
+
 /* 1 if this CPU runs the AVX form. */
 int acq_keycens_sys_has_avx(void);
 

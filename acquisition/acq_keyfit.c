@@ -2,6 +2,7 @@
 #include "acq_keyfit.h"
 
 #include "acq_keycens.h"
+#include "acq_keycens_sys.h"
 #include "acq_keyfit_chi.h"
 #include "acq_polysum.h"
 
@@ -231,8 +232,8 @@ static int fit_window(acq_keyfit *f, long long kc, double tc, double Pc, size_t 
     const size_t m = hi - lo + 1;
     const double iP = 1.0 / Pc;
     f->w_lo = lo, f->w_hi = hi, f->w_kc = kc, f->w_tc = tc, f->w_P = Pc;
+    acq_keycens_sys_scale(f->t + lo, m, tc, iP, u, ACQ_KEYCENS_SYS_AUTO);
     for (size_t i = 0; i < m; i++) {
-        u[i] = (f->t[lo + i] - tc) * iP;
         y[i] = (double)(f->k[lo + i] - kc);
         yy += y[i] * y[i];                          /* whole numbers: exact */
     }
