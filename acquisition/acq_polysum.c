@@ -1,6 +1,8 @@
 /* acq_polysum.c - power sums of a polynomial least-squares fit (acq_polysum.h). */
 #include "acq_polysum.h"
 
+#include <string.h>
+
 /* Each power is the previous one times u (from w); each sum grows in the order of i. The
  * cubic and the quadratic (the key fit's windows) are written out with one variable a
  * sum, which the compiler keeps in registers; the rest take the general loop. */
@@ -84,13 +86,11 @@ static inline __attribute__((always_inline)) void lanes4(const double *u, const 
         s[4][l] += p3 * x, s[5][l] += p3 * p2, s[6][l] += p3 * p3;
         s[7][l] += yi, s[8][l] += x * yi, s[9][l] += p2 * yi, s[10][l] += p3 * yi;
     }
-    for (int j = 0; j < 11; j++) {
-        const double v = (s[j][0] + s[j][1]) + (s[j][2] + s[j][3]);
-        if (j < 7)
-            S[j] = v;
-        else
-            b[j - 7] = v;
-    }
+    double v[11];                                   /* the lanes' sums, then S and b */
+    for (int j = 0; j < 11; j++)
+        v[j] = (s[j][0] + s[j][1]) + (s[j][2] + s[j][3]);
+    memcpy(S, v, 7 * sizeof *S);
+    memcpy(b, v + 7, 4 * sizeof *b);
 }
 
 __attribute__((target("avx"))) static void lanes4_avx(const double *u, const double *y,
