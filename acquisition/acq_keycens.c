@@ -408,14 +408,17 @@ static int places(const double *u, const double *y, size_t m, double h, const do
     }
     if (bad)
         return -1;
-    for (size_t i = 0; i < m; i++) {
+    int filled = 0;                                 /* all bins full: no gap, done */
+    for (size_t i = 0; i < m && filled < NBIN; i++) {
         double v = q[i];
         if (fabs(v) < 1e15) {                       /* on the circle: 0 and 1 meet */
             double t = (double)(long long)v;        /* floor(v), inline */
             v -= t - (v < t);
         }
         int b = (int)(v * NBIN);
-        bin[b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b] = 1;
+        b = b < 0 ? 0 : b >= NBIN ? NBIN - 1 : b;
+        filled += !bin[b];
+        bin[b] = 1;
     }
     return 0;
 }
