@@ -2,6 +2,8 @@
 #include "acq_keyfit.h"
 
 #include "acq_keycens.h"
+#include "acq_keycens_sys.h"
+#include "acq_keyfit_chi.h"
 #include "acq_polysum.h"
 
 #include <math.h>
@@ -14,6 +16,8 @@
 #define LOOK 6.0           /* s, farthest edge from a mark in a window of HMAX */
 #define DW 0.3             /* largest relative period change across a window */
 #define BUFN (2 * HMAX + 24) /* edges kept: the window of the oldest pending mark + newer */
+#define TRIM 64            /* edges no mark needs any more, moved out of the buffer at once */
+#define NKEPT(f) ((f)->n - (f)->first)   /* the edges still needed */
 #define NPRED 8            /* edges in the prediction of the next one */
 #define TOLF 0.10          /* tolerance, fraction of a period */
 #define TOLS 6.0           /* tolerance, samples */
@@ -22,18 +26,21 @@
 #define GRID_TOL 1e-6      /* samples: an edge this near the first's offset is on its grid */
 #define STRIDE 8           /* a full window's fit gives this many marks: its own, the next */
 #define HSTRIDE 60         /* revolutions each side at least, for a window to be reused */
+#define CHI_MARGIN 1e-6    /* relative: the moments decide the window test this clear of it */
 #define HUP 3              /* the window search starts this far above the last mark's width */
 
 struct acq_keyfit {
     acq_keyfit_params p;
     long long hmax;        /* revolutions each side of a mark (p.window, <= HMAX) */
     double look;           /* s, LOOK scaled to hmax, plus half a sample */
-    double t[BUFN];        /* real edges of the current run, oldest first */
-    long long k[BUFN];     /* their revolution numbers */
-    size_t n;
+    double t[BUFN + TRIM]; /* real edges of the current run, oldest first (the first
+                              `first` of them no longer needed: moved out TRIM at a time) */
+    long long k[BUFN + TRIM]; /* their revolution numbers */
+    size_t n, first;
     long long knext;       /* next mark to emit */
     long long kbase;       /* revolution number of the next run's first edge */
     int run_started;       /* a mark of this run was emitted */
+    double w1[NPRED];      /* the next edge's time from the last NPRED (predict) */
     int have_pred;         /* pred: the time the newest edge was checked against */
     double pred;
     acq_keyfit_mark *q;    /* ready marks */
@@ -53,11 +60,32 @@ struct acq_keyfit {
     double sv_tc, sv_P;    /*   s, its time and period (u = (t - sv_tc) / sv_P) */
     double sv_c[4];        /*   revolutions, the fit (censored for a sampled step key) */
     double sv_cls[4];      /*   revolutions, its least-squares fit */
-    double sv_S[7];        /*   the least-squares fit's moments (leverages) */
+    double sv_L[4][4];     /*   the Cholesky factor of its moments (leverages) */
+    int sv_Lok;            /*   0: they are singular */
     double sv_shift;       /*   s, the shift its marks' time is left open by */
+    double wu[BUFN], wy[BUFN]; /* the last fit_window's u and y (periods, revolutions), */
+    size_t w_lo, w_hi;     /*   of buffer edges w_lo..w_hi (w_hi < w_lo: none) */
+    long long w_kc;        /*   about revolution w_kc at */
+    double w_tc, w_P;      /*   s, time w_tc, in periods of w_P s */
     double grid;           /* samples, the first edge's offset from the sample grid */
     long long offgrid;     /* edges not at that offset (a key with sub-sample edges) */
 };
+
+static int polyfit(const double *u, const double *y, size_t m, int deg, double c[4],
+                   double *h00)
+{
+    return acq_keycens_polyfit(u, y, NULL, m, deg, c, h00);
+}
+
+static double pval(const double c[4], double u)
+{
+    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
+}
+
+static double pder(const double c[4], double u)
+{
+    return c[1] + u * (2.0 * c[2] + u * 3.0 * c[3]);
+}
 
 int acq_keyfit_create(const acq_keyfit_params *p, acq_keyfit **out)
 {
@@ -76,6 +104,12 @@ int acq_keyfit_create(const acq_keyfit_params *p, acq_keyfit **out)
      * the limit, where the least change of the input would move it in or out */
     f->look = LOOK * (double)f->hmax / HMAX + (p->fs_hz > 0 ? 0.5 / p->fs_hz : 0.0);
     f->st.scatter_s = NAN;
+    for (int i = 0; i < NPRED; i++) {               /* the next edge's weights: the fit of */
+        double u[NPRED], y[NPRED], c[4], h00;       /* the unit vector's i-th, at u = 1 */
+        for (int l = 0; l < NPRED; l++)
+            u[l] = (double)(l - (NPRED - 1)), y[l] = l == i;
+        f->w1[i] = polyfit(u, y, NPRED, 2, c, &h00) == 0 ? pval(c, 1.0) : 0.0;
+    }
     *out = f;
     return AMB_OK;
 }
@@ -120,22 +154,6 @@ static int push_mark(acq_keyfit *f, double t, long long k, double omega, int sta
     return AMB_OK;
 }
 
-static int polyfit(const double *u, const double *y, size_t m, int deg, double c[4],
-                   double *h00)
-{
-    return acq_keycens_polyfit(u, y, NULL, m, deg, c, h00);
-}
-
-static double pval(const double c[4], double u)
-{
-    return c[0] + u * (c[1] + u * (c[2] + u * c[3]));
-}
-
-static double pder(const double c[4], double u)
-{
-    return c[1] + u * (2.0 * c[2] + u * 3.0 * c[3]);
-}
-
 /* Period (s per revolution) next to buffer edge i. */
 static double period_at(const acq_keyfit *f, size_t i)
 {
@@ -163,10 +181,11 @@ static double period_at(const acq_keyfit *f, size_t i)
 static size_t near_edge(const acq_keyfit *f, long long kc, double *tc)
 {
     size_t best;
-    FIRST_WHERE(f, 0, f->k[i] >= kc, best);
-    if (best == f->n || (best > 0 && llabs(f->k[best - 1] - kc) <= llabs(f->k[best] - kc)))
-        best = best > 0 ? best - 1 : 0;
-    *tc = f->t[best] + (double)(kc - f->k[best]) * (f->n > 1 ? period_at(f, best) : 0.0);
+    FIRST_WHERE(f, f->first, f->k[i] >= kc, best);
+    if (best == f->n ||
+        (best > f->first && llabs(f->k[best - 1] - kc) <= llabs(f->k[best] - kc)))
+        best = best > f->first ? best - 1 : f->first;
+    *tc = f->t[best] + (double)(kc - f->k[best]) * (NKEPT(f) > 1 ? period_at(f, best) : 0.0);
     return best;
 }
 
@@ -178,7 +197,7 @@ static int window(const acq_keyfit *f, long long kc, double tc, long long ka, lo
                   size_t *lo, size_t *hi)
 {
     size_t a, b;   /* the first edge in range, the first one after it */
-    FIRST_WHERE(f, 0, f->k[i] - kc >= ka && !(f->t[i] - tc < -f->look), a);
+    FIRST_WHERE(f, f->first, f->k[i] - kc >= ka && !(f->t[i] - tc < -f->look), a);
     FIRST_WHERE(f, a, f->k[i] - kc > kb || f->t[i] - tc > f->look, b);
     if (a >= b) {
         *lo = f->n;
@@ -196,34 +215,69 @@ typedef struct wfit {
     double S[7];           /* its moments sum u^j (acq_polysum): A_rs = S[r + s] */
     double b[4];           /*   and sum y u^j */
     double h00;            /* [A^-1]_00: the leverage of an edge at u = 0 */
-    double s2;             /* s^2, the residual variance in time; NaN: too few edges */
+    double yy;             /*   and sum y^2 */
+    double s2;             /* s^2, the residual variance in time (try_window: where the
+                              moments decided the test, the bound on its side); NaN: too
+                              few edges */
     size_t lo, hi;         /* the buffer edges fitted */
     int deg;
 } wfit;
 
 /* Fit buffer edges lo..hi (hi > lo) with u = (t - tc)/Pc, y = k - kc: the degree from
- * their number, the residual variance (in time, at each edge's own speed). 0, or -1. */
-static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
+ * their number (the residual variance: window_s2, or the moments' bounds). 0, or -1. */
+static int fit_window(acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
                       size_t hi, wfit *w)
 {
-    double u[BUFN], y[BUFN], *c = w->c;
+    double *u = f->wu, *y = f->wy, *c = w->c, yy = 0;
     const size_t m = hi - lo + 1;
     const double iP = 1.0 / Pc;
+    f->w_lo = lo, f->w_hi = hi, f->w_kc = kc, f->w_tc = tc, f->w_P = Pc;
+    acq_keycens_sys_scale(f->t + lo, m, tc, iP, u, ACQ_KEYCENS_SYS_AUTO);
     for (size_t i = 0; i < m; i++) {
+        y[i] = (double)(f->k[lo + i] - kc);
+        yy += y[i] * y[i];                          /* whole numbers: exact */
+    }
+    w->lo = lo, w->hi = hi, w->yy = yy, w->s2 = NAN;
+    w->deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
+    if (w->deg == 3)                                /* four lanes, AVX where it runs */
+        acq_polysum_lanes(u, y, m, w->S, w->b, -1);
+    else
+        acq_polysum(u, y, NULL, m, w->deg + 1, w->S, w->b);
+    if (acq_keycens_solve(w->S, w->b, w->deg, c, &w->h00) != 0 || !(c[1] > 0))
+        return -1;
+    return 0;
+}
+
+/* u and y of buffer edges lo..hi about (kc, tc, Pc) as fit_window forms them: its
+ * arrays if its last fit was of these, else formed in the room u, y given. */
+static void window_uy(const acq_keyfit *f, long long kc, double tc, double Pc, size_t lo,
+                      size_t hi, double *u, double *y, const double **uo, const double **yo)
+{
+    if (f->w_lo == lo && f->w_hi == hi && f->w_kc == kc && f->w_tc == tc && f->w_P == Pc) {
+        *uo = f->wu, *yo = f->wy;
+        return;
+    }
+    const double iP = 1.0 / Pc;
+    for (size_t i = 0; i + lo <= hi; i++) {
         u[i] = (f->t[lo + i] - tc) * iP;
         y[i] = (double)(f->k[lo + i] - kc);
     }
-    w->lo = lo, w->hi = hi;
-    w->deg = m >= 6 ? 3 : m >= 3 ? 2 : 1;
-    acq_polysum(u, y, NULL, m, w->deg + 1, w->S, w->b);
-    if (acq_keycens_solve(w->S, w->b, w->deg, c, &w->h00) != 0 || !(c[1] > 0))
-        return -1;
-    /* the residual in revolutions to time at the edge's own speed: at the mark's, the
-     * residuals far out in a window across a large speed change came out up to DW too
-     * large, and the chi-square test then rejected windows the key's scatter explains
-     * (the first marks of a run-up left on a few edges, 0.2-0.4 sample off). Two lanes
-     * (even and odd edges), as in acq_keycens.c: the same sum on every machine, two
-     * edges a vector instruction. */
+    *uo = u, *yo = y;
+}
+
+/* The residual variance of w's fit (s^2), edge by edge: the residual in revolutions to
+ * time at the edge's own speed. At the mark's, the residuals far out in a window across
+ * a large speed change came out up to DW too large, and the chi-square test then
+ * rejected windows the key's scatter explains (the first marks of a run-up left on a
+ * few edges, 0.2-0.4 sample off). Two lanes (even and odd edges), as in acq_keycens.c:
+ * the same sum on every machine, two edges a vector instruction. */
+static double window_s2(const acq_keyfit *f, long long kc, double tc, double Pc,
+                        const wfit *w)
+{
+    double ub[BUFN], yb[BUFN];
+    const double *c = w->c, *u, *y;
+    const size_t m = w->hi - w->lo + 1;
+    window_uy(f, kc, tc, Pc, w->lo, w->hi, ub, yb, &u, &y);
     double ss[2] = { 0, 0 };
     size_t i = 0;
     for (; i + 2 <= m; i += 2)
@@ -236,8 +290,7 @@ static int fit_window(const acq_keyfit *f, long long kc, double tc, double Pc, s
         const double d = pder(c, u[i]), r = (y[i] - pval(c, u[i])) * Pc / (d > 0 ? d : c[1]);
         ss[0] += r * r;
     }
-    w->s2 = (int)m - w->deg - 1 >= 3 ? (ss[0] + ss[1]) / (double)((int)m - w->deg - 1) : NAN;
-    return 0;
+    return (ss[0] + ss[1]) / (double)((int)m - w->deg - 1);
 }
 
 /* 1 if every edge so far lies on one sample grid: a sampled step (acq_keycens.h) */
@@ -263,16 +316,13 @@ static void warm_start(const acq_keyfit *f, long long kc, double tc, double Pc, 
 static void censor(acq_keyfit *f, long long kc, double tc, double Pc, const wfit *fw,
                    double c[4], double *shift)
 {
-    double u[BUFN], y[BUFN], work[4 * BUFN], sh, s[4], line[4];
-    const size_t lo = fw->lo, m = fw->hi - fw->lo + 1;
+    double ub[BUFN], yb[BUFN], work[4 * BUFN], sh, s[4], line[4];
+    const double *u, *y;
+    const size_t m = fw->hi - fw->lo + 1;
     const int deg = fw->deg;
-    const double iP = 1.0 / Pc;
     if ((int)m < deg + 2)
         return;
-    for (size_t i = 0; i < m; i++) {                /* as fit_window */
-        u[i] = (f->t[lo + i] - tc) * iP;
-        y[i] = (double)(f->k[lo + i] - kc);
-    }
+    window_uy(f, kc, tc, Pc, fw->lo, fw->hi, ub, yb, &u, &y);
     const int warm = f->ws_ok && f->ws_deg == deg, haveline =
         acq_keycens_solve(fw->S, fw->b, 1, line, &sh) == 0;   /* the same moments */
     if (warm)
@@ -311,7 +361,7 @@ static double scatter_ref(const acq_keyfit *f)
         return q;
     double d4[BUFN];
     size_t m = 0;
-    for (size_t i = 0; i + 4 < f->n; i++)
+    for (size_t i = f->first; i + 4 < f->n; i++)
         if (f->k[i + 4] - f->k[i] == 4)
             d4[m++] = fabs(f->t[i + 4] - 4 * f->t[i + 3] + 6 * f->t[i + 2] -
                            4 * f->t[i + 1] + f->t[i]);
@@ -326,13 +376,14 @@ static double scatter_ref(const acq_keyfit *f)
 /* Try the window kc + ka .. kc + kb: fit it; 1 if its residuals are no larger than the
  * key's scatter sref explains (chi-square at about 3 sigma) and (dw set) the fitted period
  * changes by at most DW Pc between its end edges, with the fit and its
- * residual variance in w. 0 if it fails the chi-square test, -2 the period's, -1 if it
+ * residual variance in w (exact set: summed edge by edge; else decided from the fit's
+ * moments where their bounds lie clear of the threshold, acq_keyfit_chi.h). 0 if it fails the chi-square test, -2 the period's, -1 if it
  * cannot be fitted. The period
  * is the fit's, not a difference of two edges: those of a sampled key are whole samples,
  * and a test of whole samples against DW Pc can sit exactly on its threshold, where the
  * least change of the input would flip the window. */
-static int try_window(const acq_keyfit *f, long long kc, double tc, double Pc, long long ka,
-                      long long kb, double sref, int dw, wfit *w)
+static int try_window(acq_keyfit *f, long long kc, double tc, double Pc, long long ka,
+                      long long kb, double sref, int dw, int exact, wfit *w)
 {
     size_t lo, hi;
     if (window(f, kc, tc, ka, kb, &lo, &hi) != 0 || fit_window(f, kc, tc, Pc, lo, hi, w) != 0)
@@ -342,10 +393,21 @@ static int try_window(const acq_keyfit *f, long long kc, double tc, double Pc, l
         if (!(dl > 0 && dh > 0) || fabs(Pc / dh - Pc / dl) > DW * Pc)
             return -2;
     }
-    if (isnan(w->s2))
-        return 1;
-    double dof = (double)(hi - lo + 1) - w->deg - 1;
-    return w->s2 <= sref * sref * (1.0 + 3.0 * sqrt(2.0 / dof)) + 1e-26;
+    const size_t m = hi - lo + 1;
+    if ((int)m - w->deg - 1 < 3)
+        return 1;                                   /* too few edges to test */
+    double dof = (double)m - w->deg - 1, blo, bhi, iP = 1.0 / Pc;
+    const double thr = sref * sref * (1.0 + 3.0 * sqrt(2.0 / dof)) + 1e-26;
+    if (!exact && acq_keyfit_chi_bounds(w->S, w->b, w->yy, m, w->deg, w->c,
+                                        (f->t[lo] - tc) * iP, (f->t[hi] - tc) * iP, Pc,
+                                        &blo, &bhi) == 0) {
+        if (bhi <= thr * (1.0 - CHI_MARGIN))        /* decided by the moments */
+            return w->s2 = bhi, 1;
+        if (blo > thr * (1.0 + CHI_MARGIN))
+            return w->s2 = blo, 0;
+    }
+    w->s2 = window_s2(f, kc, tc, Pc, w);
+    return w->s2 <= thr;
 }
 
 /* The root of p near x0 (periods) by Newton, in *x: 1, or 0 if there is none within a
@@ -399,11 +461,37 @@ static int reuse_mark(acq_keyfit *f, long long kc, double tc, size_t ic, int rea
     }
     if (real) {
         const double *cl = f->sv_cls, u = (f->t[ic] - f->sv_tc) / f->sv_P;
-        double lev = acq_keycens_leverage(f->sv_S, 3, u), d = pder(cl, u);
+        double lev = f->sv_Lok ? acq_keycens_leverage_chol(f->sv_L, 3, u) : NAN;
+        double d = pder(cl, u);
         if (lev < 0.95 && d > 0)
             add_resid(f, (j - pval(cl, u)) / d * f->sv_P, lev);
     }
     return finish_mark(f, tk, kc, w, f->sv_shift);
+}
+
+/* The widest symmetric window at most h0 whose period test passes: h0 if it passes
+ * there (or cannot be fitted), else found by bisection down to HMIN + 1 (the period's
+ * change across a window grows with its width, so the widths above one that fails fail
+ * too): the width the search of search_window, one width at a time, would first reach
+ * with a passing test, for about 7 fits instead of one a width (a fast run-up from the
+ * widest window: up to 100 fits a mark). If it tried h0 and the test passed, its
+ * result in *r0 and *w0 (else *r0 is -3). */
+static long long widest_dw(acq_keyfit *f, long long kc, double tc, double Pc,
+                           long long h0, double sref, int *r0, wfit *w0)
+{
+    wfit w;
+    *r0 = -3;
+    if (h0 <= HMIN + 1 || (*r0 = try_window(f, kc, tc, Pc, -h0, h0, sref, 1, 0, w0)) != -2)
+        return h0;
+    long long a = HMIN, b = h0;                     /* the test fails at b */
+    while (b - a > 1) {
+        const long long h = a + (b - a) / 2;
+        if (try_window(f, kc, tc, Pc, -h, h, sref, h > HMIN, 0, &w) == -2)
+            b = h;
+        else
+            a = h;
+    }
+    return a;
 }
 
 /* The window of mark kc: the widest (half-width h <= HMAX revolutions) whose period
@@ -413,14 +501,18 @@ static int reuse_mark(acq_keyfit *f, long long kc, double tc, size_t ic, int rea
  * ones. At HMIN the best of the three is taken. The search starts at h0: *hdw is the
  * first h whose period test passed (0 if none failed it: h0 itself). 1 with its fit in
  * *best and in *hsym its half-width if it is the symmetric one (else 0); 0 if none. */
-static int search_window(const acq_keyfit *f, long long kc, double tc, double Pc,
+static int search_window(acq_keyfit *f, long long kc, double tc, double Pc,
                          long long h0, wfit *best, long long *hsym, long long *hdw)
 {
     const double sref = scatter_ref(f);
     int fitted = 0, dwfail = 0;
     *hsym = 0;
     *hdw = 0;
-    for (long long h = h0; h >= HMIN && !fitted; h--) {
+    int r0;
+    wfit w0;
+    const long long hs = widest_dw(f, kc, tc, Pc, h0, sref, &r0, &w0);
+    dwfail = hs < h0;
+    for (long long h = hs; h >= HMIN && !fitted; h--) {
         size_t lo, hi;
         if (window(f, kc, tc, -h, h, &lo, &hi) != 0)
             break;
@@ -429,7 +521,12 @@ static int search_window(const acq_keyfit *f, long long kc, double tc, double Pc
         double bs = INFINITY;
         int any = 0, bwin = -1;
         for (int w = 0; w < 3 && !fitted; w++) {
-            int r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN, &cand);
+            int r;
+            if (w == 0 && h == h0 && r0 != -3)      /* tried by widest_dw */
+                r = r0, cand = w0;
+            else
+                r = try_window(f, kc, tc, Pc, ka[w], kb[w], sref, w == 0 && h > HMIN,
+                               h == HMIN, &cand);
             if (r == -2) {                          /* the speed changes too much: narrower */
                 dwfail = 1;
                 break;
@@ -474,11 +571,10 @@ static int choose_window(acq_keyfit *f, long long kc, double tc, double Pc, wfit
  * mark's fit where that may be reused (STRIDE), else the window's fit (choose_window;
  * two edges when no window fits), the censored one for a sampled step key. A fit of a
  * full symmetric window of HSTRIDE revolutions each side or more is kept for the next
- * STRIDE - 1 marks. */
-static int emit_mark(acq_keyfit *f, long long kc)
+ * STRIDE - 1 marks. ic: the buffer edge nearest kc, tc its time or estimate (near_edge). */
+static int emit_mark(acq_keyfit *f, long long kc, size_t ic, double tc)
 {
-    double tc;
-    size_t ic = near_edge(f, kc, &tc);
+    f->w_lo = 1, f->w_hi = 0;                       /* no fit_window arrays of this mark yet */
     const int real = f->k[ic] == kc;
     const double Pc = period_at(f, ic);
     if (f->sv_ok && kc > f->sv_k && kc - f->sv_k < STRIDE)
@@ -506,40 +602,49 @@ static int emit_mark(acq_keyfit *f, long long kc)
             f->k[fw.hi] == kc + hsym) {             /* a full window: kept (STRIDE) */
             memcpy(f->sv_c, c, sizeof c);
             memcpy(f->sv_cls, fw.c, sizeof c);
-            memcpy(f->sv_S, fw.S, sizeof fw.S);
+            f->sv_Lok = acq_keycens_chol(fw.S, 3, f->sv_L) == 0;
             f->sv_ok = 1, f->sv_k = kc, f->sv_tc = tc, f->sv_P = Pc, f->sv_shift = shift;
         }
     }
     return finish_mark(f, tk, kc, w, shift);
 }
 
+/* Move the edges no longer needed out of the buffer: the first kept one to index 0. */
+static void compact(acq_keyfit *f)
+{
+    if (f->first > 0) {
+        memmove(f->t, f->t + f->first, (f->n - f->first) * sizeof *f->t);
+        memmove(f->k, f->k + f->first, (f->n - f->first) * sizeof *f->k);
+        f->n -= f->first;
+        f->first = 0;
+    }
+}
+
 /* Emit every mark whose window is complete; all of them if the run ends. */
 static int emit_ready(acq_keyfit *f, int all)
 {
-    if (f->n < 2)
+    if (NKEPT(f) < 2)
         return AMB_OK;
     const long long knew = f->k[f->n - 1];
     const double tnew = f->t[f->n - 1];
     while (f->knext <= knew) {
         double tc;
-        near_edge(f, f->knext, &tc);
+        const size_t ic = near_edge(f, f->knext, &tc);
         if (!all && f->knext + f->hmax >= knew && tnew <= tc + f->look)
             break;
-        int rc = emit_mark(f, f->knext);
+        int rc = emit_mark(f, f->knext, ic, tc);
         if (rc != AMB_OK)
             return rc;
         f->knext++;
     }
-    size_t drop = 0;                                /* edges no pending mark needs */
+    size_t drop = f->first;                         /* edges no pending mark needs */
     while (drop < f->n && f->k[drop] < f->knext - f->hmax - 1)
         drop++;
     if (drop + 2 > f->n)
         drop = f->n >= 2 ? f->n - 2 : 0;
-    if (drop > 0) {
-        memmove(f->t, f->t + drop, (f->n - drop) * sizeof *f->t);
-        memmove(f->k, f->k + drop, (f->n - drop) * sizeof *f->k);
-        f->n -= drop;
-    }
+    f->first = drop > f->first ? drop : f->first;
+    if (f->first >= TRIM)                           /* moved out TRIM or more at a time */
+        compact(f);
     return AMB_OK;
 }
 
@@ -547,13 +652,14 @@ static int emit_ready(acq_keyfit *f, int all)
 static int close_run(acq_keyfit *f, int brk)
 {
     int rc = AMB_OK;
-    if (f->n >= 2)
+    if (NKEPT(f) >= 2)
         rc = emit_ready(f, 1);
     if (f->n > 0) {
         f->kbase = f->k[f->n - 1] + 1;
         f->st.nbreak += brk;
     }
     f->n = 0;
+    f->first = 0;
     f->run_started = 0;
     f->have_pred = 0;
     f->sv_ok = 0;
@@ -576,6 +682,7 @@ static void start_run(acq_keyfit *f, double t)
     f->k[0] = f->kbase;
     f->knext = f->kbase;
     f->n = 1;
+    f->first = 0;
     f->run_started = 0;
     f->have_pred = 0;
     f->ws_ok = 0;
@@ -583,13 +690,21 @@ static void start_run(acq_keyfit *f, double t)
     f->hdw = 0;
 }
 
-/* Predicted time of revolution k_newest + j (j >= 1) from the last edges. */
+/* Predicted time of revolution k_newest + j (j >= 1) from the last edges: the
+ * quadratic's least-squares fit through them (NPRED edges, one a revolution, and j = 1:
+ * its value there as the fixed combination w1 of the edges' times). */
 static double predict(const acq_keyfit *f, long long j)
 {
-    const size_t m = f->n < NPRED ? f->n : NPRED, o = f->n - m;
+    const size_t m = NKEPT(f) < NPRED ? NKEPT(f) : NPRED, o = f->n - m;
     const double t0 = f->t[f->n - 1];
     const long long k0 = f->k[f->n - 1];
     double u[NPRED], y[NPRED], c[4], h00;
+    if (j == 1 && m == NPRED && k0 - f->k[o] == NPRED - 1) {   /* no pulse missed */
+        double p = 0;
+        for (size_t i = 0; i < m; i++)
+            p += f->w1[i] * (f->t[o + i] - t0);
+        return t0 + p;
+    }
     for (size_t i = 0; i < m; i++) {
         u[i] = (double)(f->k[o + i] - k0);
         y[i] = f->t[o + i] - t0;
@@ -602,7 +717,7 @@ static double predict(const acq_keyfit *f, long long j)
 /* An extra edge at t: keep the nearer of it and the newest edge to the prediction. */
 static void extra_edge(acq_keyfit *f, double t)
 {
-    double tl = f->t[f->n - 1], P = f->n >= 2 ? period_at(f, f->n - 1) : INFINITY;
+    double tl = f->t[f->n - 1], P = NKEPT(f) >= 2 ? period_at(f, f->n - 1) : INFINITY;
     double dropped = t;
     if (f->have_pred && fabs(t - f->pred) < fabs(tl - f->pred)) {
         dropped = tl;
@@ -635,7 +750,7 @@ int acq_keyfit_push(acq_keyfit *f, double t)
         extra_edge(f, t);
         return AMB_OK;
     }
-    if (f->n == 1) {                                /* no period known yet */
+    if (NKEPT(f) == 1) {                            /* no period known yet */
         f->t[1] = t;
         f->k[1] = f->k[0] + 1;
         f->n = 2;
@@ -650,9 +765,10 @@ int acq_keyfit_push(acq_keyfit *f, double t)
     }
     double pj = j == 1 ? p1 : j <= 1 + MAXMISS ? predict(f, j) : 0.0;
     int ok = j <= 1 + MAXMISS && fabs(t - pj) <= fmin(tol * (j > 1 ? 1.5 : 1.0), 0.3 * P) &&
-             (j == 1 || f->n >= 3);
+             (j == 1 || NKEPT(f) >= 3);
     if (!ok) {
-        if (f->n == 2) {                            /* the run's first edge was bad */
+        if (NKEPT(f) == 2) {                        /* the run's first edge was bad */
+            compact(f);
             f->t[0] = f->t[1];
             f->n = 1;
             f->st.nbreak++;
@@ -669,7 +785,7 @@ int acq_keyfit_push(acq_keyfit *f, double t)
     }
     for (long long m = 1; m < j; m++)
         add_fault(f, predict(f, m), ACQ_KEY_MISSED);
-    if (f->n == BUFN) {                             /* cannot happen: emit_ready trims */
+    if (f->n - f->first == BUFN) {                  /* cannot happen: emit_ready trims */
         int rc = emit_ready(f, 1);
         if (rc != AMB_OK)
             return rc;
