@@ -11,8 +11,6 @@ typedef struct ambr {
     acq_amb_header *h;
     acq_input *in;
     char name[256];
-    unsigned char *buf;       /* one whole block (grown as blocks need, up to block_max) */
-    size_t cap;
     long index;               /* position of the next block in the file */
     long long next_first;     /* sample index the next block should start at */
     double last_t;            /* s, time of the last sample delivered */
@@ -40,16 +38,71 @@ static int stop(ambr *r, amb_diag *d, int rc)
     return rc;
 }
 
-/* Read exactly n bytes; AMB_OK, or AMB_EINPUT "cut short" (got < n), or AMB_EIO. */
-static int read_exact(ambr *r, unsigned char *p, size_t n, size_t *got, amb_diag *d)
+/* Look at the next n bytes (*p, valid until the next call on the input); AMB_OK, or
+ * AMB_EINPUT "cut short" (*got < n), or AMB_EIO, AMB_ENOMEM. */
+static int peek(ambr *r, size_t n, const unsigned char **p, size_t *got, amb_diag *d)
 {
-    if (acq_input_read(r->in, p, n, got) != AMB_OK) {
+    int rc = acq_input_peek(r->in, n, p, got);
+    if (rc == AMB_EIO)
         acq_diag_put(d, NULL, 0, 0, r->index, "read error: %s", strerror(errno));
-        return AMB_EIO;
-    }
+    if (rc != AMB_OK)
+        return rc;
     return *got == n ? AMB_OK : AMB_EINPUT;
 }
 
+/* The end marker hd at p (the block's bytes): its CRC, its counts, nothing after it. */
+static int end_marker(ambr *r, const acq_amb_head *hd, const unsigned char *p, amb_diag *d)
+{
+    int rc = acq_amb_end_check(p, r->index, d);
+    if (rc != AMB_OK)
+        return stop(r, d, rc);
+    if (hd->seq != (uint32_t)r->index || hd->first != r->nread) {
+        acq_diag_put(d, NULL, 0, 0, r->index,
+                     "end marker counts %u blocks and %lld samples; %ld blocks and %lld "
+                     "samples came before it", (unsigned)hd->seq, hd->first, r->index, r->nread);
+        return stop(r, d, AMB_EINPUT);
+    }
+    acq_input_skip(r->in, hd->len);
+    size_t got;
+    rc = peek(r, 1, &p, &got, d);
+    if (rc == AMB_EIO || rc == AMB_ENOMEM)
+        return rc == AMB_EIO ? stop(r, d, rc) : rc;
+    if (got != 0) {
+        r->index++;
+        acq_diag_put(d, NULL, 0, 0, r->index, "data after the end marker");
+        return stop(r, d, AMB_EINPUT);
+    }
+    r->done = 1;
+    return AMB_EOF;
+}
+
+/* The decoded block hd against the blocks before it. */
+static int in_order(ambr *r, const acq_amb_head *hd, acq_block *b, amb_diag *d)
+{
+    if (hd->seq != (uint32_t)r->index) {
+        acq_diag_put(d, NULL, 0, 0, r->index,
+                     "sequence number %u; expected %ld (a block missing or repeated)",
+                     (unsigned)hd->seq, r->index);
+        return stop(r, d, AMB_EINPUT);
+    }
+    if (hd->first < r->next_first || (r->index > 0 && !(hd->t0 > r->last_t))) {
+        acq_diag_put(d, NULL, 0, 0, r->index,
+                     "block starts at sample %lld, %.9g s; expected after sample %lld, %.9g s",
+                     hd->first, hd->t0, r->next_first - 1, r->last_t);
+        return stop(r, d, AMB_EINPUT);
+    }
+    b->gap_before = r->index > 0 && hd->first > r->next_first;
+    b->seq = r->index;
+    r->next_first = hd->first + (long long)hd->nsamp;
+    r->last_t = hd->t0 + (double)(hd->nsamp - 1) / r->h->info.fs_hz;
+    r->nread += (long long)hd->nsamp;
+    r->index++;
+    return AMB_OK;
+}
+
+/* Each block is decoded where the input holds it: in the file's mapping, in memory, or
+ * (a pipe, a file being written) in the input's buffer; the block of doubles is the
+ * one copy. */
 static int ambr_next(void *impl, acq_block *b, amb_diag *dd)
 {
     ambr *r = impl;
@@ -61,9 +114,12 @@ static int ambr_next(void *impl, acq_block *b, amb_diag *dd)
     if (r->done)
         return AMB_EOF;
     size_t got;
-    int rc = read_exact(r, r->buf, ACQ_AMB_BLOCK_HEAD_LEN, &got, d);
+    const unsigned char *p;
+    int rc = peek(r, ACQ_AMB_BLOCK_HEAD_LEN, &p, &got, d);
     if (rc == AMB_EIO)
         return stop(r, d, rc);
+    if (rc == AMB_ENOMEM)
+        return rc;
     if (rc != AMB_OK) {
         if (got == 0)
             acq_diag_put(d, NULL, 0, 0, r->index,
@@ -75,68 +131,28 @@ static int ambr_next(void *impl, acq_block *b, amb_diag *dd)
         return stop(r, d, AMB_EINPUT);
     }
     acq_amb_head hd;
-    rc = acq_amb_head_decode(r->h, r->buf, r->index, &hd, d);
+    rc = acq_amb_head_decode(r->h, p, r->index, &hd, d);
     if (rc != AMB_OK)
         return stop(r, d, rc);
-    if (hd.len > r->cap) {   /* grows to at most the header's block_max */
-        unsigned char *nb = amb_realloc(r->buf, hd.len, 1);
-        if (!nb)
-            return AMB_ENOMEM;
-        r->buf = nb;
-        r->cap = hd.len;
-    }
-    rc = read_exact(r, r->buf + ACQ_AMB_BLOCK_HEAD_LEN, hd.len - ACQ_AMB_BLOCK_HEAD_LEN, &got, d);
+    rc = peek(r, hd.len, &p, &got, d);   /* hd.len: at most the header's block_max */
     if (rc == AMB_EIO)
         return stop(r, d, rc);
+    if (rc == AMB_ENOMEM)
+        return rc;
     if (rc != AMB_OK) {
         acq_diag_put(d, NULL, 0, 0, r->index,
-                     "block cut short (%zu of its %zu bytes are there): truncated",
-                     got + ACQ_AMB_BLOCK_HEAD_LEN, hd.len);
+                     "block cut short (%zu of its %zu bytes are there): truncated", got, hd.len);
         return stop(r, d, AMB_EINPUT);
     }
-    if (hd.end) {
-        rc = acq_amb_end_check(r->buf, r->index, d);
-        if (rc != AMB_OK)
-            return stop(r, d, rc);
-        if (hd.seq != (uint32_t)r->index || hd.first != r->nread) {
-            acq_diag_put(d, NULL, 0, 0, r->index,
-                         "end marker counts %u blocks and %lld samples; %ld blocks and %lld "
-                         "samples came before it", (unsigned)hd.seq, hd.first, r->index, r->nread);
-            return stop(r, d, AMB_EINPUT);
-        }
-        unsigned char extra;
-        if (read_exact(r, &extra, 1, &got, d) != AMB_EINPUT || got != 0) {
-            r->index++;
-            acq_diag_put(d, NULL, 0, 0, r->index, "data after the end marker");
-            return stop(r, d, AMB_EINPUT);
-        }
-        r->done = 1;
-        return AMB_EOF;
-    }
-    rc = acq_amb_block_decode(r->h, &hd, r->buf, r->index, b, d);
+    if (hd.end)
+        return end_marker(r, &hd, p, d);
+    rc = acq_amb_block_decode(r->h, &hd, p, r->index, b, d);
     if (rc == AMB_EINPUT)
         return stop(r, d, rc);
     if (rc != AMB_OK)
         return rc;
-    if (hd.seq != (uint32_t)r->index) {
-        acq_diag_put(d, NULL, 0, 0, r->index,
-                     "sequence number %u; expected %ld (a block missing or repeated)",
-                     (unsigned)hd.seq, r->index);
-        return stop(r, d, AMB_EINPUT);
-    }
-    if (hd.first < r->next_first || (r->index > 0 && !(hd.t0 > r->last_t))) {
-        acq_diag_put(d, NULL, 0, 0, r->index,
-                     "block starts at sample %lld, %.9g s; expected after sample %lld, %.9g s",
-                     hd.first, hd.t0, r->next_first - 1, r->last_t);
-        return stop(r, d, AMB_EINPUT);
-    }
-    b->gap_before = r->index > 0 && hd.first > r->next_first;
-    b->seq = r->index;
-    r->next_first = hd.first + (long long)hd.nsamp;
-    r->last_t = hd.t0 + (double)(hd.nsamp - 1) / r->h->info.fs_hz;
-    r->nread += (long long)hd.nsamp;
-    r->index++;
-    return AMB_OK;
+    acq_input_skip(r->in, hd.len);
+    return in_order(r, &hd, b, d);
 }
 
 static void ambr_close(void *impl)
@@ -146,7 +162,6 @@ static void ambr_close(void *impl)
         return;
     acq_input_close(r->in);
     acq_amb_header_free(r->h);
-    amb_free(r->buf);
     amb_free(r);
 }
 
@@ -172,8 +187,6 @@ int acq_amb_reader_open_input(acq_input *in, const char *name, acq_source **out,
 {
     *out = NULL;
     amb_diag_init(diag, name);
-    int rc = AMB_ENOMEM;
-    unsigned char *hb = NULL;
     ambr *r = amb_calloc(1, sizeof *r);
     if (!r) {
         acq_input_close(in);
@@ -181,49 +194,39 @@ int acq_amb_reader_open_input(acq_input *in, const char *name, acq_source **out,
     }
     r->in = in;
     snprintf(r->name, sizeof r->name, "%s", name);
-    unsigned char pre[ACQ_AMB_PREFIX_LEN];
+    const unsigned char *p;
     size_t got, hlen;
-    rc = read_exact(r, pre, sizeof pre, &got, diag);
+    int rc = peek(r, ACQ_AMB_PREFIX_LEN, &p, &got, diag);
     if (rc == AMB_EINPUT)
         rc = acq_diag_put(diag, NULL, 0, 0, -1, got == 0 ? "empty file; expected an .amb log"
                           : "file too short for an .amb header (%zu bytes)", got);
     if (rc == AMB_OK)
-        rc = acq_amb_prefix_decode(pre, &hlen, diag);
+        rc = acq_amb_prefix_decode(p, &hlen, diag);
     if (rc == AMB_OK && acq_input_size(in) >= 0 && (long long)hlen > acq_input_size(in))
         rc = acq_diag_put(diag, NULL, 0, 0, -1,
                           "header of %zu bytes but the file has %lld: truncated", hlen,
                           acq_input_size(in));
-    if (rc != AMB_OK)
-        goto fail;
-    hb = amb_alloc(hlen, 1);
-    if (!hb) {
-        rc = AMB_ENOMEM;
-        goto fail;
+    if (rc == AMB_OK) {
+        rc = peek(r, hlen, &p, &got, diag);
+        if (rc == AMB_EINPUT)
+            rc = acq_diag_put(diag, NULL, 0, 0, -1, "header cut short (%zu of %zu bytes): truncated",
+                              got, hlen);
     }
-    memcpy(hb, pre, sizeof pre);
-    rc = read_exact(r, hb + sizeof pre, hlen - sizeof pre, &got, diag);
-    if (rc == AMB_EINPUT)
-        rc = acq_diag_put(diag, NULL, 0, 0, -1, "header cut short (%zu of %zu bytes): truncated",
-                          got + sizeof pre, hlen);
     if (rc == AMB_OK)
-        rc = acq_amb_header_decode(hb, hlen, &r->h, diag);
-    if (rc != AMB_OK)
-        goto fail;
-    r->cap = acq_amb_block_len(r->h->nstored, r->h->block_max < 256 ? r->h->block_max : 256);
-    r->buf = amb_alloc(r->cap, 1);
-    if (!r->buf) {
-        rc = AMB_ENOMEM;
-        goto fail;
+        rc = acq_amb_header_decode(p, hlen, &r->h, diag);
+    if (rc != AMB_OK) {
+        if (diag)
+            snprintf(diag->file, sizeof diag->file, "%s", name);
+        ambr_close(r);
+        return rc;
     }
+    acq_input_skip(in, hlen);
     r->h->info.nsamp_hint = samples_from_end(r);
-    amb_free(hb);
+    /* A complete file (its end marker intact: a file being written has none) is read
+     * through a mapping, without copies (acq_input.h says what a cut file does). */
+    if (r->h->info.nsamp_hint >= 0)
+        acq_input_map(in);
     return acq_source_wrap(&amb_backend, r, &r->h->info, out);
-fail:
-    if (diag)
-        snprintf(diag->file, sizeof diag->file, "%s", name);
-    amb_free(hb);
-    ambr_close(r);
-    return rc;
 }
 
 int acq_amb_reader_open(const char *path, acq_source **out, amb_diag *diag)
