@@ -5,6 +5,9 @@
 #include <math.h>
 #include <string.h>
 #include <isa-l/crc.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 static const unsigned char blk_magic[4] = { 'A', 'B', 'L', 'K' };
 static const unsigned char end_magic[4] = { 'A', 'E', 'N', 'D' };
@@ -332,6 +335,79 @@ int acq_amb_end_check(const unsigned char *buf, long index, amb_diag *d)
     return AMB_OK;
 }
 
+/* The frames at q (n frames of h->nstored float32) into the channels' rows of x (doubles,
+ * rows of `stride`), each value times its channel's factor to SI. No branch per value:
+ * a float's exponent bits all set means NaN or Inf, collected into the returned flag and
+ * looked for only when it is set. The values are those of (double)v * scale in any
+ * order, so every path gives the same bits. */
+static uint32_t frames_scalar(const acq_amb_header *h, const unsigned char *q, size_t n,
+                              double *x, size_t stride)
+{
+    uint32_t bad = 0;
+    const size_t step = 4 * h->nstored;
+    for (size_t k = 0; k < h->nstored; k++) {   /* channel by channel: the block is in cache */
+        double *restrict xk = x + h->col[k] * stride;
+        const double s = h->scale[k];
+        const unsigned char *qk = q + 4 * k;
+        uint32_t bk = 0;
+        for (size_t i = 0; i < n; i++, qk += step) {
+            uint32_t u = get32(qk);
+            float v;
+            memcpy(&v, &u, sizeof v);
+            bk |= (u & 0x7f800000u) == 0x7f800000u;
+            xk[i] = (double)v * s;
+        }
+        bad |= bk;
+    }
+    return bad;
+}
+
+#if defined(__SSE2__)
+/* Four channels of two frames a step: two 16-byte loads, interleaved (unpacklo/hi) so
+ * that each half holds one channel's two samples, converted, scaled and stored 16 bytes
+ * at once: a third of the scalar loop's instructions. Channels past the last group of
+ * four are done by a group that ends at the last channel (its first ones again, to the
+ * same values); fewer than four channels, and an odd last frame, go the scalar way. */
+static uint32_t frames_to_si(const acq_amb_header *h, const unsigned char *q, size_t n,
+                             double *x, size_t stride)
+{
+    const size_t ns = h->nstored, step = 4 * ns, n2 = n & ~(size_t)1;
+    if (ns < 4)
+        return frames_scalar(h, q, n, x, stride);
+    const __m128i expo = _mm_set1_epi32(0x7f800000);
+    __m128i badv = _mm_setzero_si128();
+    for (size_t g = 0; g < ns; g += 4) {
+        size_t k = g + 4 <= ns ? g : ns - 4;
+        double *restrict x0 = x + h->col[k] * stride, *restrict x1 = x + h->col[k + 1] * stride;
+        double *restrict x2 = x + h->col[k + 2] * stride, *restrict x3 = x + h->col[k + 3] * stride;
+        const __m128d s0 = _mm_set1_pd(h->scale[k]), s1 = _mm_set1_pd(h->scale[k + 1]);
+        const __m128d s2 = _mm_set1_pd(h->scale[k + 2]), s3 = _mm_set1_pd(h->scale[k + 3]);
+        const unsigned char *qk = q + 4 * k;
+        for (size_t i = 0; i < n2; i += 2, qk += 2 * step) {
+            __m128 a = _mm_loadu_ps((const float *)(const void *)qk);
+            __m128 c = _mm_loadu_ps((const float *)(const void *)(qk + step));
+            badv = _mm_or_si128(badv, _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(a), expo), expo));
+            badv = _mm_or_si128(badv, _mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(c), expo), expo));
+            __m128 lo = _mm_unpacklo_ps(a, c), hi = _mm_unpackhi_ps(a, c);   /* a0 c0 a1 c1, a2 c2 a3 c3 */
+            _mm_storeu_pd(x0 + i, _mm_mul_pd(_mm_cvtps_pd(lo), s0));
+            _mm_storeu_pd(x1 + i, _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(lo, lo)), s1));
+            _mm_storeu_pd(x2 + i, _mm_mul_pd(_mm_cvtps_pd(hi), s2));
+            _mm_storeu_pd(x3 + i, _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(hi, hi)), s3));
+        }
+    }
+    uint32_t bad = (uint32_t)_mm_movemask_epi8(badv) != 0;
+    if (n2 < n)   /* the odd last frame, every channel */
+        bad |= frames_scalar(h, q + n2 * step, 1, x + n2, stride);
+    return bad;
+}
+#else
+static uint32_t frames_to_si(const acq_amb_header *h, const unsigned char *q, size_t n,
+                             double *x, size_t stride)
+{
+    return frames_scalar(h, q, n, x, stride);
+}
+#endif
+
 int acq_amb_block_decode(const acq_amb_header *h, const acq_amb_head *hd,
                          const unsigned char *buf, long index, acq_block *b, amb_diag *d)
 {
@@ -349,25 +425,7 @@ int acq_amb_block_decode(const acq_amb_header *h, const acq_amb_head *hd,
         for (size_t i = 0; i < n; i++)
             t[i] = hd->t0 + (double)i * dt;
     }
-    /* Channel by channel (the block is in cache), each value to SI with no branch: a
-     * float's exponent bits all set means NaN or Inf, collected and checked after. The
-     * locals keep the compiler from reloading the tables after every store. */
-    uint32_t bad = 0;
-    const size_t stride = b->stride, step = 4 * ns;
-    for (size_t k = 0; k < ns; k++) {
-        double *restrict x = b->x + h->col[k] * stride;
-        const double s = h->scale[k];
-        const unsigned char *qk = q + 4 * k;
-        uint32_t bk = 0;
-        for (size_t i = 0; i < n; i++, qk += step) {
-            uint32_t u = get32(qk);
-            float v;
-            memcpy(&v, &u, sizeof v);
-            bk |= (u & 0x7f800000u) == 0x7f800000u;
-            x[i] = (double)v * s;
-        }
-        bad |= bk;
-    }
+    uint32_t bad = frames_to_si(h, q, n, b->x, b->stride);
     if (bad)
         for (size_t k = 0; k < ns; k++) {
             const double *x = b->x + h->col[k] * b->stride;
