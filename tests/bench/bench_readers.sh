@@ -4,10 +4,13 @@
 #
 # Generates a CSV log of CSV_MB MB (default 1024: about 17 million samples of 8 channels
 # at 5 kHz, tests/bench/gen_log.c) and the same data as .amb (ambkit convert), then takes
-# the median of 3 runs of each of:
+# the median of 3 runs of each of (wall and CPU times by tests/bench/timeit.py, which
+# spawns the command itself and times nothing else; the same for every row, so the
+# ratios to cat are those of the commands):
 #   cat FILE > /dev/null                the floor: the bytes moved and nothing else
 #   ambkit info FILE                    one streaming pass: parse or decode, check, ranges,
 #                                       keyphasor edges; the whole program, start-up too
+#   ambkit --version                    the start-up alone
 #   numpy: np.loadtxt (CSV, on a subset of 500000 rows, extrapolated: it is slow) and
 #          np.fromfile + a block walk (.amb), each with per-channel min/max
 # with the files in the page cache ("hot") and, for cat and ambkit, evicted from it
@@ -40,25 +43,14 @@ cc -O2 -std=c11 -D_DEFAULT_SOURCE -I"$root/acquisition" -I"$root/acquisition/bas
    -o "$W/info_phases" "$here/info_phases.c" "$B/acquisition/libamb_acq.a" \
    "$B/acquisition/base/libamb_base.a" $(pkg-config --libs libisal zlib matio fftw3) -lm
 
-# run CMD...: one timed run; prints "wall_s cpu_s maxrss_kb"
-run() {
-  local t0 t1 u s m
-  t0=$(date +%s%N)
-  if ! /usr/bin/time -f '%U %S %M' -o "$W/time" "$@" > /dev/null 2> "$W/err"; then
-    echo "failed: $*" >&2; cat "$W/err" >&2; exit 1
-  fi
-  t1=$(date +%s%N)
-  read -r u s m < <(tail -1 "$W/time")
-  awk -v w=$((t1 - t0)) -v u="$u" -v s="$s" -v m="$m" 'BEGIN { printf "%.4f %.2f %d\n", w / 1e9, u + s, m }'
-}
-evict() { "$PY" -c 'import os, sys
-for p in sys.argv[1:]:
-    fd = os.open(p, os.O_RDONLY); os.posix_fadvise(fd, 0, 0, os.POSIX_FADV_DONTNEED); os.close(fd)' "$@"; }
-# median3 [cold FILE] CMD...: 3 runs, the median wall time with its cpu; the max RSS
+# Every timing goes through tests/bench/timeit.py: posix_spawn and wait4 timed with
+# time.perf_counter, nothing else in the timed path (timing with `date` around
+# /usr/bin/time added about 10 ms to every run: cat's 0.012 s by `perf stat` read 0.022 s).
+# median3 [cold FILE] CMD...: "wall_s cpu_s maxrss_kb": the median wall and CPU times of
+# 3 runs (FILE evicted from the page cache before each), the peak RSS of one more
+timeit() { "$PY" "$here/timeit.py" "$@"; }
 median3() {
-  local cold=""; if [ "$1" = cold ]; then cold=$2; shift 2; fi
-  for i in 1 2 3; do [ -n "$cold" ] && evict "$cold"; run "$@"; done \
-    | sort -n | awk '{ w[NR] = $1; c[NR] = $2; if ($3 > m) m = $3 } END { print w[2], c[2], m }'
+  if [ "$1" = cold ]; then local f=$2; shift 2; timeit -n 3 --cold "$f" "$@"; else timeit -n 3 "$@"; fi
 }
 # numpy3 ARGS...: median MB/s of 3 runs of np_bench.py (prints "bytes seconds cpu_s"),
 # by wall time; numpy3 cpu ARGS...: by CPU time
@@ -72,7 +64,7 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
 
 echo "== generating ${MB} MB of CSV and the same data as .amb in $W"
 "$W/gen_log" $((MB * 1000000)) > "$W/log.csv"
-conv=$(run "$AMBKIT" convert "$W/log.csv" -o "$W/log.amb")
+conv=$(timeit -n 1 --no-rss "$AMBKIT" convert "$W/log.csv" -o "$W/log.amb")
 csvb=$(stat -c %s "$W/log.csv"); ambb=$(stat -c %s "$W/log.amb")
 nsamp=$("$AMBKIT" info "$W/log.amb" | awk '/^samples/ { print $2 }')
 echo "   CSV $((csvb / 1000000)) MB, .amb $((ambb / 1000000)) MB, $nsamp samples x 8 channels" \
@@ -163,12 +155,13 @@ grep -v '^#' "$W/log.csv" | sed -n '2,100001p' | cut -d, -f2- > "$W/chunk"
 chunkb=$(stat -c %s "$W/chunk"); n=$(( 2000000000 / chunkb + 1 ))
 chunks=()
 for ((i = 0; i < n; i++)); do chunks+=("$W/chunk"); done
-t0=$(date +%s%N)
-cat "$W/head" "${chunks[@]}" | /usr/bin/time -f '%M' -o "$W/ptime" "$AMBKIT" info - > "$W/pipe.out"
-t1=$(date +%s%N)
+printf '%s\0' "$W/head" "${chunks[@]}" > "$W/chunks"
+# one run, timed by timeit.py (the shell that makes the pipe is in it: a few ms of 2 GB);
+# ambkit's own peak RSS by /usr/bin/time inside the pipe
+pipe=$(timeit -n 1 --no-rss bash -c 'xargs -0 cat < "$1" | /usr/bin/time -f %M -o "$2" "$3" info - > "$4"' \
+       pipe "$W/chunks" "$W/ptime" "$AMBKIT" "$W/pipe.out")
 prss=$(( $(tail -1 "$W/ptime") / 1024 ))
 pbytes=$(( n * chunkb ))
 echo "   $((pbytes / 1000000)) MB, $(awk '/^samples/ { print $2 }' "$W/pipe.out") samples in" \
-     "$(awk -v w=$((t1 - t0)) 'BEGIN { printf "%.2f", w / 1e9 }') s" \
-     "($(mbps "$pbytes" "$(awk -v w=$((t1 - t0)) 'BEGIN { print w / 1e9 }')") MB/s), peak RSS $prss MB:" \
+     "$(w "$pipe") s ($(mbps "$pbytes" "$(w "$pipe")") MB/s), peak RSS $prss MB:" \
      "$(verdict "$prss" "<=" 63)"
