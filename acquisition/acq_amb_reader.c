@@ -134,11 +134,16 @@ static int ambr_next(void *impl, acq_block *b, amb_diag *dd)
     rc = acq_amb_head_decode(r->h, p, r->index, &hd, d);
     if (rc != AMB_OK)
         return stop(r, d, rc);
-    rc = peek(r, hd.len, &p, &got, d);   /* hd.len: at most the header's block_max */
+    /* The block and, from a file or memory, the next block's head with it: one read a
+     * block on the read path (a pipe is not asked for bytes that may not come yet). */
+    size_t ahead = !hd.end && acq_input_size(r->in) >= 0 ? ACQ_AMB_BLOCK_HEAD_LEN : 0;
+    rc = peek(r, hd.len + ahead, &p, &got, d);   /* hd.len: at most the header's block_max */
     if (rc == AMB_EIO)
         return stop(r, d, rc);
     if (rc == AMB_ENOMEM)
         return rc;
+    if (rc == AMB_EINPUT && got >= hd.len)
+        rc = AMB_OK;   /* the file ends after this block */
     if (rc != AMB_OK) {
         acq_diag_put(d, NULL, 0, 0, r->index,
                      "block cut short (%zu of its %zu bytes are there): truncated", got, hd.len);
