@@ -1,12 +1,18 @@
-/* fuzz_amb.c - libFuzzer target: the .amb reader on any bytes, from memory.
+/* fuzz_amb.c - libFuzzer target: the .amb reader on any bytes, from memory and from a
+ * file (a memfd: read into the input's buffer, and mapped).
  * Must never crash, leak or allocate much (scripts/fuzz.sh sets -malloc_limit_mb).
  * What it delivers must hold: finite values, blocks within the header's limits, sample
  * numbers increasing. A header that decodes must encode back to one that decodes to
- * the same channels, rate and metadata. Each input is read twice: as it is, and with
- * every CRC made right (a hostile file can compute CRCs, and random bytes rarely get
- * past them), so that the checks behind the CRCs are fuzzed too. */
+ * the same channels, rate and metadata. The file readings must give what memory gives,
+ * to the bit. Each input is read twice: as it is, and with every CRC made right (a
+ * hostile file can compute CRCs, and random bytes rarely get past them), so that the
+ * checks behind the CRCs are fuzzed too. */
+#define _GNU_SOURCE   /* memfd_create */
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -77,32 +83,87 @@ static void check_header_round_trip(const acq_info *in)
     amb_free(buf);
 }
 
+/* FNV-1a over what a reading gave: every block's numbers and values, the end status,
+ * the message and its block. The three ways of reading the same bytes must agree. */
+static uint64_t mix(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ b[i]) * 1099511628211ull;
+    return h;
+}
+
+/* Read the input; abort on anything a reader must never deliver. Returns the digest. */
+static uint64_t read_input(acq_input *in)
+{
+    acq_source *s = NULL;
+    amb_diag d;
+    uint64_t dig = 14695981039346656037ull;
+    int rc = acq_amb_reader_open_input(in, "fuzz.amb", &s, &d);
+    if (rc != AMB_OK) {
+        dig = mix(dig, &rc, sizeof rc);
+        return rc == AMB_ENOMEM ? 0 : mix(dig, d.what, strlen(d.what));
+    }
+    const acq_info *info = acq_source_info(s);
+    check_header_round_trip(info);
+    dig = mix(dig, &info->nsamp_hint, sizeof info->nsamp_hint);
+    acq_block b;
+    acq_block_init(&b);
+    long long next = 0;
+    while ((rc = acq_source_next(s, &b, &d)) == AMB_OK) {
+        if (b.nchan != info->nchan || b.nsamp < 1 || b.nsamp > ACQ_BLOCK_SAMPLES
+            || b.nsamp * b.nchan > ACQ_BLOCK_VALUES + ACQ_BLOCK_SAMPLES || b.first < next)
+            abort();
+        for (size_t c = 0; c < b.nchan; c++) {
+            for (size_t i = 0; i < b.nsamp; i++)
+                if (!isfinite(b.x[c * b.stride + i]))
+                    abort();
+            dig = mix(dig, b.x + c * b.stride, b.nsamp * sizeof *b.x);
+        }
+        dig = mix(dig, &b.first, sizeof b.first);
+        dig = mix(dig, &b.gap_before, sizeof b.gap_before);
+        next = b.first + (long long)b.nsamp;
+    }
+    dig = mix(dig, &rc, sizeof rc);
+    if (rc != AMB_EOF) {
+        dig = mix(dig, d.what, strlen(d.what));
+        dig = mix(dig, &d.block, sizeof d.block);
+    }
+    acq_block_release(&b);
+    acq_source_close(s);
+    return dig;
+}
+
+/* The same bytes from memory, then as a file (memfd) read with read(2) into the
+ * input's buffer, then mapped (AMBKIT_MMAP=1: mapped when the end marker is intact);
+ * the file readings must give what memory gave. */
 static void read_once(const uint8_t *data, size_t size)
 {
     acq_input *in = NULL;
     if (acq_input_open_mem(data, size, &in) != AMB_OK)
         return;
-    acq_source *s = NULL;
-    amb_diag d;
-    if (acq_amb_reader_open_input(in, "fuzz.amb", &s, &d) != AMB_OK)
-        return;
-    const acq_info *info = acq_source_info(s);
-    check_header_round_trip(info);
-    acq_block b;
-    acq_block_init(&b);
-    long long next = 0;
-    while (acq_source_next(s, &b, &d) == AMB_OK) {
-        if (b.nchan != info->nchan || b.nsamp < 1 || b.nsamp > ACQ_BLOCK_SAMPLES
-            || b.nsamp * b.nchan > ACQ_BLOCK_VALUES + ACQ_BLOCK_SAMPLES || b.first < next)
+    uint64_t want = read_input(in);
+    int fd = memfd_create("fuzz.amb", MFD_CLOEXEC);
+    if (fd < 0)
+        abort();
+    for (size_t off = 0; off < size;) {
+        ssize_t w = write(fd, data + off, size - off);
+        if (w <= 0)
             abort();
-        for (size_t c = 0; c < b.nchan; c++)
-            for (size_t i = 0; i < b.nsamp; i++)
-                if (!isfinite(b.x[c * b.stride + i]))
-                    abort();
-        next = b.first + (long long)b.nsamp;
+        off += (size_t)w;
     }
-    acq_block_release(&b);
-    acq_source_close(s);
+    char path[64];
+    snprintf(path, sizeof path, "/proc/self/fd/%d", fd);
+    for (int map = 0; map <= 1; map++) {
+        setenv("AMBKIT_MMAP", map ? "1" : "0", 1);
+        amb_diag d;
+        if (acq_input_open_file(path, &in, &d) != AMB_OK)
+            abort();
+        uint64_t got = read_input(in);
+        if (want && got && got != want)
+            abort();
+    }
+    close(fd);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
