@@ -34,6 +34,18 @@ ACQ_TEST_UNUSED static void tmpdir_remove(void)
             fprintf(stderr, "could not remove %s\n", tmp_dir);
     }
 }
+/* cmocka group setup and teardown: the temporary directory. */
+ACQ_TEST_UNUSED static int acq_test_setup(void **state)
+{
+    (void)state;
+    return tmpdir_make() ? 0 : -1;
+}
+ACQ_TEST_UNUSED static int acq_test_teardown(void **state)
+{
+    (void)state;
+    tmpdir_remove();
+    return 0;
+}
 ACQ_TEST_UNUSED static const char *tmp_path(const char *name)
 {
     static char p[4][512];
@@ -49,6 +61,26 @@ ACQ_TEST_UNUSED static void write_text(const char *path, const char *text, size_
         fprintf(stderr, "cannot write %s\n", path);
         exit(1);
     }
+}
+
+/* The whole file at path in a new buffer (malloc'd, caller frees; one byte more, a NUL),
+ * its length in *n; NULL if it cannot be read. */
+ACQ_TEST_UNUSED static unsigned char *slurp_file(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char *p = NULL;
+    long len;
+    if (f && fseek(f, 0, SEEK_END) == 0 && (len = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0
+        && (p = malloc((size_t)len + 1)) && fread(p, 1, (size_t)len, f) == (size_t)len) {
+        p[len] = 0;
+        *n = (size_t)len;
+    } else {
+        free(p);
+        p = NULL;
+    }
+    if (f)
+        fclose(f);
+    return p;
 }
 
 /* Open CSV text held in memory (borrowed: must outlive the source). */

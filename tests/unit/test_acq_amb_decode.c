@@ -67,9 +67,10 @@ static acq_amb_header *header(size_t nstored, int with_time)
     return h;
 }
 
-/* A sealed block of n frames of f[] (n x nstored floats); its head decoded into hd. */
-static unsigned char *block(const acq_amb_header *h, const float *f, size_t n,
-                            acq_amb_head *hd)
+/* Seal a block of n frames of f[] (n x nstored floats) and decode it as block `index`
+ * into b; the decode's status. */
+static int decode(const acq_amb_header *h, const float *f, size_t n, long index, acq_block *b,
+                  amb_diag *d)
 {
     size_t len = acq_amb_block_len(h->nstored, n);
     unsigned char *p = malloc(len);
@@ -77,8 +78,12 @@ static unsigned char *block(const acq_amb_header *h, const float *f, size_t n,
     for (size_t i = 0; i < n * h->nstored; i++)
         acq_amb_put_f32(p + ACQ_AMB_FRAMES_OFFSET + 4 * i, f[i]);
     acq_amb_block_seal(p, 0, 100, n, 0.5, h->nstored);
-    assert_int_equal(acq_amb_head_decode(h, p, 0, hd, NULL), AMB_OK);
-    return p;
+    acq_amb_head hd;
+    assert_int_equal(acq_amb_head_decode(h, p, index, &hd, NULL), AMB_OK);
+    acq_block_init(b);
+    int rc = acq_amb_block_decode(h, &hd, p, index, b, d);
+    free(p);
+    return rc;
 }
 
 /* Every channel count 1..13, with and without a time channel, 1..9 frames: the decode
@@ -93,12 +98,9 @@ static void test_values_to_the_bit(void **state)
                 acq_amb_header *h = header(ns, wt);
                 for (size_t i = 0; i < n * ns; i++)
                     f[i] = rnd_float();
-                acq_amb_head hd;
-                unsigned char *p = block(h, f, n, &hd);
                 acq_block b;
-                acq_block_init(&b);
                 amb_diag d;
-                assert_int_equal(acq_amb_block_decode(h, &hd, p, 0, &b, &d), AMB_OK);
+                assert_int_equal(decode(h, f, n, 0, &b, &d), AMB_OK);
                 assert_int_equal(b.nsamp, n);
                 assert_int_equal(b.first, 100);
                 for (size_t k = 0; k < ns; k++) {
@@ -117,7 +119,6 @@ static void test_values_to_the_bit(void **state)
                     for (size_t i = 0; i < n; i++)
                         assert_true(b.x[i] == 0.5 + (double)i * (1.0 / 2500));
                 acq_block_release(&b);
-                free(p);
                 acq_amb_header_free(h);
             }
 }
@@ -137,12 +138,9 @@ static void test_nan_inf_named(void **state)
                 for (size_t j = 0; j < ns * n; j++)
                     f[j] = (float)j - 3.5f;
                 f[i * ns + k] = inf ? (k % 2 ? -INFINITY : INFINITY) : NAN;
-                acq_amb_head hd;
-                unsigned char *p = block(h, f, n, &hd);
                 acq_block b;
-                acq_block_init(&b);
                 amb_diag d;
-                assert_int_equal(acq_amb_block_decode(h, &hd, p, 4, &b, &d), AMB_EINPUT);
+                assert_int_equal(decode(h, f, n, 4, &b, &d), AMB_EINPUT);
                 char want[64];
                 snprintf(want, sizeof want, "channel 'c%zu', sample %zu;", k + 1, 100 + i);
                 if (!strstr(d.what, want)) {
@@ -151,7 +149,6 @@ static void test_nan_inf_named(void **state)
                 }
                 assert_int_equal(d.block, 4);
                 acq_block_release(&b);
-                free(p);
             }
     acq_amb_header_free(h);
 }
@@ -233,11 +230,8 @@ static void test_mapped_reader(void **state)
     const char *path = tmp_path("m.amb");
     write_log(path, 30, 0);
     size_t len;
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    unsigned char *bytes = malloc(1 << 20);
-    len = fread(bytes, 1, 1 << 20, f);
-    fclose(f);
+    unsigned char *bytes = slurp_file(path, &len);
+    assert_non_null(bytes);
     acq_input *in = NULL;
     acq_source *s = NULL;
     amb_diag d;
@@ -298,12 +292,11 @@ static void test_cut_while_read(void **state)
         for (int k = 0; k < 3; k++)
             assert_int_equal(acq_source_next(s, &b, &d), AMB_OK);
         size_t blen = acq_amb_block_len(8, 200);
-        FILE *f = fopen(path, "rb");
-        assert_non_null(f);
-        unsigned char pre[ACQ_AMB_PREFIX_LEN];
-        assert_int_equal(fread(pre, 1, sizeof pre, f), sizeof pre);
-        fclose(f);
+        size_t flen;
+        unsigned char *pre = slurp_file(path, &flen);
+        assert_non_null(pre);
         size_t hlen = (size_t)pre[12] | (size_t)pre[13] << 8 | (size_t)pre[14] << 16;
+        free(pre);
         assert_int_equal(truncate(path, (off_t)(hlen + 7 * blen + blen / 2)), 0);
         int rc;
         long long n = 3;
@@ -321,19 +314,6 @@ static void test_cut_while_read(void **state)
     unsetenv("AMBKIT_MMAP");
 }
 
-static int setup(void **state)
-{
-    (void)state;
-    return tmpdir_make() ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    tmpdir_remove();
-    return 0;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -342,5 +322,5 @@ int main(void)
         cmocka_unit_test(test_mapped_reader),
         cmocka_unit_test(test_cut_while_read),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, acq_test_setup, acq_test_teardown);
 }

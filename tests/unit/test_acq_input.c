@@ -262,19 +262,6 @@ static void test_alloc_failure(void **state)
     free(p);
 }
 
-static int setup(void **state)
-{
-    (void)state;
-    return tmpdir_make() ? 0 : -1;
-}
-
-static int teardown(void **state)
-{
-    (void)state;
-    tmpdir_remove();
-    return 0;
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -285,5 +272,5 @@ int main(void)
         cmocka_unit_test(test_grows_while_mapped),
         cmocka_unit_test(test_alloc_failure),
     };
-    return cmocka_run_group_tests(tests, setup, teardown);
+    return cmocka_run_group_tests(tests, acq_test_setup, acq_test_teardown);
 }
