@@ -48,7 +48,7 @@ static acq_amb_header *header(size_t nstored, int with_time)
     acq_channel ch[20];
     size_t nch = nstored + (with_time != 0);
     for (size_t c = 0; c < nch; c++) {
-        char name[16];
+        char name[24];
         snprintf(name, sizeof name, "c%zu", c);
         assert_int_equal(acq_channel_set(&ch[c], name, with_time && c == 0 ? "s"
                                          : units[(c * 5) % NUNITS]), AMB_OK);
@@ -158,7 +158,7 @@ static void write_log(const char *path, int nblocks, int sync_each)
 {
     acq_channel ch[9];
     for (int c = 0; c < 9; c++) {
-        char name[8];
+        char name[16];
         snprintf(name, sizeof name, "v%d", c);
         acq_channel_set(&ch[c], c == 0 ? "t" : name, c == 0 ? "s" : units[c % NUNITS]);
     }
