@@ -8,6 +8,7 @@
 #include "plot_axes.h"
 #include "plot_csv.h"
 #include "plot_draw.h"
+#include "plot_order_label.h"
 #include "plot_palette.h"
 #include "plot_units.h"
 
@@ -32,12 +33,12 @@ static int order_lines(plot_fig *f, const plot_axes *a, const plot_fullspec_data
             double fo = sgn * d->order[k] * d->speed * PLOT_HZ_PER_RAD_S;
             if (fabs(fo) > d->fmax)
                 continue;
-            double x[2] = { fo, fo }, y[2] = { a->y.lo, a->y.hi };
+            double x[2] = { fo, fo }, y[2] = { a->y.lo / a->y.scale, a->y.hi / a->y.scale };
             int rc = plot_draw_series(f, a, x, y, 2, &ln);
             if (rc != AMB_OK)
                 return rc;
             char lab[24];
-            snprintf(lab, sizeof lab, "%s%gX", sgn < 0 ? "\u2212" : "", d->order[k]);
+            plot_order_label_text(sgn * d->order[k], lab, sizeof lab);
             double px = plot_axes_px(a, fo), g = st->pad;
             plot_anchor an[] = {
                 { px + g, a->area.y + g, CANVAS_LEFT, CANVAS_TOP },
@@ -90,7 +91,7 @@ int plot_fullspec_draw(plot_fig *f, const plot_fullspec_data *d, const plot_opts
         return rc;
     /* 0 Hz: the boundary between backward and forward */
     plot_line zl = { GREY, st->line_thin, 0, 0 };
-    double zx[2] = { 0, 0 }, zy[2] = { a.y.lo, a.y.hi };
+    double zx[2] = { 0, 0 }, zy[2] = { a.y.lo / a.y.scale, a.y.hi / a.y.scale };
     if ((rc = plot_draw_series(f, &a, zx, zy, 2, &zl)) != AMB_OK ||
         (rc = order_lines(f, &a, d)) != AMB_OK)
         return rc;

@@ -9,6 +9,7 @@
 
 #include "plot_colorbar.h"
 #include "plot_draw.h"
+#include "plot_order_label.h"
 #include "plot_units.h"
 
 static const plot_rgb NODATA = { 235, 235, 235 };
@@ -72,6 +73,63 @@ plot_waterfall *plot_waterfall_free(plot_waterfall *w)
 static double xval(const plot_waterfall *w, double t, double speed)
 {
     return w->sp.xaxis == PLOT_WF_TIME ? t : speed;
+}
+
+/* Cascade: the sides (1 right, 2 left) that order lines leave the frame through below
+ * its top, from the axes' ranges: a line runs from the bottom to the top of the frame
+ * (through the headroom) at f = n speed / 2 pi, shifted right with its height when
+ * oblique; on a time axis the speed at the top is the highest (speed_max). */
+static int side_exits(const plot_waterfall *w)
+{
+    const plot_waterfall_spec *s = &w->sp;
+    double lo = s->xmin, hi = s->xmax, top = hi + w->headroom;
+    int speed_x = s->xaxis == PLOT_WF_SPEED;
+    double stop = speed_x ? top : s->speed_max, sbot = speed_x ? lo : 0;
+    double shift = OBLIQUE(s) * (s->fmax - s->fmin), fhi = s->fmax + shift;
+    if (!(stop > 0) || !(hi > lo))
+        return 0;
+    int sides = 0;
+    for (size_t k = 0; k < s->norder * (s->fmin < 0 ? 2 : 1); k++) {
+        double n = s->order[k % s->norder] * (k >= s->norder ? -1 : 1);
+        double fb = n * sbot * PLOT_HZ_PER_RAD_S;
+        double ft = n * stop * PLOT_HZ_PER_RAD_S + shift * (top - lo) / (hi - lo);
+        if (fb > fhi || fb < s->fmin)
+            continue;   /* not on the picture at the bottom: not drawn or enters later */
+        if (ft > fhi)
+            sides |= 1;
+        if (ft < s->fmin)
+            sides |= 2;
+    }
+    return sides;
+}
+
+/* Cascade: room outside the frame for the labels of order lines that leave through a
+ * side: a column at the right; at the left the tick labels' column, widened if a label
+ * is wider than the tick labels. Lays the axes out again if the room changed. */
+static int side_room(plot_waterfall *w)
+{
+    int sides = side_exits(w), rc = AMB_OK;
+    if (!sides)
+        return AMB_OK;
+    const plot_style *st = plot_fig_style(w->f);
+    double lw = plot_order_label_width(w->f, w->sp.order, w->sp.norder, w->sp.fmin < 0);
+    double grow_l = 0, grow_r = sides & 1 ? lw + 0.5 * st->frame + 0.5 * st->pad : 0;
+    if (sides & 2) {
+        double wy = 0;   /* the widest tick label */
+        for (size_t i = 0; i < w->ax.y.t.n; i++) {
+            canvas_box m;
+            if ((rc = canvas_text_measure(plot_fig_canvas(w->f), w->ax.y.t.label[i],
+                                          st->font_tick, &m)) != AMB_OK)
+                return rc;
+            wy = fmax(wy, m.w);
+        }
+        grow_l = fmax(0, lw - wy);
+    }
+    if (grow_l + grow_r <= 0)
+        return AMB_OK;
+    w->ax.outer.x += grow_l;
+    w->ax.outer.w -= grow_l + grow_r;
+    return plot_axes_layout(&w->ax, w->f);
 }
 
 int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
@@ -151,7 +209,8 @@ int plot_waterfall_create(const plot_waterfall_spec *s, const plot_opts *o,
         w->headroom = 4 * sp;
         plot_axis_set(&w->ax.y, lo, hi + w->headroom, xs, xt, xu, PLOT_AX_FIXED);
     }
-    if ((rc = plot_axes_layout(&w->ax, w->f)) != AMB_OK)
+    if ((rc = plot_axes_layout(&w->ax, w->f)) != AMB_OK ||
+        (s->style != PLOT_WF_MAP && (rc = side_room(w)) != AMB_OK))
         goto fail;
     rc = AMB_ENOMEM;
     if (s->style == PLOT_WF_MAP) {
@@ -359,42 +418,12 @@ static int orders(plot_waterfall *w)
         plot_axes_clip(NULL, f);
         if (rc != AMB_OK)
             return rc;
-        /* label where the line leaves the area: walk back from its end to the frame */
-        double lx = px[np - 1], ly = py[np - 1], fx = px[np - 2], fy = py[np - 2];
-        double ax0 = a->area.x, ax1 = a->area.x + a->area.w, ay0 = a->area.y, ay1 = a->area.y + a->area.h;
-        if (lx > ax1 || ly < ay0 || ly > ay1 || lx < ax0) {
-            double t = 1;
-            if (lx > ax1 && lx != fx) t = fmin(t, (ax1 - fx) / (lx - fx));
-            if (ly < ay0 && ly != fy) t = fmin(t, (ay0 - fy) / (ly - fy));
-            if (lx < ax0 && lx != fx) t = fmin(t, (ax0 - fx) / (lx - fx));
-            if (ly > ay1 && ly != fy) t = fmin(t, (ay1 - fy) / (ly - fy));
-            if (t < 0) continue;   /* the whole line is outside */
-            lx = fx + t * (lx - fx);
-            ly = fy + t * (ly - fy);
-        }
+        /* the label where the line leaves the area: a cascade's outside the frame */
+        double lx, ly;
+        plot_side side = plot_order_label_exit(&a->area, px, py, np, &lx, &ly);
         char lab[32];
-        snprintf(lab, sizeof lab, "%s%gX", n < 0 ? "\u2212" : "", fabs(n));
-        if (!map && fabs(ly - ay0) < 0.5) {
-            /* cascade: above the frame, over the line's end (beside it if taken) */
-            double gy = ay0 - 0.5 * st->pad, gx = 0.5 * st->pad;
-            plot_anchor top[] = { { lx, gy, CANVAS_CENTER, CANVAS_BOTTOM },
-                                  { lx - gx, gy, CANVAS_RIGHT, CANVAS_BOTTOM },
-                                  { lx + gx, gy, CANVAS_LEFT, CANVAS_BOTTOM } };
-            int used = -1;
-            if ((rc = plot_fig_tag(f, lab, st->font_tick, INK, a->panel, top, 3, NULL, &used)) != AMB_OK)
-                return rc;
-            if (used >= 0)
-                continue;
-        }
-        double g = st->pad * 1.5;
-        plot_anchor an[] = {
-            { lx - g, ly + g, CANVAS_RIGHT, CANVAS_TOP },
-            { lx - g, ly - g, CANVAS_RIGHT, CANVAS_BOTTOM },
-            { lx + g, ly + g, CANVAS_LEFT, CANVAS_TOP },
-            { lx - 3 * g, ly + 3 * g, CANVAS_RIGHT, CANVAS_TOP },
-            { lx - g, ly + 4 * g, CANVAS_RIGHT, CANVAS_TOP },
-        };
-        if ((rc = plot_fig_tag(f, lab, st->font_tick, INK, a->panel, an, 5, &a->area, NULL)) != AMB_OK)
+        plot_order_label_text(n, lab, sizeof lab);
+        if ((rc = plot_order_label_place(f, a, lab, side, lx, ly, !map, NULL)) != AMB_OK)
             return rc;
     }
     return AMB_OK;

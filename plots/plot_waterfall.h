@@ -62,6 +62,10 @@ typedef struct plot_waterfall_spec {
     double order[PLOT_WF_MAX_ORDERS];
     size_t cascade_lines;    /* lines of the cascade; 0: 40 (fewer if the picture is too
                                 low to hold them 6 px apart) */
+    double speed_max;        /* rad/s, the highest speed of the spectra on a time axis (a
+                                cascade keeps room beside its frame for the labels of order
+                                lines that leave through a side); 0: unknown (a speed axis
+                                uses xmax) */
 } plot_waterfall_spec;
 
 void plot_waterfall_spec_init(plot_waterfall_spec *s);

@@ -290,6 +290,7 @@ static int waterfall(wf_job *j, const amb_env *env, amb_diag *d)
     ws.xmax = against == PLOT_WF_SPEED ? j->p.smax : j->p.t1;
     ws.fmax = j->fmax;
     ws.fmin = j->a.full ? -j->fmax : 0;
+    ws.speed_max = isfinite(j->p.smax) && j->p.smax > 0 ? j->p.smax : 0;
     ws.f0 = spectrum_f0(j->sp);
     ws.title_kind = !j->a.full ? NULL : ws.style == PLOT_WF_CASCADE ? "Full-spectrum cascade" :
                     "Full-spectrum waterfall";
