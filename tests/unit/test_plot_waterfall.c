@@ -12,6 +12,7 @@
 
 #include "plot_test_util.h"
 #include "plot_palette.h"
+#include "plot_order_label.h"
 #include "plot_waterfall.h"
 
 #define NB 2501          /* 0 .. 250 Hz in 0.1 Hz bins: finer than a pixel row */
@@ -343,6 +344,25 @@ static void test_cascade_hidden(void **state)
     plot_waterfall_free(w);
 }
 
+/* 400 spectra at speeds 200 to 600 rad/s (t = 0 to 19.95 s), bins f0 + q DF (q < nb),
+ * with peaks on the order lines -2X .. 2X over a floor. */
+static void add_order_peaks(plot_waterfall *w, double f0, size_t nb, double *a)
+{
+    for (int j = 0; j < 400; j++) {
+        double sp = 200 + 400.0 * j / 399;
+        for (size_t q = 0; q < nb; q++) {
+            double f = f0 + q * DF, v = 1e-7;
+            for (int n = -2; n <= 2; n++) {
+                double fo = n * sp / (2 * M_PI);
+                if (n != 0 && fabs(f - fo) < 2)
+                    v += 20e-6 * (1 - fabs(f - fo) / 2) / abs(n);
+            }
+            a[q] = v;
+        }
+        assert_int_equal(plot_waterfall_add(w, j * 0.05, sp, a, nb, DF), AMB_OK);
+    }
+}
+
 /* The cascade's order labels sit above its frame, clear of the spectra (they sat on the
  * top spectra before): a one-sided oblique cascade (1X, 2X) and a two-sided straight one
  * (full spectra, 1X, 2X, -1X, -2X) with strong peaks on their order lines, on speed and
@@ -376,19 +396,7 @@ static void test_cascade_labels(void **state)
                     /* peaks on every order line (two-sided: bin j at -250 + j DF Hz) */
                     size_t nb = two ? 2 * NB - 1 : NB;
                     double f0 = two ? -250 : 0;
-                    for (int j = 0; j < 400; j++) {
-                        double sp = 200 + 400.0 * j / 399;
-                        for (size_t q = 0; q < nb; q++) {
-                            double f = f0 + q * DF, v = 1e-7;
-                            for (int n = -2; n <= 2; n++) {
-                                double fo = n * sp / (2 * M_PI);
-                                if (n != 0 && fabs(f - fo) < 2)
-                                    v += 20e-6 * (1 - fabs(f - fo) / 2) / abs(n);
-                            }
-                            a[q] = v;
-                        }
-                        assert_int_equal(plot_waterfall_add(w, j * 0.05, sp, a, nb, DF), AMB_OK);
-                    }
+                    add_order_peaks(w, f0, nb, a);
                     char name[64], png[600];
                     snprintf(name, sizeof name, "wf_cascade_labels_%d_%d_%d_%d.png", two, tax, k, font);
                     assert_int_equal(plot_waterfall_finish(w, pt_path(png, sizeof png, name), NULL), AMB_OK);
@@ -422,6 +430,157 @@ static void test_cascade_labels(void **state)
                     assert_int_equal(nlab, two ? 4 : 2);
                     plot_waterfall_free(w);
                 }
+}
+
+/* Speed (rad/s, speed axis) or time (s) at which the order line n of the cascade reaches
+ * the frequency f on the axis (the frame's side): f = n speed / 2 pi plus the oblique
+ * shift, 0.25 of the span at the last spectrum (xmax), growing linearly from xmin. The
+ * spectra of add_order_peaks have speed 200 + 400 j / 399 at t = 0.05 j. */
+static double side_exit_x(const plot_waterfall_spec *s, double n, double f)
+{
+    double shift = s->fmin < 0 ? 0 : 0.25 * (s->fmax - s->fmin);
+    double k = shift / (s->xmax - s->xmin), c = n / (2 * M_PI);
+    if (s->xaxis == PLOT_WF_SPEED)   /* c x + k (x - xmin) = f */
+        return (f + k * s->xmin) / (c + k);
+    double a = 400.0 / (399 * 0.05);   /* c (200 + a t) + k t = f */
+    return (f - c * 200) / (c * a + k);
+}
+
+/* Order lines that leave through a side of the cascade's frame (fmax 150 Hz for speeds
+ * up to 600 rad/s: 2X reaches 191 Hz; on the two-sided axis -2X leaves through the left
+ * too) are labelled outside the frame, at that side, near the height where the line
+ * crosses it (computed from the line's equation, side_exit_x); 1X leaves through the top
+ * and is labelled above the frame. On the PNG: the label's ink (INK) is there, beyond
+ * the frame's column measured on the same row (FRAME), and inside the area near the
+ * crossing there is no label ink (where such labels sat before, or were lost: the line's
+ * last segment lay outside the area and no label was drawn). Speed and time axes, two
+ * sizes, both fonts; layout clean. */
+static void test_cascade_side_labels(void **state)
+{
+    (void)state;
+    static double a[2 * NB];
+    const plot_rgb ink = { 34, 34, 34 }, frame = { 68, 68, 68 };
+    const int sz[][2] = { { 1200, 900 }, { 640, 480 } };
+    for (int two = 0; two < 2; two++)
+        for (int tax = 0; tax < 2; tax++)
+            for (int k = 0; k < 2; k++)
+                for (int font = 0; font < 2; font++) {
+                    plot_waterfall_spec s;
+                    cascade_spec(&s, 200, 600, 30);
+                    s.db = 0;
+                    s.fmax = 150;
+                    s.fmin = two ? -150 : 0;
+                    s.f0 = two ? -250 : 0;
+                    s.xaxis = tax ? PLOT_WF_TIME : PLOT_WF_SPEED;
+                    if (tax) {
+                        s.xmin = 0;
+                        s.xmax = 20;
+                        s.speed_max = 600;
+                    }
+                    plot_opts o = pt_opts(sz[k][0], sz[k][1], font);
+                    plot_waterfall *w = NULL;
+                    assert_int_equal(plot_waterfall_create(&s, &o, &w), AMB_OK);
+                    add_order_peaks(w, two ? -250 : 0, two ? 2 * NB - 1 : NB, a);
+                    char name[64], png[600];
+                    snprintf(name, sizeof name, "wf_side_labels_%d_%d_%d_%d.png", two, tax, k, font);
+                    assert_int_equal(plot_waterfall_finish(w, pt_path(png, sizeof png, name), NULL), AMB_OK);
+                    plot_fig *f = plot_waterfall_fig(w);
+                    assert_int_equal(pt_layout_violations(f), 0);
+                    const plot_axes *ax = plot_waterfall_axes(w);
+                    const canvas_box *ar = &ax->area;
+                    pt_image im;
+                    assert_int_equal(pt_read(png, &im), AMB_OK);
+                    size_t nbox, ntop = 0, nside = 0;
+                    const plot_box *b = plot_fig_boxes(f, &nbox);
+                    for (size_t i = 0; i < nbox; i++) {
+                        const char *t = b[i].text;
+                        size_t L = strlen(t);
+                        if (b[i].kind == PLOT_BOX_AREA || L < 2 || t[L - 1] != 'X')
+                            continue;
+                        int neg = !strncmp(t, "\u2212", 3);
+                        double n = strtod(neg ? t + 3 : t, NULL) * (neg ? -1 : 1);
+                        const canvas_box *lb = &b[i].b;
+                        if (fabs(n) == 1) {   /* through the top: above the frame */
+                            assert_true(lb->y + lb->h <= ar->y + 0.5);
+                            ntop++;
+                            continue;
+                        }
+                        nside++;
+                        int right = n > 0;
+                        double edge = right ? s.fmax + (two ? 0 : 0.25 * s.fmax) : s.fmin;
+                        double xs = side_exit_x(&s, n, edge);
+                        double ey = plot_axes_py(ax, xs), cy = lb->y + lb->h / 2;
+                        printf("  %s: '%s' at %.0f,%.0f (%s of the frame at %.0f..%.0f), the "
+                               "line crosses it at y %.0f\n", name, t, lb->x, cy,
+                               right ? "right" : "left", ar->x, ar->x + ar->w, ey);
+                        assert_true(ey > ar->y && ey < ar->y + ar->h);
+                        assert_true(right ? lb->x >= ar->x + ar->w : lb->x + lb->w <= ar->x);
+                        assert_true(fabs(cy - ey) <= 3 * lb->h);
+                        /* the frame's column on the label's row, measured on the PNG (anti-aliased:
+                         * the first grey near FRAME from the label toward the area) */
+                        int row = (int)floor(cy), xf = -1;
+                        for (int d = 0; d < 40 && xf < 0; d++) {
+                            int x = right ? (int)floor(lb->x) - d : (int)ceil(lb->x + lb->w) + d;
+                            if (x >= 0 && x < im.w && pt_cdist(pt_px(&im, x, row), frame) <= 30)
+                                xf = x;
+                        }
+                        assert_true(xf >= 0);
+                        size_t inked = 0, wrong = 0;
+                        for (int y = (int)floor(lb->y); y < (int)ceil(lb->y + lb->h); y++)
+                            for (int x = (int)floor(lb->x); x < (int)ceil(lb->x + lb->w); x++)
+                                if (pt_cdist(pt_px(&im, x, y), ink) <= 12) {
+                                    inked++;
+                                    wrong += right ? x <= xf : x >= xf;
+                                }
+                        assert_true(inked >= 5);
+                        assert_int_equal(wrong, 0);
+                        /* no label ink inside the area near the crossing */
+                        canvas_box near = { right ? ar->x + ar->w - 6 * lb->w : ar->x + 3,
+                                            ey - 4 * lb->h, 6 * lb->w - 3, 8 * lb->h };
+                        size_t in = pt_count_colour(&im, ink, 12, &near, 1);
+                        if (in)
+                            printf("  %s: %zu label pixels inside the area by the crossing\n", name, in);
+                        assert_int_equal(in, 0);
+                    }
+                    assert_int_equal(ntop, two ? 2 : 1);
+                    assert_int_equal(nside, two ? 2 : 1);
+                    pt_release(&im);
+                    plot_waterfall_free(w);
+                }
+}
+
+/* The point where an order line leaves the area for the last time, on polylines whose
+ * last segment lies wholly outside (the label of such a line was lost: only the last
+ * segment was walked back to the frame), that leave and come back, that end inside or
+ * never enter. Area 0..100 x 0..100 px. */
+static void test_exit_point(void **state)
+{
+    (void)state;
+    const canvas_box ar = { 0, 0, 100, 100 };
+    double ex, ey;
+    const double x1[] = { 10, 90, 150, 200 }, y1[] = { 90, 50, 20, 0 };
+    assert_int_equal(plot_order_label_exit(&ar, x1, y1, 4, &ex, &ey), PLOT_SIDE_RIGHT);
+    assert_true(fabs(ex - 100) < 1e-9 && fabs(ey - 45) < 1e-9);   /* (90,50) to (150,20) */
+    const double x2[] = { 50, 50, -20 }, y2[] = { 100, 40, 5 };
+    assert_int_equal(plot_order_label_exit(&ar, x2, y2, 3, &ex, &ey), PLOT_SIDE_LEFT);
+    assert_true(fabs(ex) < 1e-9 && fabs(ey - 15) < 1e-9);
+    const double x3[] = { 50, 50 }, y3[] = { 100, -50 };
+    assert_int_equal(plot_order_label_exit(&ar, x3, y3, 2, &ex, &ey), PLOT_SIDE_TOP);
+    assert_true(fabs(ex - 50) < 1e-9 && fabs(ey) < 1e-9);
+    /* out through the right, back in, out through the top: the last exit */
+    const double x4[] = { 50, 150, 60, 60 }, y4[] = { 90, 80, 50, -10 };
+    assert_int_equal(plot_order_label_exit(&ar, x4, y4, 4, &ex, &ey), PLOT_SIDE_TOP);
+    assert_true(fabs(ex - 60) < 1e-9 && fabs(ey) < 1e-9);
+    const double x5[] = { 20, 30 }, y5[] = { 80, 70 };
+    assert_int_equal(plot_order_label_exit(&ar, x5, y5, 2, &ex, &ey), PLOT_SIDE_INSIDE);
+    assert_true(fabs(ex - 30) < 1e-9 && fabs(ey - 70) < 1e-9);
+    const double x6[] = { 120, 200, NAN, 300 }, y6[] = { 90, 10, 50, 50 };
+    assert_int_equal(plot_order_label_exit(&ar, x6, y6, 4, &ex, &ey), PLOT_SIDE_NONE);
+    char lab[32];
+    plot_order_label_text(-2, lab, sizeof lab);
+    assert_string_equal(lab, "\u22122X");
+    plot_order_label_text(1.5, lab, sizeof lab);
+    assert_string_equal(lab, "1.5X");
 }
 
 /* Awkward data: one spectrum, a constant speed on a speed axis, all zero, huge, dB and
@@ -523,6 +682,8 @@ int main(void)
         cmocka_unit_test(test_cascade),
         cmocka_unit_test(test_cascade_hidden),
         cmocka_unit_test(test_cascade_labels),
+        cmocka_unit_test(test_cascade_side_labels),
+        cmocka_unit_test(test_exit_point),
         cmocka_unit_test(test_awkward),
         cmocka_unit_test(test_bad_and_faults),
     };
