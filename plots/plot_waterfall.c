@@ -429,6 +429,35 @@ static int orders(plot_waterfall *w)
     return AMB_OK;
 }
 
+/* The map's column whose data column c shows: itself, or where it is empty the nearest
+ * filled one when the gap is small (a fast run-up gives fewer spectra than pixels, and
+ * the axis reaches the log's ends, half a frame beyond the outer spectra's centres); -1
+ * ("no data" grey) when it is not. *last: the last filled column before c (-1 none). */
+static long map_source(const plot_waterfall *w, long c, long *last)
+{
+    size_t nr = (size_t)w->nrow;
+    long maxgap = (long)fmax(3, 0.05 * w->ncol), src = -1;
+    if (w->grid[(size_t)c * nr] >= 0 || w->coln[c]) {
+        *last = c;
+        return c;
+    }
+    long r = c + 1;
+    while (r < w->ncol && !(w->grid[(size_t)r * nr] >= 0 || w->coln[r])) r++;
+    int hasr = r < w->ncol, hasl = *last >= 0;
+    if (hasl && hasr && r - *last <= maxgap)
+        src = (c - *last <= r - c) ? *last : r;
+    /* at the ends: the first and last spectra's frames reach the log's ends, half a
+     * frame beyond their centres */
+    else if (hasl && !hasr && c - *last <= maxgap)
+        src = *last;
+    else if (!hasl && hasr && r - c <= maxgap)
+        src = r;
+    return src;
+}
+
+/* The colour map: the grid turned into colours a band of columns at a time (the
+ * picture is the same for any band width; a whole-map RGB copy would be the largest
+ * allocation of the command after the canvas and the grid). */
 static int draw_map(plot_waterfall *w)
 {
     plot_rgb lut[256];
@@ -437,46 +466,31 @@ static int draw_map(plot_waterfall *w)
         return rc;
     double lo, hi;
     scale_range(w, &lo, &hi);
-    size_t nc = (size_t)w->ncol, nr = (size_t)w->nrow;
-    unsigned char *rgb = amb_alloc(nc * nr, 3);
+    size_t nr = (size_t)w->nrow;
+    long band = w->sp.map_band > 0 ? (long)w->sp.map_band : 16;
+    if (band > w->ncol)
+        band = w->ncol;
+    unsigned char *rgb = amb_alloc((size_t)band * nr, 3);
     if (!rgb)
         return AMB_ENOMEM;
-    /* empty columns take the nearest filled one when the gap is small (a fast run-up
-     * gives fewer spectra than pixels, and the axis reaches the log's ends, half a frame
-     * beyond the outer spectra's centres), and stay "no data" grey when it is not */
-    long maxgap = (long)fmax(3, 0.05 * w->ncol);
-    long last = -1;
-    for (long c = 0; c < w->ncol; c++) {
-        long src = -1;
-        if (w->grid[(size_t)c * nr] >= 0 || w->coln[c]) {
-            src = c;
-        } else {
-            long r = c + 1;
-            while (r < w->ncol && !(w->grid[(size_t)r * nr] >= 0 || w->coln[r])) r++;
-            int hasr = r < w->ncol, hasl = last >= 0;
-            if (hasl && hasr && r - last <= maxgap)
-                src = (c - last <= r - c) ? last : r;
-            /* at the ends: the first and last spectra's frames reach the log's ends,
-             * half a frame beyond their centres */
-            else if (hasl && !hasr && c - last <= maxgap)
-                src = last;
-            else if (!hasl && hasr && r - c <= maxgap)
-                src = r;
-        }
-        if (src == c)
-            last = c;
-        for (size_t i = 0; i < nr; i++) {
-            unsigned char *p = rgb + (i * nc + (size_t)c) * 3;
-            float v = src >= 0 ? w->grid[(size_t)src * nr + i] : -1;
-            plot_rgb col = v >= 0 ? lut[plot_colorbar_index(shown(w, v), lo, hi)] : NODATA;
-            p[0] = col.r;
-            p[1] = col.g;
-            p[2] = col.b;
-        }
-    }
     canvas_clip(plot_fig_canvas(w->f), NULL);
-    rc = canvas_blit_rgb(plot_fig_canvas(w->f), (int)lround(w->ax.area.x),
-                         (int)lround(w->ax.area.y), w->ncol, w->nrow, rgb);
+    long last = -1;
+    for (long c0 = 0; c0 < w->ncol && rc == AMB_OK; c0 += band) {
+        long bw = w->ncol - c0 < band ? w->ncol - c0 : band;
+        for (long c = c0; c < c0 + bw; c++) {
+            long src = map_source(w, c, &last);
+            for (size_t i = 0; i < nr; i++) {
+                unsigned char *p = rgb + (i * (size_t)bw + (size_t)(c - c0)) * 3;
+                float v = src >= 0 ? w->grid[(size_t)src * nr + i] : -1;
+                plot_rgb col = v >= 0 ? lut[plot_colorbar_index(shown(w, v), lo, hi)] : NODATA;
+                p[0] = col.r;
+                p[1] = col.g;
+                p[2] = col.b;
+            }
+        }
+        rc = canvas_blit_rgb(plot_fig_canvas(w->f), (int)lround(w->ax.area.x) + (int)c0,
+                             (int)lround(w->ax.area.y), (int)bw, w->nrow, rgb);
+    }
     amb_free(rgb);
     if (rc != AMB_OK)
         return rc;

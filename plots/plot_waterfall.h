@@ -66,6 +66,8 @@ typedef struct plot_waterfall_spec {
                                 cascade keeps room beside its frame for the labels of order
                                 lines that leave through a side); 0: unknown (a speed axis
                                 uses xmax) */
+    size_t map_band;         /* map: pixel columns turned into colour at a time; 0: 16 (the
+                                picture is the same for any width; tests draw it whole) */
 } plot_waterfall_spec;
 
 void plot_waterfall_spec_init(plot_waterfall_spec *s);

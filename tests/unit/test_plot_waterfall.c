@@ -168,6 +168,61 @@ static void test_edges_filled(void **state)
     plot_waterfall_free(w);
 }
 
+/* The map is turned into colours a band of columns at a time (16 by default) instead of
+ * through one RGB copy of the whole map: the PNG is the same, pixel for pixel, for bands
+ * of 1, 7 (not dividing the width), the default and the whole map at once (the old
+ * way). The spectra leave gaps between columns and at the ends (60 spectra on a speed
+ * axis wider than them, and a stretch without spectra that stays "no data"), so the
+ * gap filling runs across band boundaries. */
+static void test_map_band(void **state)
+{
+    (void)state;
+    static double a[NB];
+    const size_t bands[] = { 0, 1, 7, 100000 };
+    pt_image ref = { 0, 0, NULL };
+    for (size_t b = 0; b < sizeof bands / sizeof bands[0]; b++) {
+        plot_waterfall_spec s;
+        plot_waterfall_spec_init(&s);
+        s.xmin = 200;
+        s.xmax = 600;
+        s.fmax = 250;
+        s.map_band = bands[b];
+        plot_waterfall *w = NULL;
+        plot_opts o = pt_opts(700, 500, 0);
+        assert_int_equal(plot_waterfall_create(&s, &o, &w), AMB_OK);
+        for (int j = 0; j < 60; j++) {
+            double sp = 210 + 380.0 * j / 59;
+            if (sp > 380 && sp < 440)
+                continue;   /* a gap wider than the gap filling bridges */
+            spectrum_1x(sp, 1e-5 * (1 + j % 7), a);
+            assert_int_equal(plot_waterfall_add(w, j * 0.1, sp, a, NB, DF), AMB_OK);
+        }
+        char name[64], png[600];
+        snprintf(name, sizeof name, "wf_band_%zu.png", bands[b]);
+        assert_int_equal(plot_waterfall_finish(w, pt_path(png, sizeof png, name), NULL), AMB_OK);
+        pt_image im;
+        assert_int_equal(pt_read(png, &im), AMB_OK);
+        if (b == 0) {
+            ref = im;
+        } else {
+            assert_int_equal(im.w, ref.w);
+            assert_int_equal(im.h, ref.h);
+            size_t diff = 0;
+            for (size_t i = 0; i < (size_t)im.w * im.h * 3; i++)
+                diff += im.rgb[i] != ref.rgb[i];
+            if (diff)
+                printf("  band %zu: %zu bytes differ from band 16\n", bands[b], diff);
+            assert_int_equal(diff, 0);
+            pt_release(&im);
+        }
+        plot_waterfall_free(w);
+    }
+    /* and the picture holds both the map and "no data" */
+    const plot_rgb grey = { 235, 235, 235 };
+    assert_true(pt_count_colour(&ref, grey, 2, NULL, 1) > 1000);
+    pt_release(&ref);
+}
+
 static void test_ridge_time_constant_speed(void **state)
 {
     (void)state;
@@ -677,6 +732,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ridge_speed),
         cmocka_unit_test(test_edges_filled),
+        cmocka_unit_test(test_map_band),
         cmocka_unit_test(test_ridge_time_constant_speed),
         cmocka_unit_test(test_order_lines),
         cmocka_unit_test(test_cascade),
