@@ -15,9 +15,15 @@
 #    picture as they come).
 #
 #   REPS=5 tests/bench/bench_waterfall.sh 3600
+#
+# MASSIF=1: then also the colour map of the 60 s log under valgrind's massif: the heap's
+# peak and the allocations holding it (docs/plots.md, 'Where the memory goes').
+#
+#   REPS=1 MASSIF=1 tests/bench/bench_waterfall.sh 60
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 SECS=${1:-3600}
+LOGS=$(printf "60\n%s\n" "$SECS" | sort -un)   # the 60 s log for comparison, and SECS (once if 60)
 BUILD=${BUILD:-$( [ -d build-plots ] && echo build-plots || echo build )}
 W=tests/bench/work
 mkdir -p "$W"
@@ -27,7 +33,7 @@ echo "== build bench_waterfall against $BUILD"
 cc -O2 -std=c11 -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=700 -Iacquisition -Iacquisition/internal -Iacquisition/base \
    tests/bench/bench_waterfall.c "$BUILD/acquisition/libamb_acq.a" "$BUILD/acquisition/base/libamb_base.a" \
    $(pkg-config --libs fftw3 matio libisal) -lm -o "$W/bench_waterfall"
-for s in 60 "$SECS"; do
+for s in $LOGS; do
   if [ ! -f "$W/wf-$s.amb" ]; then
     echo "== generate $W/wf-$s.amb ($s s)"
     "$W/bench_waterfall" "$W/wf-$s.amb" "$s"
@@ -45,7 +51,7 @@ median() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] 
 # --pad 1 in the same run, so their ratio is measured under the same load.
 echo "== $REPS runs of each case (BUILD=$BUILD)"
 for rep in $(seq "$REPS"); do
-  for s in 60 "$SECS"; do
+  for s in $LOGS; do
     for style in map cascade; do
       for pad in 4 1; do
         extra=""
@@ -60,7 +66,7 @@ for rep in $(seq "$REPS"); do
   done
 done
 printf "\n%-8s %-8s %4s %10s %10s %12s %9s %12s\n" "log [s]" "style" "pad" "wall [s]" "cpu [s]" "peak RSS" "spectra" "cpu / pad 1"
-for s in 60 "$SECS"; do
+for s in $LOGS; do
   for style in map cascade; do
     c1=$(awk -v s="$s" -v st="$style" '$1 == s && $2 == st && $3 == 1 { print $5 }' "$W/runs.$$" | median)
     for pad in 4 1; do
@@ -74,3 +80,16 @@ done
 rm -f "$W/runs.$$"
 echo
 echo "medians of $REPS runs; pictures: $W/wf-$SECS-map-pad4.png, $W/wf-$SECS-cascade-pad4.png"
+if [ "${MASSIF:-0}" = 1 ]; then
+  command -v valgrind > /dev/null || { echo "bench_waterfall: MASSIF=1 needs valgrind" >&2; exit 1; }
+  echo
+  echo "== heap of the colour map (60 s log) under massif"
+  valgrind --tool=massif --massif-out-file="$W/massif.out" "$AMBKIT" plot waterfall "$RIG" "$W/wf-60.amb" \
+      --channel xA -o "$W/wf-massif.png" --force > /dev/null 2> "$W/massif.err"
+  # the peak snapshot's first-level entries: bytes, share, function (file:line)
+  ms_print "$W/massif.out" | awk '
+    /Detailed snapshots:/ { if (match($0, /[0-9]+ \(peak\)/)) peak = substr($0, RSTART, RLENGTH - 7) + 0 }
+    peak != "" && $1 == peak && $3 ~ /^[0-9,]+$/ { gsub(",", "", $3); printf "peak heap %.2f MB\n", $3 / 1e6; on = 1; next }
+    on && /^-----/ { exit }
+    on && /^->/ { sub(/^->/, "  "); print }'
+fi
