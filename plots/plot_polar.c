@@ -257,13 +257,33 @@ static int inner_rings_crossed(const polar_ctx *c, const canvas_box *b, double m
     return n;
 }
 
+/* Distance (px) from box b to the point (x, y); 0 inside. */
+static double box_dist(const canvas_box *b, double x, double y)
+{
+    return hypot(x - fmax(b->x, fmin(x, b->x + b->w)), y - fmax(b->y, fmin(y, b->y + b->h)));
+}
+
+/* 1 if box b is nearer another of the nd dots than its own (px, py): a reader would take
+ * it for the other's label. */
+static int nearer_other(const canvas_box *b, double px, double py, const double *dx,
+                        const double *dy, size_t nd)
+{
+    double own = box_dist(b, px, py);
+    for (size_t k = 0; k < nd; k++)
+        if ((dx[k] != px || dy[k] != py) && box_dist(b, dx[k], dy[k]) < own)
+            return 1;
+    return 0;
+}
+
 /* A speed label's candidates around its dot (px, py): eight directions at three
  * distances, the direction away from the centre first, none whose box (w x h) covers the
  * centre of the plot or another dot or touches the outer ring; those across no inner ring
- * first (plot_note_clear takes the first of those covering the least data). Returns how
+ * first (plot_note_clear takes the first of those covering the least data), and before
+ * all of them those nearer their own dot than any other (*nclear of them). Returns how
  * many went into an. */
 static size_t label_places(const polar_ctx *c, double px, double py, double w, double h,
-                           const double *dx, const double *dy, size_t nd, plot_anchor *an)
+                           const double *dx, const double *dy, size_t nd, plot_anchor *an,
+                           size_t *nclear)
 {
     const plot_style *st = c->st;
     double ux = px - c->cx, uy = py - c->cy, ul = hypot(ux, uy);
@@ -299,10 +319,15 @@ static size_t label_places(const polar_ctx *c, double px, double py, double w, d
             double air = 0.3 * st->font_small + 0.5 * st->frame;
             if (!bad && !crosses_ring(c, &b, c->rout, air)) {
                 an[n] = (plot_anchor){ bx, by, CANVAS_LEFT, CANVAS_TOP };
-                nin[n++] = inner_rings_crossed(c, &b, 0.5 * st->line_thin);
+                /* sort key: ambiguous ones last, then by inner rings crossed */
+                nin[n++] = 100 * nearer_other(&b, px, py, dx, dy, nd) +
+                           inner_rings_crossed(c, &b, 0.5 * st->line_thin);
             }
         }
-    /* stable: those across fewer inner rings first */
+    *nclear = 0;
+    for (size_t i = 0; i < n; i++)
+        *nclear += nin[i] < 100;
+    /* stable: clear of the other dots first, then those across fewer inner rings */
     for (size_t i = 1; i < n; i++)
         for (size_t j = i; j > 0 && nin[j - 1] > nin[j]; j--) {
             plot_anchor t = an[j];
@@ -315,8 +340,23 @@ static size_t label_places(const polar_ctx *c, double px, double py, double w, d
     return n;
 }
 
+/* A thin line from label box b to its dot (x, y), where the label had to go nearer
+ * another dot than its own; it stops short of the box and at the dot's edge. */
+static int leader(canvas *cv, const plot_style *st, const canvas_box *b, double x, double y)
+{
+    double nx = fmax(b->x, fmin(x, b->x + b->w)), ny = fmax(b->y, fmin(y, b->y + b->h));
+    double ux = x - nx, uy = y - ny, l = hypot(ux, uy), r = st->marker * 0.7, gap = 0.2 * st->pad;
+    if (!(l > r + gap + 1))
+        return AMB_OK;
+    ux /= l;
+    uy /= l;
+    return canvas_line(cv, nx + ux * gap, ny + uy * gap, x - ux * r, y - uy * r, SPEED,
+                       st->line_thin);
+}
+
 /* Speeds along the first measured series: dots, then labels placed clear of the centre,
- * the other dots and labels. */
+ * the other dots and labels, each nearer its dot than any other, or joined to it by a
+ * leader where no such place is free. */
 static int speed_labels(plot_fig *f, const polar_ctx *c)
 {
     const plot_style *st = c->st;
@@ -337,10 +377,24 @@ static int speed_labels(plot_fig *f, const polar_ctx *c)
             if (rc != AMB_OK)
                 return rc;
             plot_anchor an[24];
-            size_t na = label_places(c, dx[q], dy[q], m.w, m.h, dx, dy, nd, an);
-            if ((rc = plot_note_clear(f, &c->a, sl, st->font_small, SPEED, an, na, c->data,
-                                      c->d->nseries, NULL)) != AMB_OK)
+            size_t nclear, na = label_places(c, dx[q], dy[q], m.w, m.h, dx, dy, nd, an, &nclear);
+            int used = -1;
+            /* nearer its own dot than any other if there is room */
+            if ((rc = plot_note_clear(f, &c->a, sl, st->font_small, SPEED, an, nclear, c->data,
+                                      c->d->nseries, &used)) != AMB_OK)
                 return rc;
+            if (used >= 0 || nclear == na)
+                continue;
+            /* else anywhere, with a leader from the label to its dot */
+            if ((rc = plot_note_clear(f, &c->a, sl, st->font_small, SPEED, an + nclear,
+                                      na - nclear, c->data, c->d->nseries, &used)) != AMB_OK)
+                return rc;
+            if (used >= 0) {
+                const plot_anchor *p = &an[nclear + (size_t)used];
+                canvas_box b = { p->x, p->y, m.w, m.h };
+                if ((rc = leader(cv, st, &b, dx[q], dy[q])) != AMB_OK)
+                    return rc;
+            }
         }
         break;
     }

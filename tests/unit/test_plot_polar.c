@@ -175,9 +175,55 @@ static void test_layout_and_awkward(void **state)
     }
 }
 
+/* Distance (px) from box b to the point (x, y); 0 inside. */
+static double box_dist(const canvas_box *b, double x, double y)
+{
+    return hypot(x - fmax(b->x, fmin(x, b->x + b->w)), y - fmax(b->y, fmin(y, b->y + b->h)));
+}
+
+/* A leader from box b to the dot at (x, y) on the PNG: at a quarter, half and three
+ * quarters of the way from the box's nearest point to the dot a grey line (the speed
+ * labels' colour, anti-aliased: a grey pixel darker than the rings within a px). */
+static int has_leader(const char *png, const canvas_box *b, double x, double y)
+{
+    pt_image im;
+    assert_int_equal(pt_read(png, &im), AMB_OK);
+    double nx = fmax(b->x, fmin(x, b->x + b->w)), ny = fmax(b->y, fmin(y, b->y + b->h));
+    int found = 0;
+    for (int s = 1; s <= 3; s++) {
+        double px = nx + s / 4.0 * (x - nx), py = ny + s / 4.0 * (y - ny);
+        int hit = 0;
+        for (int yy = (int)floor(py) - 1; yy <= (int)floor(py) + 1; yy++)
+            for (int xx = (int)floor(px) - 1; xx <= (int)floor(px) + 1; xx++) {
+                plot_rgb c = pt_px(&im, xx, yy);
+                hit |= c.r < 150 && abs(c.r - c.g) < 16 && abs(c.g - c.b) < 16;
+            }
+        found += hit;
+    }
+    pt_release(&im);
+    return found == 3;
+}
+
+/* Where the curve amp, phase (over sp[], rising) passes speed v (rad/s), in px: k px per
+ * metre from the centre (cx, cy), phase counter-clockwise from the right; interpolated
+ * between the points in x and y. */
+static void dot_px(const double *a, const double *p, double v, double k, double cx, double cy,
+                   double *x, double *y)
+{
+    int j = 0;
+    while (j + 2 < N && sp[j + 1] < v)
+        j++;
+    double t = (v - sp[j]) / (sp[j + 1] - sp[j]);
+    double x0 = a[j] * cos(p[j]), x1 = a[j + 1] * cos(p[j + 1]);
+    double y0 = a[j] * sin(p[j]), y1 = a[j + 1] * sin(p[j + 1]);
+    *x = cx + k * (x0 + t * (x1 - x0));
+    *y = cy - k * (y0 + t * (y1 - y0));
+}
+
 /* A run-up 200 to 600 rad/s (1910 to 5730 rpm) through a resonance at 450 rad/s (as the
  * shipped sample's xA and xB): the labels 2000, 2500, ... 5500 rpm (8) are all drawn, each
- * beside its dot, none within 2.5 pad of the centre, at several sizes. */
+ * beside its dot (nearer it than any other dot, the dots placed from the data and the
+ * outer ring measured on the PNG), none within 2.5 pad of the centre, at several sizes. */
 static void test_speed_labels_clear(void **state)
 {
     (void)state;
@@ -191,7 +237,9 @@ static void test_speed_labels_clear(void **state)
     /* as generated, and scaled to a largest amplitude of 99 um under the 100 um outer
      * ring (as the shipped run-up's xB, whose 4000 and 4500 rpm labels sat on the ring) */
     double amax = 0, a99[N];
-    int bad = 0;   /* labels on the outer ring */
+    int bad = 0;      /* labels on the outer ring */
+    int nearer = 0;   /* labels nearer another dot than their own, without a leader */
+    int leaders = 0;  /* those with one */
     for (int i = 0; i < N; i++)
         amax = fmax(amax, amp[i]);
     for (int i = 0; i < N; i++)
@@ -230,10 +278,36 @@ static void test_speed_labels_clear(void **state)
             assert_true(ro > 100);
             size_t nb, nlab = 0;
             const plot_box *b = plot_fig_boxes(f, &nb);
+            /* the dots of 2000, 2500, ... 5500 rpm where the curve passes those speeds,
+             * in px from the data and the outer ring (its value from its label, its
+             * radius from the PNG) */
+            double rmax = 0, dotx[8], doty[8];
+            for (size_t i = 0; i < nb; i++)
+                if (b[i].kind == PLOT_BOX_NOTE && strstr(b[i].text, "\u00b5m"))
+                    rmax = fmax(rmax, strtod(b[i].text, NULL) * 1e-6);
+            assert_true(rmax > 0);
+            for (int q = 0; q < 8; q++)
+                dot_px(sr.amp, ph2, (2000 + 500 * q) * M_PI / 30, ro / rmax, cx, cy, &dotx[q], &doty[q]);
             for (size_t i = 0; i < nb; i++) {
                 if (b[i].kind != PLOT_BOX_NOTE || !strstr(b[i].text, "rpm"))
                     continue;
                 nlab++;
+                /* nearer its own dot than any other (2000 rpm sat nearer 1000's) */
+                int own = (int)lround((strtod(b[i].text, NULL) - 2000) / 500);
+                assert_true(own >= 0 && own < 8);
+                for (int q = 0; q < 8; q++) {
+                    double dq = box_dist(&b[i].b, dotx[q], doty[q]);
+                    double dn = box_dist(&b[i].b, dotx[own], doty[own]);
+                    if (q != own && dq < dn - 0.5) {
+                        int led = has_leader(png, &b[i].b, dotx[own], doty[own]);
+                        printf("  %dx%d turn %d: '%s' %.0f px from its dot, %.0f from %d rpm's; "
+                               "%s\n", sz[k % 3][0], sz[k % 3][1], rot, b[i].text, dn, dq,
+                               2000 + 500 * q, led ? "a leader to its dot" : "no leader");
+                        nearer += !led;
+                        leaders += led;
+                        break;
+                    }
+                }
                 double nx = fmax(b[i].b.x, fmin(cx, b[i].b.x + b[i].b.w));
                 double ny = fmax(b[i].b.y, fmin(cy, b[i].b.y + b[i].b.h));
                 if (hypot(nx - cx, ny - cy) < rc)
@@ -258,6 +332,10 @@ static void test_speed_labels_clear(void **state)
             plot_fig_free(f);
         }
     assert_int_equal(bad, 0);
+    printf("  of 384 labels %d nearer another dot than their own with a leader to it, %d "
+           "without\n", leaders, nearer);
+    assert_int_equal(nearer, 0);
+    assert_true(leaders <= 4);   /* 44 of 384 were nearer another dot before */
 }
 
 static void test_bad_and_faults(void **state)
