@@ -287,7 +287,8 @@ static void test_speed_labels_clear(void **state)
                     rmax = fmax(rmax, strtod(b[i].text, NULL) * 1e-6);
             assert_true(rmax > 0);
             for (int q = 0; q < 8; q++)
-                dot_px(sr.amp, ph2, (2000 + 500 * q) * M_PI / 30, ro / rmax, cx, cy, &dotx[q], &doty[q]);
+                dot_px(sr.amp, ph2, (2000 + 500 * q) * M_PI / 30, ro / rmax, cx, cy, &dotx[q],
+                       &doty[q]);
             for (size_t i = 0; i < nb; i++) {
                 if (b[i].kind != PLOT_BOX_NOTE || !strstr(b[i].text, "rpm"))
                     continue;

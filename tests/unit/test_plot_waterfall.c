@@ -418,6 +418,45 @@ static void add_order_peaks(plot_waterfall *w, double f0, size_t nb, double *a)
     }
 }
 
+/* The spec of the label tests' cascades: configuration cfg = 8 two + 4 tax + 2 k + font;
+ * one- or two-sided (two) up to fmax Hz, on a speed (200 to 600 rad/s) or a time axis
+ * (tax, 0 to 20 s, speed_max 600 rad/s), linear. */
+static void label_spec(int cfg, double fmax, plot_waterfall_spec *s)
+{
+    int two = cfg >> 3 & 1, tax = cfg >> 2 & 1;
+    cascade_spec(s, 200, 600, 30);
+    s->db = 0;
+    s->fmax = fmax;
+    s->fmin = two ? -fmax : 0;
+    s->f0 = two ? -250 : 0;
+    s->xaxis = tax ? PLOT_WF_TIME : PLOT_WF_SPEED;
+    if (tax) {
+        s->xmin = 0;
+        s->xmax = 20;
+        s->speed_max = 600;
+    }
+}
+
+/* That cascade at size k (1200 x 900 or 640 x 480) with DejaVu or Hershey (font), the
+ * order peaks of add_order_peaks added, drawn to STEM_two_tax_k_font.png (its name in
+ * name). */
+static plot_waterfall *label_cascade(int cfg, double fmax, const char *stem, char *name, size_t len)
+{
+    static double a[2 * NB];
+    const int sz[][2] = { { 1200, 900 }, { 640, 480 } };
+    int two = cfg >> 3 & 1, tax = cfg >> 2 & 1, k = cfg >> 1 & 1, font = cfg & 1;
+    plot_waterfall_spec s;
+    label_spec(cfg, fmax, &s);
+    plot_opts o = pt_opts(sz[k][0], sz[k][1], font);
+    plot_waterfall *w = NULL;
+    assert_int_equal(plot_waterfall_create(&s, &o, &w), AMB_OK);
+    add_order_peaks(w, two ? -250 : 0, two ? 2 * NB - 1 : NB, a);
+    char png[600];
+    snprintf(name, len, "%s_%d_%d_%d_%d.png", stem, two, tax, k, font);
+    assert_int_equal(plot_waterfall_finish(w, pt_path(png, sizeof png, name), NULL), AMB_OK);
+    return w;
+}
+
 /* The cascade's order labels sit above its frame, clear of the spectra (they sat on the
  * top spectra before): a one-sided oblique cascade (1X, 2X) and a two-sided straight one
  * (full spectra, 1X, 2X, -1X, -2X) with strong peaks on their order lines, on speed and
@@ -429,62 +468,40 @@ static void add_order_peaks(plot_waterfall *w, double f0, size_t nb, double *a)
 static void test_cascade_labels(void **state)
 {
     (void)state;
-    static double a[2 * NB];
-    const int sz[][2] = { { 1200, 900 }, { 640, 480 } };
-    for (int two = 0; two < 2; two++)
-        for (int tax = 0; tax < 2; tax++)
-            for (int k = 0; k < 2; k++)
-                for (int font = 0; font < 2; font++) {
-                    plot_waterfall_spec s;
-                    cascade_spec(&s, 200, 600, 30);
-                    s.db = 0;
-                    s.fmin = two ? -250 : 0;
-                    s.f0 = two ? -250 : 0;
-                    s.xaxis = tax ? PLOT_WF_TIME : PLOT_WF_SPEED;
-                    if (tax) {
-                        s.xmin = 0;
-                        s.xmax = 20;
-                    }
-                    plot_opts o = pt_opts(sz[k][0], sz[k][1], font);
-                    plot_waterfall *w = NULL;
-                    assert_int_equal(plot_waterfall_create(&s, &o, &w), AMB_OK);
-                    /* peaks on every order line (two-sided: bin j at -250 + j DF Hz) */
-                    size_t nb = two ? 2 * NB - 1 : NB;
-                    double f0 = two ? -250 : 0;
-                    add_order_peaks(w, f0, nb, a);
-                    char name[64], png[600];
-                    snprintf(name, sizeof name, "wf_cascade_labels_%d_%d_%d_%d.png", two, tax, k, font);
-                    assert_int_equal(plot_waterfall_finish(w, pt_path(png, sizeof png, name), NULL), AMB_OK);
-                    plot_fig *f = plot_waterfall_fig(w);
-                    assert_int_equal(pt_layout_violations(f), 0);
-                    const plot_axes *ax = plot_waterfall_axes(w);
-                    size_t nbox, nlab = 0;
-                    const plot_box *b = plot_fig_boxes(f, &nbox);
-                    for (size_t i = 0; i < nbox; i++) {
-                        const char *t = b[i].text;
-                        size_t L = t ? strlen(t) : 0;
-                        if (b[i].kind == PLOT_BOX_AREA || L < 2 || t[L - 1] != 'X')
-                            continue;
-                        nlab++;
-                        int above = b[i].b.y + b[i].b.h <= ax->area.y + 0.5;
-                        if (!above)
-                            printf("  %s: '%s' at y %.0f..%.0f (frame top %.0f)\n", name, t,
-                                   b[i].b.y, b[i].b.y + b[i].b.h, ax->area.y);
-                        assert_true(above);
-                        if (two && !tax) {
-                            double n = strtod(t[0] == '-' ? t + 1 : strncmp(t, "\u2212", 3) ? t : t + 3, NULL);
-                            if (t[0] == '-' || !strncmp(t, "\u2212", 3))
-                                n = -n;
-                            double xt = plot_axes_px(ax, n * ax->y.hi / ax->y.scale / (2 * M_PI));
-                            double cx = b[i].b.x + b[i].b.w / 2;
-                            if (fabs(cx - xt) > b[i].b.w)
-                                printf("  %s: '%s' centred at x %.0f, its line's top at %.0f\n", name, t, cx, xt);
-                            assert_true(fabs(cx - xt) <= b[i].b.w);
-                        }
-                    }
-                    assert_int_equal(nlab, two ? 4 : 2);
-                    plot_waterfall_free(w);
-                }
+    for (int cfg = 0; cfg < 16; cfg++) {
+        int two = cfg >> 3 & 1, tax = cfg >> 2 & 1;
+        char name[64];
+        plot_waterfall *w = label_cascade(cfg, 250, "wf_cascade_labels", name, sizeof name);
+        plot_fig *f = plot_waterfall_fig(w);
+        assert_int_equal(pt_layout_violations(f), 0);
+        const plot_axes *ax = plot_waterfall_axes(w);
+        size_t nbox, nlab = 0;
+        const plot_box *b = plot_fig_boxes(f, &nbox);
+        for (size_t i = 0; i < nbox; i++) {
+            const char *t = b[i].text;
+            size_t L = t ? strlen(t) : 0;
+            if (b[i].kind == PLOT_BOX_AREA || L < 2 || t[L - 1] != 'X')
+                continue;
+            nlab++;
+            int above = b[i].b.y + b[i].b.h <= ax->area.y + 0.5;
+            if (!above)
+                printf("  %s: '%s' at y %.0f..%.0f (frame top %.0f)\n", name, t,
+                       b[i].b.y, b[i].b.y + b[i].b.h, ax->area.y);
+            assert_true(above);
+            if (two && !tax) {
+                double n = strtod(t[0] == '-' ? t + 1 : strncmp(t, "\u2212", 3) ? t : t + 3, NULL);
+                if (t[0] == '-' || !strncmp(t, "\u2212", 3))
+                    n = -n;
+                double xt = plot_axes_px(ax, n * ax->y.hi / ax->y.scale / (2 * M_PI));
+                double cx = b[i].b.x + b[i].b.w / 2;
+                if (fabs(cx - xt) > b[i].b.w)
+                    printf("  %s: '%s' centred at x %.0f, its line's top at %.0f\n", name, t, cx, xt);
+                assert_true(fabs(cx - xt) <= b[i].b.w);
+            }
+        }
+        assert_int_equal(nlab, two ? 4 : 2);
+        plot_waterfall_free(w);
+    }
 }
 
 /* Speed (rad/s, speed axis) or time (s) at which the order line n of the cascade reaches
@@ -513,95 +530,77 @@ static double side_exit_x(const plot_waterfall_spec *s, double n, double f)
 static void test_cascade_side_labels(void **state)
 {
     (void)state;
-    static double a[2 * NB];
     const plot_rgb ink = { 34, 34, 34 }, frame = { 68, 68, 68 };
-    const int sz[][2] = { { 1200, 900 }, { 640, 480 } };
-    for (int two = 0; two < 2; two++)
-        for (int tax = 0; tax < 2; tax++)
-            for (int k = 0; k < 2; k++)
-                for (int font = 0; font < 2; font++) {
-                    plot_waterfall_spec s;
-                    cascade_spec(&s, 200, 600, 30);
-                    s.db = 0;
-                    s.fmax = 150;
-                    s.fmin = two ? -150 : 0;
-                    s.f0 = two ? -250 : 0;
-                    s.xaxis = tax ? PLOT_WF_TIME : PLOT_WF_SPEED;
-                    if (tax) {
-                        s.xmin = 0;
-                        s.xmax = 20;
-                        s.speed_max = 600;
+    for (int cfg = 0; cfg < 16; cfg++) {
+        int two = cfg >> 3 & 1;
+        char name[64], png[600];
+        plot_waterfall *w = label_cascade(cfg, 150, "wf_side_labels", name, sizeof name);
+        pt_path(png, sizeof png, name);
+        plot_waterfall_spec s;
+        label_spec(cfg, 150, &s);
+        plot_fig *f = plot_waterfall_fig(w);
+        assert_int_equal(pt_layout_violations(f), 0);
+        const plot_axes *ax = plot_waterfall_axes(w);
+        const canvas_box *ar = &ax->area;
+        pt_image im;
+        assert_int_equal(pt_read(png, &im), AMB_OK);
+        size_t nbox, ntop = 0, nside = 0;
+        const plot_box *b = plot_fig_boxes(f, &nbox);
+        for (size_t i = 0; i < nbox; i++) {
+            const char *t = b[i].text;
+            size_t L = strlen(t);
+            if (b[i].kind == PLOT_BOX_AREA || L < 2 || t[L - 1] != 'X')
+                continue;
+            int neg = !strncmp(t, "\u2212", 3);
+            double n = strtod(neg ? t + 3 : t, NULL) * (neg ? -1 : 1);
+            const canvas_box *lb = &b[i].b;
+            if (fabs(n) == 1) {   /* through the top: above the frame */
+                assert_true(lb->y + lb->h <= ar->y + 0.5);
+                ntop++;
+                continue;
+            }
+            nside++;
+            int right = n > 0;
+            double edge = right ? s.fmax + (two ? 0 : 0.25 * s.fmax) : s.fmin;
+            double xs = side_exit_x(&s, n, edge);
+            double ey = plot_axes_py(ax, xs), cy = lb->y + lb->h / 2;
+            printf("  %s: '%s' at %.0f,%.0f (%s of the frame at %.0f..%.0f), the "
+                   "line crosses it at y %.0f\n", name, t, lb->x, cy,
+                   right ? "right" : "left", ar->x, ar->x + ar->w, ey);
+            assert_true(ey > ar->y && ey < ar->y + ar->h);
+            assert_true(right ? lb->x >= ar->x + ar->w : lb->x + lb->w <= ar->x);
+            assert_true(fabs(cy - ey) <= 3 * lb->h);
+            /* the frame's column on the label's row, measured on the PNG (anti-aliased:
+             * the first grey near FRAME from the label toward the area) */
+            int row = (int)floor(cy), xf = -1;
+            for (int d = 0; d < 40 && xf < 0; d++) {
+                int x = right ? (int)floor(lb->x) - d : (int)ceil(lb->x + lb->w) + d;
+                if (x >= 0 && x < im.w && pt_cdist(pt_px(&im, x, row), frame) <= 30)
+                    xf = x;
+            }
+            assert_true(xf >= 0);
+            size_t inked = 0, wrong = 0;
+            for (int y = (int)floor(lb->y); y < (int)ceil(lb->y + lb->h); y++)
+                for (int x = (int)floor(lb->x); x < (int)ceil(lb->x + lb->w); x++)
+                    if (pt_cdist(pt_px(&im, x, y), ink) <= 12) {
+                        inked++;
+                        wrong += right ? x <= xf : x >= xf;
                     }
-                    plot_opts o = pt_opts(sz[k][0], sz[k][1], font);
-                    plot_waterfall *w = NULL;
-                    assert_int_equal(plot_waterfall_create(&s, &o, &w), AMB_OK);
-                    add_order_peaks(w, two ? -250 : 0, two ? 2 * NB - 1 : NB, a);
-                    char name[64], png[600];
-                    snprintf(name, sizeof name, "wf_side_labels_%d_%d_%d_%d.png", two, tax, k, font);
-                    assert_int_equal(plot_waterfall_finish(w, pt_path(png, sizeof png, name), NULL), AMB_OK);
-                    plot_fig *f = plot_waterfall_fig(w);
-                    assert_int_equal(pt_layout_violations(f), 0);
-                    const plot_axes *ax = plot_waterfall_axes(w);
-                    const canvas_box *ar = &ax->area;
-                    pt_image im;
-                    assert_int_equal(pt_read(png, &im), AMB_OK);
-                    size_t nbox, ntop = 0, nside = 0;
-                    const plot_box *b = plot_fig_boxes(f, &nbox);
-                    for (size_t i = 0; i < nbox; i++) {
-                        const char *t = b[i].text;
-                        size_t L = strlen(t);
-                        if (b[i].kind == PLOT_BOX_AREA || L < 2 || t[L - 1] != 'X')
-                            continue;
-                        int neg = !strncmp(t, "\u2212", 3);
-                        double n = strtod(neg ? t + 3 : t, NULL) * (neg ? -1 : 1);
-                        const canvas_box *lb = &b[i].b;
-                        if (fabs(n) == 1) {   /* through the top: above the frame */
-                            assert_true(lb->y + lb->h <= ar->y + 0.5);
-                            ntop++;
-                            continue;
-                        }
-                        nside++;
-                        int right = n > 0;
-                        double edge = right ? s.fmax + (two ? 0 : 0.25 * s.fmax) : s.fmin;
-                        double xs = side_exit_x(&s, n, edge);
-                        double ey = plot_axes_py(ax, xs), cy = lb->y + lb->h / 2;
-                        printf("  %s: '%s' at %.0f,%.0f (%s of the frame at %.0f..%.0f), the "
-                               "line crosses it at y %.0f\n", name, t, lb->x, cy,
-                               right ? "right" : "left", ar->x, ar->x + ar->w, ey);
-                        assert_true(ey > ar->y && ey < ar->y + ar->h);
-                        assert_true(right ? lb->x >= ar->x + ar->w : lb->x + lb->w <= ar->x);
-                        assert_true(fabs(cy - ey) <= 3 * lb->h);
-                        /* the frame's column on the label's row, measured on the PNG (anti-aliased:
-                         * the first grey near FRAME from the label toward the area) */
-                        int row = (int)floor(cy), xf = -1;
-                        for (int d = 0; d < 40 && xf < 0; d++) {
-                            int x = right ? (int)floor(lb->x) - d : (int)ceil(lb->x + lb->w) + d;
-                            if (x >= 0 && x < im.w && pt_cdist(pt_px(&im, x, row), frame) <= 30)
-                                xf = x;
-                        }
-                        assert_true(xf >= 0);
-                        size_t inked = 0, wrong = 0;
-                        for (int y = (int)floor(lb->y); y < (int)ceil(lb->y + lb->h); y++)
-                            for (int x = (int)floor(lb->x); x < (int)ceil(lb->x + lb->w); x++)
-                                if (pt_cdist(pt_px(&im, x, y), ink) <= 12) {
-                                    inked++;
-                                    wrong += right ? x <= xf : x >= xf;
-                                }
-                        assert_true(inked >= 5);
-                        assert_int_equal(wrong, 0);
-                        /* no label ink inside the area near the crossing */
-                        canvas_box near = { right ? ar->x + ar->w - 6 * lb->w : ar->x + 3,
-                                            ey - 4 * lb->h, 6 * lb->w - 3, 8 * lb->h };
-                        size_t in = pt_count_colour(&im, ink, 12, &near, 1);
-                        if (in)
-                            printf("  %s: %zu label pixels inside the area by the crossing\n", name, in);
-                        assert_int_equal(in, 0);
-                    }
-                    assert_int_equal(ntop, two ? 2 : 1);
-                    assert_int_equal(nside, two ? 2 : 1);
-                    pt_release(&im);
-                    plot_waterfall_free(w);
-                }
+            assert_true(inked >= 5);
+            assert_int_equal(wrong, 0);
+            /* no label ink inside the area near the crossing */
+            canvas_box near = { right ? ar->x + ar->w - 6 * lb->w : ar->x + 3,
+                                ey - 4 * lb->h, 6 * lb->w - 3, 8 * lb->h };
+            size_t in = pt_count_colour(&im, ink, 12, &near, 1);
+            if (in)
+                printf("  %s: %zu label pixels inside the area by the crossing\n", name, in);
+            assert_int_equal(in, 0);
+        }
+        assert_int_equal(ntop, two ? 2 : 1);
+        assert_int_equal(nside, two ? 2 : 1);
+        pt_release(&im);
+        plot_waterfall_free(w);
+    }
 }
 
 /* The point where an order line leaves the area for the last time, on polylines whose
