@@ -4,7 +4,7 @@
 # byte as with one thread (AMBKIT_THREADS=1: the fit in the reader's thread), table and
 # JSON, on the shipped run-ups of the thesis and the heavy rig, a balancing log, and a
 # step-key run-up with a spurious and a missed pulse injected (as tests/cli/key_faults.sh
-# does) read from a pipe.
+# does) read from a pipe (the .amb logs by name: a pipe is read as CSV).
 set -u
 . "$(dirname "$0")/lib.bash"
 A="$AMBKIT"; S="$AMBKIT_SAMPLES"
@@ -20,8 +20,9 @@ for log in "$S/runup-kp15900.amb" "$S/heavy-runup-kp9000.amb" "$S/balance-ref-24
            "$TMP/faulty.csv"; do
   for j in "" --json; do
     for t in 1 2; do
+      case $log in *.csv) src=- ;; *) src=$log ;; esac
       # shellcheck disable=SC2086
-      AMBKIT_THREADS=$t "$A" info - $j < "$log" > "$TMP/t$t.out" 2> "$TMP/err" ||
+      AMBKIT_THREADS=$t "$A" info "$src" $j < "$log" > "$TMP/t$t.out" 2> "$TMP/err" ||
         fail "info $(basename "$log") $j with AMBKIT_THREADS=$t failed: $(head -3 "$TMP/err")"
     done
     cmp -s "$TMP/t1.out" "$TMP/t2.out" || fail "info $(basename "$log") $j: the key fit's thread changed the output: $(diff "$TMP/t1.out" "$TMP/t2.out" | head -4)"
@@ -30,3 +31,4 @@ done
 grep -q '2 faults (1 spurious, 0 double, 1 missed, 0 jump)' "$TMP/t1.out" ||
   grep -q '"spurious"' "$TMP/t1.out" || fail "the faulty log's faults are not listed"
 ok
+finish
