@@ -16,12 +16,13 @@
 #include <strings.h>
 
 #include "acq_csv_fast.h"
+#include "acq_csv_par.h"
 #include "acq_csv_row.h"
 #include "acq_meta.h"
 #include "acq_num.h"
 #include "acq_writer.h"
 
-#define BUF_BYTES (1u << 20)   /* input buffer; also the longest line */
+#define BUF_BYTES ACQ_CSV_BUF_BYTES
 
 typedef struct csv {
     acq_info info;
@@ -57,6 +58,10 @@ typedef struct csv {
     size_t rows_hint;          /* rows of the last block: the next one's first capacity */
     int err_rc;                /* deferred error, returned once the good rows are out */
     amb_diag err;
+    int threads;               /* 2: rows parsed on a worker too (acq_csv_par.h), 1: not */
+    acq_csv_par *par;          /* the worker, made at its first job; NULL: none yet */
+    long long data_at;         /* byte offset of the first data row's line */
+    long long par_taken;       /* rows the worker parsed that were taken */
 } csv;
 
 static int is_blank(char ch, char sep)
@@ -146,13 +151,12 @@ static int check_time(csv *c, const acq_csv_row *row, double t, const char *ls, 
 
 /* The time of row n of b, parsed by the fast path, passes check_time (which then takes
  * it as the latest)? 0: check_time on the same row will say why not. */
-static int time_ok(csv *c, const acq_block *b, size_t n)
+static int time_ok(csv *c, const double *x, size_t stride, size_t n)
 {
     if (c->tcol < 0)
         return 1;
-    double t = b->x[(size_t)c->tcol * b->stride + n], dt = t - c->prev_t;
-    if (!c->have_prev || !(fabs(t) <= ACQ_TIME_MAX)
-        || !(c->dt_hi > 0 ? dt >= c->dt_lo && dt <= c->dt_hi : dt > 0))
+    double t = x[(size_t)c->tcol * stride + n];
+    if (!c->have_prev || !acq_csv_par_step_ok(t, c->prev_t, c->dt_lo, c->dt_hi))
         return 0;
     c->prev_t = t;
     return 1;
@@ -198,6 +202,121 @@ static size_t rows_left(const csv *c)
     return bytes < 0 ? 1 : (size_t)(bytes / (long long)(2 * nf)) + 1;
 }
 
+/* The line at c->pos as row *n of b: AMB_OK (the row taken, *n counts it, or an empty
+ * line passed over), AMB_EOF (no lines left) or an error (d filled). */
+static int one_row(csv *c, acq_block *b, size_t *n, const acq_csv_row *row, amb_diag *d)
+{
+    const char *ls, *le, *next;
+    int rc;
+    if (*n == b->stride && (rc = grow_block(c, b, *n)) != AMB_OK)
+        return rc;
+    if (c->pos < c->len
+        && acq_csv_fast_row(row, c->buf + c->pos, c->buf + c->len, b->x + *n, b->stride, &next)
+        && time_ok(c, b->x, b->stride, *n)) {   /* a plain row, its time step as expected */
+        c->pos = (size_t)(next - c->buf);
+        c->line++;
+    } else {   /* any other row: line by line, with messages */
+        if ((rc = next_line(c, &ls, &le, d)) != AMB_OK)
+            return rc;
+        if (ls == le)
+            return AMB_OK;   /* an empty line (a trailing one, mostly) holds no sample */
+        if (*ls == '#')
+            return acq_diag_put(d, c->name, c->line, 1, -1,
+                                "'#' line after the header; expected metadata lines only "
+                                "before the header row");
+        rc = acq_csv_row_parse(row, c->line, ls, le, b->x + *n, b->stride, d);
+        if (rc != AMB_OK)
+            return rc;
+        if (c->tcol >= 0) {
+            rc = check_time(c, row, b->x[(size_t)c->tcol * b->stride + *n], ls, le, c->line, d);
+            if (rc != AMB_OK)
+                return rc;
+        }
+    }
+    if (c->first_lines)
+        c->first_lines[*n] = c->line;
+    (*n)++;
+    return AMB_OK;
+}
+
+/* With a second thread: where to cut the buffer's text, if it is worth it. The part
+ * from c->pos to *mid (a row start) is the reader's, the rest the worker's, both about
+ * as large, together about what the block still needs (rows at the average row length
+ * so far) or the buffer's data. 0: parse on, one row. */
+static int par_cut(const csv *c, size_t n, size_t *mid)
+{
+    if (c->threads < 2 || c->skip || c->len - c->pos < ACQ_CSV_PAR_MIN)
+        return 0;
+    size_t avail = c->len - c->pos;
+    long long rows = c->nrow + (long long)n;
+    long long at = acq_input_offset(c->in) - (long long)avail - c->data_at;
+    if (rows >= 1000 && at > 0) {   /* the bytes the block's rows still take, and 3 % */
+        double need = (double)(c->blk - n) * ((double)at / (double)rows) * 1.03 + 4096;
+        if (need < (double)avail)
+            avail = (size_t)need;
+    }
+    if (avail < ACQ_CSV_PAR_MIN)
+        return 0;
+    const char *cut = c->buf + c->pos + (size_t)((double)avail * ACQ_CSV_PAR_SHARE);
+    const char *nl = memchr(cut, '\n', (size_t)(c->buf + c->pos + avail - cut));
+    if (!nl)
+        return 0;
+    *mid = (size_t)(nl + 1 - c->buf);
+    return 1;
+}
+
+/* The worker's rows after the reader's (its first row's time step checked now): into b
+ * from row *n on, as many as the block takes. A row the worker stopped at, or a time
+ * step off at the cut, sends the rest of the log through one thread. */
+static int par_take(csv *c, acq_block *b, size_t *n, const acq_csv_par_rows *w, size_t mid)
+{
+    size_t k = w->nrow < c->blk - *n ? w->nrow : c->blk - *n;
+    if (k == 0 || !time_ok(c, w->x, w->stride, 0)) {
+        c->threads = 1;
+        return AMB_OK;
+    }
+    if (c->tcol >= 0)
+        c->prev_t = w->x[(size_t)c->tcol * w->stride + k - 1];
+    while (b->stride < *n + k) {
+        int rc = grow_block(c, b, *n);
+        if (rc != AMB_OK)
+            return rc;
+    }
+    for (size_t ch = 0; ch < c->ncol; ch++)
+        memcpy(b->x + ch * b->stride + *n, w->x + ch * w->stride, k * sizeof *w->x);
+    for (size_t i = 0; c->first_lines && i < k; i++)
+        c->first_lines[*n + i] = c->line + 1 + (long)i;
+    c->line += (long)k;
+    c->par_taken += (long long)k;
+    c->pos = mid + w->end[k - 1];
+    *n += k;
+    if (w->stopped && k == w->nrow)
+        c->threads = 1;
+    return AMB_OK;
+}
+
+/* Rows from c->pos on two threads: the worker's from mid while this one parses those
+ * before mid (one_row), then the worker's taken after them. */
+static int par_rows(csv *c, acq_block *b, size_t *n, const acq_csv_row *row, size_t mid,
+                    amb_diag *d)
+{
+    const acq_csv_par_job job = { row, c->buf + mid, c->buf + c->len, c->blk - *n, c->tcol,
+                                  c->dt_lo, c->dt_hi };
+    if ((!c->par && acq_csv_par_create(&c->par) != AMB_OK)
+        || acq_csv_par_start(c->par, &job) != AMB_OK) {
+        c->threads = 1;   /* no memory or no thread for it: one thread, the same rows */
+        return AMB_OK;
+    }
+    int rc = AMB_OK;
+    while (rc == AMB_OK && *n < c->blk && c->pos < mid)
+        rc = one_row(c, b, n, row, d);   /* a '\n' before mid: no refill meanwhile */
+    acq_csv_par_rows w;
+    acq_csv_par_wait(c->par, &w);
+    if (rc != AMB_OK || c->pos != mid || *n == c->blk)
+        return rc;
+    return par_take(c, b, n, &w, mid);
+}
+
 static int fill_block(csv *c, acq_block *b, amb_diag *d)
 {
     size_t start = c->rows_hint < 256 ? 256 : c->rows_hint, most = rows_left(c);
@@ -223,45 +342,12 @@ static int fill_block(csv *c, acq_block *b, amb_diag *d)
                               c->chan, acq_csv_row_small_si(c->to_si, c->ncol) };
     size_t n = 0;
     while (n < c->blk) {
-        const char *ls, *le;
-        if (n == b->stride && (rc = grow_block(c, b, n)) != AMB_OK)
-            goto fail;
-        const char *next;
-        if (c->pos < c->len
-            && acq_csv_fast_row(&row, c->buf + c->pos, c->buf + c->len, b->x + n, b->stride,
-                                &next)
-            && time_ok(c, b, n)) {   /* a plain row, its time step as expected */
-            c->pos = (size_t)(next - c->buf);
-            c->line++;
-            if (c->first_lines)
-                c->first_lines[n] = c->line;
-            n++;
-            continue;
-        }
-        rc = next_line(c, &ls, &le, d);   /* any other row: line by line, with messages */
+        size_t mid;
+        rc = par_cut(c, n, &mid) ? par_rows(c, b, &n, &row, mid, d) : one_row(c, b, &n, &row, d);
         if (rc == AMB_EOF)
             break;
         if (rc != AMB_OK)
             goto fail;
-        if (ls == le)
-            continue;   /* an empty line (a trailing one, mostly) holds no sample */
-        if (*ls == '#') {
-            rc = acq_diag_put(d, c->name, c->line, 1, -1,
-                              "'#' line after the header; expected metadata lines only "
-                              "before the header row");
-            goto fail;
-        }
-        rc = acq_csv_row_parse(&row, c->line, ls, le, b->x + n, b->stride, d);
-        if (rc != AMB_OK)
-            goto fail;
-        if (c->tcol >= 0) {
-            rc = check_time(c, &row, b->x[(size_t)c->tcol * b->stride + n], ls, le, c->line, d);
-            if (rc != AMB_OK)
-                goto fail;
-        }
-        if (c->first_lines)
-            c->first_lines[n] = c->line;
-        n++;
     }
     c->rows_hint = n;
     b->nsamp = n;
@@ -316,6 +402,7 @@ static void csv_close(void *impl)
     csv *c = impl;
     if (!c)
         return;
+    acq_csv_par_free(c->par);
     acq_input_close(c->in);
     acq_meta_release(&c->meta);
     acq_block_release(&c->first);
@@ -671,6 +758,12 @@ static void detect_dec(csv *c)
 
 int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_diag *diag)
 {
+    return acq_csv_open_input_threads(in, name, 0, out, diag);
+}
+
+int acq_csv_open_input_threads(acq_input *in, const char *name, int threads,
+                               acq_source **out, amb_diag *diag)
+{
     *out = NULL;
     int rc = AMB_ENOMEM;
     csv *c = amb_calloc(1, sizeof *c);
@@ -679,6 +772,7 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
         return AMB_ENOMEM;
     }
     c->in = in;
+    c->threads = threads > 0 ? threads : acq_csv_par_threads();
     snprintf(c->name, sizeof c->name, "%s", name);
     amb_diag_init(diag, name);
     acq_meta_init(&c->meta);
@@ -723,6 +817,7 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
         goto fail;
     detect_dec(c);
     c->blk = acq_block_samples(c->ncol);
+    c->data_at = acq_input_offset(c->in) - (long long)(c->len - c->pos);
 
     /* the first block, remembering each row's line for messages about time steps */
     c->first_cap = c->blk < 256 ? c->blk : 256;
@@ -772,6 +867,12 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
 fail:
     csv_close(c);
     return rc;
+}
+
+long long acq_csv_rows_threaded(const acq_source *s)
+{
+    const csv *c = acq_source_impl(s, &csv_backend);
+    return c ? c->par_taken : -1;
 }
 
 int acq_csv_open(const char *path, acq_source **out, amb_diag *diag)

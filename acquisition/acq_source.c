@@ -70,6 +70,11 @@ int acq_source_open(const char *path, acq_source **out, amb_diag *diag)
     return acq_diag_put(diag, path, 0, 0, -1, "unknown log type '.%s'; expected %s", ext, list);
 }
 
+void *acq_source_impl(const acq_source *s, const acq_backend *be)
+{
+    return s && s->be == be ? s->impl : NULL;
+}
+
 int acq_source_wrap(const acq_backend *be, void *impl, const acq_info *info,
                     acq_source **out)
 {

@@ -129,6 +129,8 @@ typedef struct acq_backend {
  * (closes it on failure). info is owned by impl and must live until close. */
 int acq_source_wrap(const acq_backend *be, void *impl, const acq_info *info,
                     acq_source **out);
+/* The back end's impl of s if s is read by be, else NULL (for a reader's own queries). */
+void *acq_source_impl(const acq_source *s, const acq_backend *be);
 
 /* For back ends: clear d (NULL allowed), name the file, set line, col (0: unknown) and
  * block (-1: none) and a printf-style message. Returns AMB_EINPUT. */

@@ -19,10 +19,19 @@
 extern "C" {
 #endif
 
+#define ACQ_CSV_BUF_BYTES (1u << 20)   /* the reader's buffer; also the longest line */
+
 /* Open path ("-": standard input). Error codes as acq_source_open. */
 int acq_csv_open(const char *path, acq_source **out, amb_diag *diag);
 /* Read CSV from in (taken over, closed on failure too); name is used in messages. */
 int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_diag *diag);
+/* The same on threads (1: one; 2: rows parsed on a worker too, acq_csv_par.h; 0: as
+ * acq_csv_par_threads says). Blocks, values and messages are the same on any number. */
+int acq_csv_open_input_threads(acq_input *in, const char *name, int threads,
+                               acq_source **out, amb_diag *diag);
+/* Rows of s the worker thread parsed so far (for tests: the threaded path ran), or -1
+ * if s is no CSV source. */
+long long acq_csv_rows_threaded(const acq_source *s);
 
 #ifdef __cplusplus
 }

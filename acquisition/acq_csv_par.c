@@ -1,0 +1,197 @@
+/* acq_csv_par.c - the CSV reader's worker thread (acq_csv_par.h): one job at a time,
+ * the plain rows of a piece of the reader's buffer into a scratch block. */
+#include "acq_csv_par.h"
+
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "acq_csv_fast.h"
+
+struct acq_csv_par {
+    pthread_t th;
+    pthread_mutex_t mu;
+    pthread_cond_t go, done;   /* a job is there; the job has ended */
+    int sync;                  /* 1: mu, go and done initialised */
+    int started;               /* 1: the thread runs */
+    int have_job, busy, quit;  /* under mu */
+    acq_csv_par_job job;
+    double *x;                 /* scratch: ncol * stride doubles (amb_alloc'd) */
+    size_t xcap;               /* doubles in x */
+    unsigned *end;             /* stride entries (amb_alloc'd) */
+    size_t ecap;               /* entries in end */
+    size_t stride;             /* rows per channel in x */
+    size_t nrow;               /* rows of the last job */
+    int stopped;
+};
+
+int acq_csv_par_threads(void)
+{
+    const char *e = getenv("AMBKIT_THREADS");
+    if (e && strcmp(e, "1") == 0)
+        return 1;
+    long np = sysconf(_SC_NPROCESSORS_ONLN);
+    return np > 1 ? 2 : 1;
+}
+
+/* The job's rows: plain ones, in order, until one is not or max_rows. */
+static void run_job(acq_csv_par *p)
+{
+    const acq_csv_par_job *j = &p->job;
+    const char *q = j->s, *next;
+    const size_t tc = j->tcol >= 0 ? (size_t)j->tcol : 0;
+    size_t i = 0;
+    double prev = 0;
+    while (i < p->stride && q < j->lim) {
+        double *dst = p->x + i;
+        if (!acq_csv_fast_row(j->row, q, j->lim, dst, p->stride, &next))
+            break;
+        if (j->tcol >= 0) {
+            double t = dst[tc * p->stride];
+            if (i > 0 && !acq_csv_par_step_ok(t, prev, j->dt_lo, j->dt_hi))
+                break;
+            prev = t;
+        }
+        p->end[i++] = (unsigned)(next - j->s);
+        q = next;
+    }
+    p->nrow = i;
+    /* stopped early: a whole line is left before lim that was not taken */
+    p->stopped = i < p->stride && q < j->lim && memchr(q, '\n', (size_t)(j->lim - q)) != NULL;
+}
+
+static void *worker(void *arg)
+{
+    acq_csv_par *p = arg;
+    pthread_mutex_lock(&p->mu);
+    for (;;) {
+        while (!p->have_job && !p->quit)
+            pthread_cond_wait(&p->go, &p->mu);
+        if (p->quit)
+            break;
+        p->have_job = 0;
+        pthread_mutex_unlock(&p->mu);
+        run_job(p);
+        pthread_mutex_lock(&p->mu);
+        p->busy = 0;
+        pthread_cond_signal(&p->done);
+    }
+    pthread_mutex_unlock(&p->mu);
+    return NULL;
+}
+
+int acq_csv_par_create(acq_csv_par **out)
+{
+    *out = NULL;
+    acq_csv_par *p = amb_calloc(1, sizeof *p);
+    if (!p)
+        return AMB_ENOMEM;
+    *out = p;
+    return AMB_OK;
+}
+
+acq_csv_par *acq_csv_par_free(acq_csv_par *p)
+{
+    if (!p)
+        return NULL;
+    if (p->started) {
+        pthread_mutex_lock(&p->mu);
+        p->quit = 1;
+        pthread_cond_signal(&p->go);
+        pthread_mutex_unlock(&p->mu);
+        pthread_join(p->th, NULL);
+    }
+    if (p->sync) {
+        pthread_cond_destroy(&p->done);
+        pthread_cond_destroy(&p->go);
+        pthread_mutex_destroy(&p->mu);
+    }
+    amb_free(p->x);
+    amb_free(p->end);
+    amb_free(p);
+    return NULL;
+}
+
+/* The mutex, the conditions and the thread, once. AMB_OK or AMB_EIO. */
+static int start_thread(acq_csv_par *p)
+{
+    if (!p->sync) {
+        if (pthread_mutex_init(&p->mu, NULL) != 0)
+            return AMB_EIO;
+        if (pthread_cond_init(&p->go, NULL) != 0) {
+            pthread_mutex_destroy(&p->mu);
+            return AMB_EIO;
+        }
+        if (pthread_cond_init(&p->done, NULL) != 0) {
+            pthread_cond_destroy(&p->go);
+            pthread_mutex_destroy(&p->mu);
+            return AMB_EIO;
+        }
+        p->sync = 1;
+    }
+    if (!p->started) {
+        if (pthread_create(&p->th, NULL, worker, p) != 0)
+            return AMB_EIO;
+        p->started = 1;
+    }
+    return AMB_OK;
+}
+
+/* Scratch for the job: rows it can hold at most (a row takes 2 bytes a field at least)
+ * and no more than it may take. */
+static int reserve(acq_csv_par *p, const acq_csv_par_job *j)
+{
+    size_t nf = j->row->nfield ? j->row->nfield : 1, nc = j->row->nchan ? j->row->nchan : 1;
+    size_t rows = (size_t)(j->lim - j->s) / (2 * nf) + 1;
+    if (rows > j->max_rows)
+        rows = j->max_rows;
+    if (rows * nc > p->xcap || rows > p->ecap) {
+        size_t cap = rows * nc > p->xcap ? rows * nc : p->xcap;
+        size_t ecap = rows > p->ecap ? rows : p->ecap;
+        double *x = amb_alloc(cap, sizeof *x);
+        unsigned *e = amb_alloc(ecap, sizeof *e);
+        if (!x || !e) {
+            amb_free(x);
+            amb_free(e);
+            return AMB_ENOMEM;
+        }
+        amb_free(p->x);
+        amb_free(p->end);
+        p->x = x;
+        p->end = e;
+        p->xcap = cap;
+        p->ecap = ecap;
+    }
+    p->stride = rows;
+    return AMB_OK;
+}
+
+int acq_csv_par_start(acq_csv_par *p, const acq_csv_par_job *job)
+{
+    int rc = reserve(p, job);
+    if (rc != AMB_OK)
+        return rc;
+    if ((rc = start_thread(p)) != AMB_OK)
+        return rc;
+    pthread_mutex_lock(&p->mu);
+    p->job = *job;
+    p->have_job = 1;
+    p->busy = 1;
+    pthread_cond_signal(&p->go);
+    pthread_mutex_unlock(&p->mu);
+    return AMB_OK;
+}
+
+void acq_csv_par_wait(acq_csv_par *p, acq_csv_par_rows *out)
+{
+    pthread_mutex_lock(&p->mu);
+    while (p->busy)
+        pthread_cond_wait(&p->done, &p->mu);
+    pthread_mutex_unlock(&p->mu);
+    out->x = p->x;
+    out->stride = p->stride;
+    out->nrow = p->nrow;
+    out->end = p->end;
+    out->stopped = p->stopped;
+}
