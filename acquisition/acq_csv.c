@@ -265,56 +265,56 @@ static int par_cut(const csv *c, size_t n, size_t *mid)
     return 1;
 }
 
-/* The worker's rows after the reader's (its first row's time step checked now): into b
- * from row *n on, as many as the block takes. A row the worker stopped at, or a time
- * step off at the cut, sends the rest of the log through one thread. */
-static int par_take(csv *c, acq_block *b, size_t *n, const acq_csv_par_rows *w, size_t mid)
+/* The worker's rows after the reader's *n (its first row's time step checked now; they
+ * move down if the reader's part had lines that are no rows). A row the worker stopped
+ * at, or a time step off at the cut, sends the rest of the log through one thread. */
+static void par_take(csv *c, acq_block *b, size_t *n, const acq_csv_par_rows *w, size_t mid)
 {
-    size_t k = w->nrow < c->blk - *n ? w->nrow : c->blk - *n;
-    if (k == 0 || !time_ok(c, w->x, w->stride, 0)) {
+    size_t k = w->nrow;
+    if (k == 0 || !time_ok(c, b->x, b->stride, w->first)) {
         c->threads = 1;
-        return AMB_OK;
+        return;
     }
     if (c->tcol >= 0)
-        c->prev_t = w->x[(size_t)c->tcol * w->stride + k - 1];
-    while (b->stride < *n + k) {
-        int rc = grow_block(c, b, *n);
-        if (rc != AMB_OK)
-            return rc;
-    }
-    for (size_t ch = 0; ch < c->ncol; ch++)
-        memcpy(b->x + ch * b->stride + *n, w->x + ch * w->stride, k * sizeof *w->x);
+        c->prev_t = b->x[(size_t)c->tcol * b->stride + w->first + k - 1];
+    for (size_t ch = 0; w->first != *n && ch < c->ncol; ch++)
+        memmove(b->x + ch * b->stride + *n, b->x + ch * b->stride + w->first,
+                k * sizeof *b->x);
     for (size_t i = 0; c->first_lines && i < k; i++)
         c->first_lines[*n + i] = c->line + 1 + (long)i;
     c->line += (long)k;
     c->par_taken += (long long)k;
     c->pos = mid + w->end[k - 1];
     *n += k;
-    if (w->stopped && k == w->nrow)
+    if (w->stopped)
         c->threads = 1;
-    return AMB_OK;
 }
 
 /* Rows from c->pos on two threads: the worker's from mid while this one parses those
- * before mid (one_row), then the worker's taken after them. */
+ * before mid (one_row), then the worker's taken after them. The block has all its room
+ * first (the worker writes into it). */
 static int par_rows(csv *c, acq_block *b, size_t *n, const acq_csv_row *row, size_t mid,
                     amb_diag *d)
 {
-    const acq_csv_par_job job = { row, c->buf + mid, c->buf + c->len, c->blk - *n, c->tcol,
-                                  c->dt_lo, c->dt_hi };
+    int rc;
+    while (b->stride < c->blk)
+        if ((rc = grow_block(c, b, *n)) != AMB_OK)
+            return rc;
+    const acq_csv_par_job job = { row, c->buf + c->pos, c->buf + mid, c->buf + c->len, b->x,
+                                  b->stride, *n, c->blk - *n, c->tcol, c->dt_lo, c->dt_hi };
     if ((!c->par && acq_csv_par_create(&c->par) != AMB_OK)
         || acq_csv_par_start(c->par, &job) != AMB_OK) {
         c->threads = 1;   /* no memory or no thread for it: one thread, the same rows */
         return AMB_OK;
     }
-    int rc = AMB_OK;
+    rc = AMB_OK;
     while (rc == AMB_OK && *n < c->blk && c->pos < mid)
         rc = one_row(c, b, n, row, d);   /* a '\n' before mid: no refill meanwhile */
     acq_csv_par_rows w;
     acq_csv_par_wait(c->par, &w);
-    if (rc != AMB_OK || c->pos != mid || *n == c->blk)
-        return rc;
-    return par_take(c, b, n, &w, mid);
+    if (rc == AMB_OK && c->pos == mid && *n < c->blk)
+        par_take(c, b, n, &w, mid);
+    return rc;
 }
 
 static int fill_block(csv *c, acq_block *b, amb_diag *d)

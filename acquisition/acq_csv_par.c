@@ -9,6 +9,10 @@
 
 #include "acq_csv_fast.h"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 struct acq_csv_par {
     pthread_t th;
     pthread_mutex_t mu;
@@ -17,11 +21,9 @@ struct acq_csv_par {
     int started;               /* 1: the thread runs */
     int have_job, busy, quit;  /* under mu */
     acq_csv_par_job job;
-    double *x;                 /* scratch: ncol * stride doubles (amb_alloc'd) */
-    size_t xcap;               /* doubles in x */
-    unsigned *end;             /* stride entries (amb_alloc'd) */
-    size_t ecap;               /* entries in end */
-    size_t stride;             /* rows per channel in x */
+    unsigned *end;             /* ecap entries (amb_alloc'd): each row's end */
+    size_t ecap;
+    size_t first;              /* the last job's first row in its dst */
     size_t nrow;               /* rows of the last job */
     int stopped;
 };
@@ -35,20 +37,43 @@ int acq_csv_par_threads(void)
     return np > 1 ? 2 : 1;
 }
 
-/* The job's rows: plain ones, in order, until one is not or max_rows. */
+/* Lines ('\n') in [p, e). */
+static size_t count_lines(const char *p, const char *e)
+{
+    size_t n = 0;
+#ifdef __SSE2__
+    const __m128i nl = _mm_set1_epi8('\n');
+    while (e - p >= 16 * 255) {   /* per byte lane at most 255 counts, then summed */
+        __m128i acc = _mm_setzero_si128();
+        for (int k = 0; k < 255; k++, p += 16)
+            acc = _mm_sub_epi8(acc, _mm_cmpeq_epi8(
+                                        _mm_loadu_si128((const __m128i *)(const void *)p), nl));
+        __m128i sum = _mm_sad_epu8(acc, _mm_setzero_si128());
+        n += (size_t)_mm_cvtsi128_si64(sum) + (size_t)_mm_extract_epi16(sum, 4);
+    }
+#endif
+    for (; p < e; p++)
+        n += *p == '\n';
+    return n;
+}
+
+/* The job's rows: plain ones, in order, after the reader's part, until one is not or
+ * the block is full. */
 static void run_job(acq_csv_par *p)
 {
     const acq_csv_par_job *j = &p->job;
+    const size_t before = count_lines(j->pre, j->s), tc = j->tcol >= 0 ? (size_t)j->tcol : 0;
+    const size_t most = before < j->max_rows ? j->max_rows - before : 0;
     const char *q = j->s, *next;
-    const size_t tc = j->tcol >= 0 ? (size_t)j->tcol : 0;
     size_t i = 0;
     double prev = 0;
-    while (i < p->stride && q < j->lim) {
-        double *dst = p->x + i;
-        if (!acq_csv_fast_row(j->row, q, j->lim, dst, p->stride, &next))
+    p->first = j->n0 + before;
+    while (i < most && q < j->lim) {
+        double *dst = j->dst + p->first + i;
+        if (!acq_csv_fast_row(j->row, q, j->lim, dst, j->stride, &next))
             break;
         if (j->tcol >= 0) {
-            double t = dst[tc * p->stride];
+            double t = dst[tc * j->stride];
             if (i > 0 && !acq_csv_par_step_ok(t, prev, j->dt_lo, j->dt_hi))
                 break;
             prev = t;
@@ -58,7 +83,7 @@ static void run_job(acq_csv_par *p)
     }
     p->nrow = i;
     /* stopped early: a whole line is left before lim that was not taken */
-    p->stopped = i < p->stride && q < j->lim && memchr(q, '\n', (size_t)(j->lim - q)) != NULL;
+    p->stopped = i < most && q < j->lim && memchr(q, '\n', (size_t)(j->lim - q)) != NULL;
 }
 
 static void *worker(void *arg)
@@ -107,7 +132,6 @@ acq_csv_par *acq_csv_par_free(acq_csv_par *p)
         pthread_cond_destroy(&p->go);
         pthread_mutex_destroy(&p->mu);
     }
-    amb_free(p->x);
     amb_free(p->end);
     amb_free(p);
     return NULL;
@@ -138,32 +162,22 @@ static int start_thread(acq_csv_par *p)
     return AMB_OK;
 }
 
-/* Scratch for the job: rows it can hold at most (a row takes 2 bytes a field at least)
- * and no more than it may take. */
+/* Room for the job's row ends: the rows its text can hold at most (a row takes 2
+ * bytes a field at least), no more than the block takes. */
 static int reserve(acq_csv_par *p, const acq_csv_par_job *j)
 {
-    size_t nf = j->row->nfield ? j->row->nfield : 1, nc = j->row->nchan ? j->row->nchan : 1;
+    size_t nf = j->row->nfield ? j->row->nfield : 1;
     size_t rows = (size_t)(j->lim - j->s) / (2 * nf) + 1;
     if (rows > j->max_rows)
         rows = j->max_rows;
-    if (rows * nc > p->xcap || rows > p->ecap) {
-        size_t cap = rows * nc > p->xcap ? rows * nc : p->xcap;
-        size_t ecap = rows > p->ecap ? rows : p->ecap;
-        double *x = amb_alloc(cap, sizeof *x);
-        unsigned *e = amb_alloc(ecap, sizeof *e);
-        if (!x || !e) {
-            amb_free(x);
-            amb_free(e);
+    if (rows > p->ecap) {
+        unsigned *e = amb_alloc(rows, sizeof *e);
+        if (!e)
             return AMB_ENOMEM;
-        }
-        amb_free(p->x);
         amb_free(p->end);
-        p->x = x;
         p->end = e;
-        p->xcap = cap;
-        p->ecap = ecap;
+        p->ecap = rows;
     }
-    p->stride = rows;
     return AMB_OK;
 }
 
@@ -189,8 +203,7 @@ void acq_csv_par_wait(acq_csv_par *p, acq_csv_par_rows *out)
     while (p->busy)
         pthread_cond_wait(&p->done, &p->mu);
     pthread_mutex_unlock(&p->mu);
-    out->x = p->x;
-    out->stride = p->stride;
+    out->first = p->first;
     out->nrow = p->nrow;
     out->end = p->end;
     out->stopped = p->stopped;

@@ -424,12 +424,13 @@ static void test_fault_at_cuts(void **state)
     }
 }
 
-/* The worker alone: rows it takes equal acq_csv_fast_row's, each row's end, and where
- * it stops (a row not plain: stopped; the text's end: not). */
+/* The worker alone: the rows it takes equal acq_csv_fast_row's, after as many rows as
+ * the reader's part has lines, each row's end, and where it stops (a row not plain or
+ * a time step off: stopped; the text's end or the block's: not). */
 static void test_worker(void **state)
 {
     (void)state;
-    static const char txt[] = "0.5,1\n0.25,2\n-1,3\n0.125,4\n"
+    static const char txt[] = "9,9\n\n0.5,1\n0.25,2\n-1,3\n0.125,4\n"
                               "1,x\n0,0\n"
                               "\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n"
                               "\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n"
@@ -438,27 +439,29 @@ static void test_worker(void **state)
     const acq_csv_row row = { "w.csv", ',', '.', 2, NULL, 2, one, NULL, 1 };
     acq_csv_par *p = NULL;
     assert_int_equal(acq_csv_par_create(&p), AMB_OK);
-    const char *end4 = strstr(txt, "1,x");
-    acq_csv_par_job job = { &row, txt, end4, 100, 1, 0.5, 1.5 };
+    const char *s = txt + 5, *end4 = strstr(txt, "1,x");   /* two lines before s */
+    double x[2 * 16];
+    acq_csv_par_job job = { &row, txt, s, end4, x, 16, 3, 13, 1, 0.5, 1.5 };
     acq_csv_par_rows w;
     assert_int_equal(acq_csv_par_start(p, &job), AMB_OK);
     acq_csv_par_wait(p, &w);
+    assert_int_equal(w.first, 5);
     assert_int_equal(w.nrow, 4);
     assert_int_equal(w.stopped, 0);
-    assert_true(w.x[0] == 0.5 && w.x[3] == 0.125 && w.x[w.stride + 2] == 3);
+    assert_true(x[5] == 0.5 && x[8] == 0.125 && x[16 + 7] == 3);
     assert_int_equal(w.end[0], 6);
-    assert_int_equal(w.end[3], (unsigned)(end4 - txt));
-    job.lim = txt + strlen("0.5,1\n0.25,2\n-1,3\n0.125,4\n1,x\n0,0\n");
+    assert_int_equal(w.end[3], (unsigned)(end4 - s));
+    job.lim = strstr(txt, "0,0\n") + 4;
     assert_int_equal(acq_csv_par_start(p, &job), AMB_OK);
     acq_csv_par_wait(p, &w);
     assert_int_equal(w.nrow, 4);
     assert_int_equal(w.stopped, 1);   /* "1,x" is no plain row */
-    job.max_rows = 2;
+    job.max_rows = 4;                 /* room for two after the reader's two lines */
     assert_int_equal(acq_csv_par_start(p, &job), AMB_OK);
     acq_csv_par_wait(p, &w);
     assert_int_equal(w.nrow, 2);
     assert_int_equal(w.stopped, 0);
-    job.max_rows = 100;
+    job.max_rows = 13;
     job.dt_lo = 0.2, job.dt_hi = 0.3;   /* steps of 1 s are off: the second row stops */
     assert_int_equal(acq_csv_par_start(p, &job), AMB_OK);
     acq_csv_par_wait(p, &w);
