@@ -59,6 +59,7 @@ typedef struct csv {
     int err_rc;                /* deferred error, returned once the good rows are out */
     amb_diag err;
     int threads;               /* 2: rows parsed on a worker too (acq_csv_par.h), 1: not */
+    size_t cut_min;            /* bytes left in the buffer worth a cut, at least */
     acq_csv_par *par;          /* the worker, made at its first job; NULL: none yet */
     long long data_at;         /* byte offset of the first data row's line */
     long long par_taken;       /* rows the worker parsed that were taken */
@@ -245,7 +246,7 @@ static int one_row(csv *c, acq_block *b, size_t *n, const acq_csv_row *row, amb_
  * so far) or the buffer's data. 0: parse on, one row. */
 static int par_cut(const csv *c, size_t n, size_t *mid)
 {
-    if (c->threads < 2 || c->skip || c->len - c->pos < ACQ_CSV_PAR_MIN)
+    if (c->threads < 2 || c->skip || c->len - c->pos < c->cut_min)
         return 0;
     size_t avail = c->len - c->pos;
     long long rows = c->nrow + (long long)n;
@@ -255,7 +256,7 @@ static int par_cut(const csv *c, size_t n, size_t *mid)
         if (need < (double)avail)
             avail = (size_t)need;
     }
-    if (avail < ACQ_CSV_PAR_MIN)
+    if (avail < c->cut_min)
         return 0;
     const char *cut = c->buf + c->pos + (size_t)((double)avail * ACQ_CSV_PAR_SHARE);
     const char *nl = memchr(cut, '\n', (size_t)(c->buf + c->pos + avail - cut));
@@ -758,10 +759,10 @@ static void detect_dec(csv *c)
 
 int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_diag *diag)
 {
-    return acq_csv_open_input_threads(in, name, 0, out, diag);
+    return acq_csv_open_input_threads(in, name, 0, 0, out, diag);
 }
 
-int acq_csv_open_input_threads(acq_input *in, const char *name, int threads,
+int acq_csv_open_input_threads(acq_input *in, const char *name, int threads, size_t cut_min,
                                acq_source **out, amb_diag *diag)
 {
     *out = NULL;
@@ -773,6 +774,7 @@ int acq_csv_open_input_threads(acq_input *in, const char *name, int threads,
     }
     c->in = in;
     c->threads = threads > 0 ? threads : acq_csv_par_threads();
+    c->cut_min = cut_min ? cut_min : ACQ_CSV_PAR_MIN;
     snprintf(c->name, sizeof c->name, "%s", name);
     amb_diag_init(diag, name);
     acq_meta_init(&c->meta);

@@ -26,8 +26,10 @@ int acq_csv_open(const char *path, acq_source **out, amb_diag *diag);
 /* Read CSV from in (taken over, closed on failure too); name is used in messages. */
 int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_diag *diag);
 /* The same on threads (1: one; 2: rows parsed on a worker too, acq_csv_par.h; 0: as
- * acq_csv_par_threads says). Blocks, values and messages are the same on any number. */
-int acq_csv_open_input_threads(acq_input *in, const char *name, int threads,
+ * acq_csv_par_threads says), the buffer cut for the worker where at least cut_min bytes
+ * are left in it (0: ACQ_CSV_PAR_MIN; less, for tests: many cuts in a short text).
+ * Blocks, values and messages are the same on any number. */
+int acq_csv_open_input_threads(acq_input *in, const char *name, int threads, size_t cut_min,
                                acq_source **out, amb_diag *diag);
 /* Rows of s the worker thread parsed so far (for tests: the threaded path ran), or -1
  * if s is no CSV source. */

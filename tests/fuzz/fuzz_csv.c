@@ -6,7 +6,9 @@
  * takes them whole, and as one row through the reader's fast path (acq_csv_fast_row),
  * whose every accepted field must be a whole number to strtod, with strtod's value.
  * Every other input goes through a rig's channel map too (patterns, units for unitless
- * columns, renames). */
+ * columns, renames). And every input is read on one thread and on two (the buffer cut
+ * for the worker wherever 16 bytes are left, acq_csv_par.h): the same status, message,
+ * blocks and values, bit for bit. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -89,6 +91,44 @@ static void check_fast_row(const uint8_t *data, size_t size)
     }
 }
 
+/* One reader's output, hashed: every block's header and values, each status and
+ * message (FNV-1a over the bytes). */
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ ((const unsigned char *)p)[i]) * 0x100000001b3ULL;
+    return h;
+}
+
+static uint64_t digest(const uint8_t *data, size_t size, int threads)
+{
+    acq_input *in = NULL;
+    acq_source *s = NULL;
+    amb_diag d;
+    if (acq_input_open_mem(data, size, &in) != AMB_OK)
+        return 0;
+    int rc = acq_csv_open_input_threads(in, "fuzz.csv", threads, 16, &s, &d);
+    uint64_t h = fnv(0xcbf29ce484222325ULL, &rc, sizeof rc);
+    if (rc != AMB_OK)
+        return fnv(fnv(fnv(h, d.what, strlen(d.what)), &d.line, sizeof d.line), &d.col,
+                   sizeof d.col);
+    acq_block b;
+    acq_block_init(&b);
+    while ((rc = acq_source_next(s, &b, &d)) == AMB_OK) {
+        h = fnv(fnv(fnv(h, &b.nsamp, sizeof b.nsamp), &b.first, sizeof b.first), &b.t0,
+                sizeof b.t0);
+        for (size_t c = 0; c < b.nchan; c++)
+            h = fnv(h, b.x + c * b.stride, b.nsamp * sizeof *b.x);
+    }
+    h = fnv(h, &rc, sizeof rc);
+    if (rc != AMB_EOF)
+        h = fnv(fnv(fnv(h, d.what, strlen(d.what)), &d.line, sizeof d.line), &d.col,
+                sizeof d.col);
+    acq_block_release(&b);
+    acq_source_close(s);
+    return h;
+}
+
 /* A map with patterns and units, none given (so a missing channel is no error). */
 static void fuzz_map(acq_chmap *m, acq_chmap_role *r)
 {
@@ -114,6 +154,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     check_number(data, size);
     check_fast_row(data, size);
+    if (digest(data, size, 1) != digest(data, size, 2))
+        abort();   /* two threads read it otherwise than one */
     acq_input *in = NULL;
     if (acq_input_open_mem(data, size, &in) != AMB_OK)
         return 0;

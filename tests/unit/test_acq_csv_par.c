@@ -40,6 +40,7 @@ typedef struct spec {
     enum fault fault;
     size_t at[8];             /* rows of the faults (0-based data rows) */
     size_t nat;
+    size_t cut_min;           /* bytes worth a cut (0: the reader's own) */
 } spec;
 
 typedef struct text {
@@ -228,7 +229,7 @@ static void read_source(result *r, int rc, acq_source *s, const amb_diag *d)
     acq_source_close(s);
 }
 
-static void read_mem(result *r, const text *t, int threads)
+static void read_mem(result *r, const text *t, int threads, size_t cut_min)
 {
     acq_input *in = NULL;
     acq_source *s = NULL;
@@ -236,7 +237,7 @@ static void read_mem(result *r, const text *t, int threads)
     amb_diag_init(&d, "mem.csv");
     int rc = acq_input_open_mem(t->s, t->n, &in);
     if (rc == AMB_OK)
-        rc = acq_csv_open_input_threads(in, "mem.csv", threads, &s, &d);
+        rc = acq_csv_open_input_threads(in, "mem.csv", threads, cut_min, &s, &d);
     read_source(r, rc, s, &d);
 }
 
@@ -270,7 +271,7 @@ static void read_pipe(result *r, const text *t, int threads)
     amb_diag d;
     assert_int_equal(acq_input_open_file(path, &in, &d), AMB_OK);
     acq_source *s = NULL;
-    int rc = acq_csv_open_input_threads(in, "pipe.csv", threads, &s, &d);
+    int rc = acq_csv_open_input_threads(in, "pipe.csv", threads, 0, &s, &d);
     read_source(r, rc, s, &d);
     pthread_join(th, NULL);
     unlink(path);
@@ -305,8 +306,8 @@ static long long check_log(const spec *sp, uint64_t seed, int pipe_too)
     text t = make_log(sp, seed);
     result *r1 = calloc(1, sizeof *r1), *r2 = calloc(1, sizeof *r2);
     assert_true(r1 && r2);
-    read_mem(r1, &t, 1);
-    read_mem(r2, &t, 2);
+    read_mem(r1, &t, 1, 0);
+    read_mem(r2, &t, 2, sp->cut_min);
     same(r1, r2);
     assert_true(r1->open_rc != AMB_OK || r1->threaded == 0);
     long long threaded = r2->threaded;
@@ -328,7 +329,7 @@ static long long check_log(const spec *sp, uint64_t seed, int pipe_too)
     return threaded;
 }
 
-static const spec plain = { ',', '.', 0, 0, 1, 1, 0, 2, 150000, F_NONE, { 0 }, 0 };
+static const spec plain = { ',', '.', 0, 0, 1, 1, 0, 2, 150000, F_NONE, { 0 }, 0, 0 };
 
 /* Plain logs of each dialect, CRLF, no time column, no fs_hz, 8 channels (the AVX2
  * lanes), a last line without '\n': the same, and the worker took rows. */
@@ -424,6 +425,29 @@ static void test_fault_at_cuts(void **state)
     }
 }
 
+/* A short log cut once (its whole text is in the buffer; a cut wherever 64 bytes are
+ * left): each kind of fault at every row of it, so at the reader's rows, at the cut
+ * (the worker's first row and the reader's last) and at the worker's rows. */
+static void test_fault_every_row(void **state)
+{
+    (void)state;
+    for (int f = F_BADNUM; f < F_NFAULT; f++)
+        for (size_t r = 0; r < 300; r += AMB_TEST_SANITIZED ? 7 : 1) {
+            spec sp = plain;
+            sp.nrow = 300;
+            sp.fault = (enum fault)f;
+            sp.at[0] = r;
+            sp.nat = 1;
+            sp.cut_min = 64;
+            sp.fs_meta = f % 2;
+            check_log(&sp, 21, 0);
+        }
+    spec sp = plain;
+    sp.nrow = 300;
+    sp.cut_min = 64;
+    assert_true(check_log(&sp, 21, 0) > 0);
+}
+
 /* The worker alone: the rows it takes equal acq_csv_fast_row's, after as many rows as
  * the reader's part has lines, each row's end, and where it stops (a row not plain or
  * a time step off: stopped; the text's end or the block's: not). */
@@ -480,13 +504,13 @@ static void test_alloc_failures(void **state)
     text t = make_log(&sp, 3);
     result *want = calloc(1, sizeof *want);
     assert_non_null(want);
-    read_mem(want, &t, 1);
+    read_mem(want, &t, 1, 0);
     int ok = 0;
     for (long k = 0; k < 100 && !ok; k++) {
         result *r = calloc(1, sizeof *r);
         assert_non_null(r);
         amb_alloc_fail_after(k);
-        read_mem(r, &t, 2);
+        read_mem(r, &t, 2, 0);
         amb_alloc_fail_after(-1);
         if (r->open_rc == AMB_ENOMEM || r->end_rc == AMB_ENOMEM)
             ;
@@ -512,6 +536,7 @@ int main(void)
         cmocka_unit_test(test_index_column),
         cmocka_unit_test(test_faults),
         cmocka_unit_test(test_fault_at_cuts),
+        cmocka_unit_test(test_fault_every_row),
         cmocka_unit_test(test_alloc_failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
