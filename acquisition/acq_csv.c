@@ -152,7 +152,8 @@ static int check_time(csv *c, const acq_csv_row *row, double t, const char *ls, 
 
 /* The time of row n of b, parsed by the fast path, passes check_time (which then takes
  * it as the latest)? 0: check_time on the same row will say why not. */
-static int time_ok(csv *c, const double *x, size_t stride, size_t n)
+static inline __attribute__((always_inline)) int time_ok(csv *c, const double *x,
+                                                         size_t stride, size_t n)
 {
     if (c->tcol < 0)
         return 1;
@@ -203,11 +204,41 @@ static size_t rows_left(const csv *c)
     return bytes < 0 ? 1 : (size_t)(bytes / (long long)(2 * nf)) + 1;
 }
 
+/* The line at c->pos, which is no plain row (or its time step is off), as row n of b,
+ * line by line with messages: AMB_OK (*taken 1, or 0 for an empty line), AMB_EOF (no
+ * lines left) or an error (d filled). */
+static int slow_row(csv *c, acq_block *b, size_t n, const acq_csv_row *row, int *taken,
+                    amb_diag *d)
+{
+    const char *ls, *le;
+    int rc = next_line(c, &ls, &le, d);
+    *taken = 0;
+    if (rc != AMB_OK)
+        return rc;
+    if (ls == le)
+        return AMB_OK;   /* an empty line (a trailing one, mostly) holds no sample */
+    if (*ls == '#')
+        return acq_diag_put(d, c->name, c->line, 1, -1,
+                            "'#' line after the header; expected metadata lines only "
+                            "before the header row");
+    rc = acq_csv_row_parse(row, c->line, ls, le, b->x + n, b->stride, d);
+    if (rc != AMB_OK)
+        return rc;
+    if (c->tcol >= 0) {
+        rc = check_time(c, row, b->x[(size_t)c->tcol * b->stride + n], ls, le, c->line, d);
+        if (rc != AMB_OK)
+            return rc;
+    }
+    *taken = 1;
+    return AMB_OK;
+}
+
 /* The line at c->pos as row *n of b: AMB_OK (the row taken, *n counts it, or an empty
  * line passed over), AMB_EOF (no lines left) or an error (d filled). */
-static int one_row(csv *c, acq_block *b, size_t *n, const acq_csv_row *row, amb_diag *d)
+static inline __attribute__((always_inline)) int one_row(csv *c, acq_block *b, size_t *n,
+                                                         const acq_csv_row *row, amb_diag *d)
 {
-    const char *ls, *le, *next;
+    const char *next;
     int rc;
     if (*n == b->stride && (rc = grow_block(c, b, *n)) != AMB_OK)
         return rc;
@@ -217,22 +248,9 @@ static int one_row(csv *c, acq_block *b, size_t *n, const acq_csv_row *row, amb_
         c->pos = (size_t)(next - c->buf);
         c->line++;
     } else {   /* any other row: line by line, with messages */
-        if ((rc = next_line(c, &ls, &le, d)) != AMB_OK)
+        int taken;
+        if ((rc = slow_row(c, b, *n, row, &taken, d)) != AMB_OK || !taken)
             return rc;
-        if (ls == le)
-            return AMB_OK;   /* an empty line (a trailing one, mostly) holds no sample */
-        if (*ls == '#')
-            return acq_diag_put(d, c->name, c->line, 1, -1,
-                                "'#' line after the header; expected metadata lines only "
-                                "before the header row");
-        rc = acq_csv_row_parse(row, c->line, ls, le, b->x + *n, b->stride, d);
-        if (rc != AMB_OK)
-            return rc;
-        if (c->tcol >= 0) {
-            rc = check_time(c, row, b->x[(size_t)c->tcol * b->stride + *n], ls, le, c->line, d);
-            if (rc != AMB_OK)
-                return rc;
-        }
     }
     if (c->first_lines)
         c->first_lines[*n] = c->line;
