@@ -1,7 +1,8 @@
 /* acq_csv.c - the CSV rig-log reader: metadata, header, rows of numbers, in blocks.
  *
  * The input goes through one buffer of BUF_BYTES (+ a sentinel and ACQ_CSV_PAD bytes the
- * row scanner and the number parser may read past the data); a line must fit in it.
+ * row scanner and the number parser may read past the data); a line takes at most
+ * LINE_BYTES of it.
  * Rows are parsed in place (no copies, no strtod on the fast path) straight into the
  * block, channel-major, already multiplied by each channel's factor to SI: plain rows
  * by acq_csv_fast_row (separators and line end found 64 bytes at a time), the others,
@@ -24,6 +25,7 @@
 #include "acq_writer.h"
 
 #define BUF_BYTES ACQ_CSV_BUF_BYTES
+#define LINE_BYTES ACQ_CSV_LINE_BYTES
 
 typedef struct csv {
     acq_info info;
@@ -78,8 +80,8 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
     for (;;) {
         char *p = c->buf + c->pos;
         size_t avail = c->len - c->pos;
-        char *nl = avail ? memchr(p, '\n', avail) : NULL;
-        if (nl || (c->eof && avail)) {
+        char *nl = avail ? memchr(p, '\n', avail < LINE_BYTES ? avail : LINE_BYTES) : NULL;
+        if (nl || (c->eof && avail && avail < LINE_BYTES)) {
             char *e = nl ? nl : p + avail;
             c->pos = nl ? (size_t)(nl + 1 - c->buf) : c->len;
             if (e > p && e[-1] == '\r')
@@ -89,6 +91,10 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
             c->line++;
             return AMB_OK;
         }
+        if (avail >= LINE_BYTES)
+            return acq_diag_put(d, c->name, c->line + 1, 0, -1,
+                                "line longer than %u bytes; expected one row per line",
+                                LINE_BYTES);
         if (c->eof)
             return AMB_EOF;
         if (c->pos > 0) {
@@ -103,10 +109,6 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
             c->buf = nb;
             c->bufcap = BUF_BYTES;
         }
-        if (c->len == BUF_BYTES)
-            return acq_diag_put(d, c->name, c->line + 1, 0, -1,
-                                "line longer than %u bytes; expected one row per line",
-                                BUF_BYTES);
         size_t got;
         if (acq_input_read(c->in, c->buf + c->len, c->bufcap - c->len, &got) != AMB_OK) {
             acq_diag_put(d, c->name, c->line + 1, 0, -1, "read error: %s", strerror(errno));
@@ -245,6 +247,7 @@ static inline __attribute__((always_inline)) int one_row(csv *c, acq_block *b, s
         return rc;
     if (c->pos < c->len
         && acq_csv_fast_row(row, c->buf + c->pos, c->buf + c->len, b->x + *n, b->stride, &next)
+        && (size_t)(next - (c->buf + c->pos)) <= LINE_BYTES
         && time_ok(c, b->x, b->stride, *n)) {   /* a plain row, its time step as expected */
         c->pos = (size_t)(next - c->buf);
         c->line++;

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "acq_csv.h"
 #include "acq_csv_fast.h"
 
 #ifdef __SSE2__
@@ -35,6 +36,15 @@ int acq_csv_par_threads(void)
         return 1;
     long np = sysconf(_SC_NPROCESSORS_ONLN);
     return np > 1 ? 2 : 1;
+}
+
+#define SPIN 2000   /* looks at the worker before sleeping (about 10-50 us) */
+
+static inline void pause_cpu(void)
+{
+#ifdef __SSE2__
+    _mm_pause();
+#endif
 }
 
 /* Lines ('\n') in [p, e). */
@@ -70,7 +80,8 @@ static void run_job(acq_csv_par *p)
     p->first = j->n0 + before;
     while (i < most && q < j->lim) {
         double *dst = j->dst + p->first + i;
-        if (!acq_csv_fast_row(j->row, q, j->lim, dst, j->stride, &next))
+        if (!acq_csv_fast_row(j->row, q, j->lim, dst, j->stride, &next)
+            || next - q > (ptrdiff_t)ACQ_CSV_LINE_BYTES)   /* too long: the reader says so */
             break;
         if (j->tcol >= 0) {
             double t = dst[tc * j->stride];
@@ -99,7 +110,7 @@ static void *worker(void *arg)
         pthread_mutex_unlock(&p->mu);
         run_job(p);
         pthread_mutex_lock(&p->mu);
-        p->busy = 0;
+        __atomic_store_n(&p->busy, 0, __ATOMIC_RELEASE);   /* the rows are out */
         pthread_cond_signal(&p->done);
     }
     pthread_mutex_unlock(&p->mu);
@@ -191,7 +202,7 @@ int acq_csv_par_start(acq_csv_par *p, const acq_csv_par_job *job)
     pthread_mutex_lock(&p->mu);
     p->job = *job;
     p->have_job = 1;
-    p->busy = 1;
+    __atomic_store_n(&p->busy, 1, __ATOMIC_RELAXED);
     pthread_cond_signal(&p->go);
     pthread_mutex_unlock(&p->mu);
     return AMB_OK;
@@ -199,10 +210,17 @@ int acq_csv_par_start(acq_csv_par *p, const acq_csv_par_job *job)
 
 void acq_csv_par_wait(acq_csv_par *p, acq_csv_par_rows *out)
 {
-    pthread_mutex_lock(&p->mu);
-    while (p->busy)
-        pthread_cond_wait(&p->done, &p->mu);
-    pthread_mutex_unlock(&p->mu);
+    /* the two parts take about as long: look a few microseconds before sleeping (a
+     * sleep and a wake-up cost more than that, much more on a loaded machine) */
+    int spin = SPIN;
+    while (spin > 0 && __atomic_load_n(&p->busy, __ATOMIC_ACQUIRE))
+        spin--, pause_cpu();
+    if (spin == 0) {
+        pthread_mutex_lock(&p->mu);
+        while (__atomic_load_n(&p->busy, __ATOMIC_ACQUIRE))
+            pthread_cond_wait(&p->done, &p->mu);
+        pthread_mutex_unlock(&p->mu);
+    }
     out->first = p->first;
     out->nrow = p->nrow;
     out->end = p->end;

@@ -389,7 +389,7 @@ static void test_faults(void **state)
 }
 
 /* The first cut, found from the text as acq_csv.c makes it: the first buffer holds
- * ACQ_CSV_BUF_BYTES from the file's start, the reader's part is ACQ_CSV_PAR_SHARE of it
+ * ACQ_CSV_BUF_BYTES from the file's start (or all of a shorter file), the reader's part is ACQ_CSV_PAR_SHARE of it
  * from the first data row, up to a row end; the worker's first row follows. A blank
  * before a number there (a row the reader takes, the worker not) stops the worker at
  * once and sends the log through one thread: no worker rows; the same row one or two
@@ -405,7 +405,8 @@ static void test_fault_at_cuts(void **state)
     assert_non_null(data);
     data = strchr(data, '\n') + 1;
     size_t d0 = (size_t)(data - t.s);
-    const char *cut = t.s + d0 + (size_t)((double)(ACQ_CSV_BUF_BYTES - d0) * ACQ_CSV_PAR_SHARE);
+    size_t len = t.n < ACQ_CSV_BUF_BYTES ? t.n : ACQ_CSV_BUF_BYTES;   /* the first read */
+    const char *cut = t.s + d0 + (size_t)((double)(len - d0) * ACQ_CSV_PAR_SHARE);
     const char *mid = strchr(cut, '\n') + 1;
     size_t r0 = 0;
     for (const char *p = data; p < mid; p++)
