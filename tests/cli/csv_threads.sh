@@ -6,7 +6,8 @@
 # status 2, from a file and from a pipe: on a simulated run-up of 70000 rows (two
 # blocks, several cuts) as the rig records it (noise, sampled step key), its CRLF copy,
 # a copy with blanks before a number in the middle (the rest read on one thread), and
-# copies with a bad number or a '#' line near the end (rows before it delivered first).
+# copies with a bad number or a '#' line near the end (rows before it delivered first,
+# and kept by convert --keep-partial).
 set -u
 . "$(dirname "$0")/lib.bash"
 A="$AMBKIT"; S="$AMBKIT_SAMPLES"
@@ -45,6 +46,16 @@ for log in run crlf blank badnum comment; do
     done
     cmp -s "$TMP/c1.amb" "$TMP/c2.amb" && ok || fail "convert $log: two threads changed the .amb"
   fi
+done
+# convert --keep-partial keeps the rows before the bad one: the same on 1 and 2 threads
+for log in badnum comment; do
+  for t in 1 2; do
+    AMBKIT_THREADS=$t "$A" convert "$TMP/$log.csv" -o "$TMP/k$t.amb" -f --keep-partial \
+      > /dev/null 2>&1; echo $? > "$TMP/k$t.rc"
+  done
+  cmp -s "$TMP/k1.rc" "$TMP/k2.rc" && cmp -s "$TMP/k1.amb" "$TMP/k2.amb" && ok ||
+    fail "convert --keep-partial $log: two threads changed the .amb or the status"
+  expect_grep '^2$' "$TMP/k2.rc"
 done
 # the errors themselves: line and column of the bad row, exit status 2
 expect_status 2 "$A" info "$TMP/badnum.csv"
