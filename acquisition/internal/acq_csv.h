@@ -19,7 +19,7 @@
 extern "C" {
 #endif
 
-#define ACQ_CSV_BUF_BYTES (4u << 20)    /* the reader's buffer */
+#define ACQ_CSV_BUF_BYTES (1u << 20)    /* the reader's buffer */
 #define ACQ_CSV_LINE_BYTES (1u << 20)   /* a line with its '\n' takes at most this */
 
 /* Open path ("-": standard input). Error codes as acq_source_open. */
