@@ -369,7 +369,7 @@ static void test_faults(void **state)
         for (size_t j = 0; j < sweep + 4; j++) {
             spec sp = plain;
             sp.fault = (enum fault)f;
-            sp.nrow = 140000;
+            sp.nrow = AMB_TEST_SANITIZED ? 70000 : 140000;   /* two blocks, or three */
             sp.nat = 1;
             if (j < 4) {   /* the block's edge, the first rows */
                 static const size_t edge[4] = { 65535, 65536, 1, 131071 };
