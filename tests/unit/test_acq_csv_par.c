@@ -337,6 +337,8 @@ static void test_plain_dialects(void **state)
 {
     (void)state;
     spec v[] = { plain, plain, plain, plain, plain, plain, plain };
+    for (size_t i = 0; AMB_TEST_SANITIZED && i < sizeof v / sizeof v[0]; i++)
+        v[i].nrow = 70000;   /* still two blocks */
     v[1].sep = ';', v[1].dec = ',';
     v[2].sep = '\t', v[2].crlf = 1;
     v[3].time_col = 0, v[3].nchan = 3;
