@@ -1,7 +1,8 @@
 /* acq_csv.c - the CSV rig-log reader: metadata, header, rows of numbers, in blocks.
  *
  * The input goes through one buffer of BUF_BYTES (+ a sentinel and ACQ_CSV_PAD bytes the
- * row scanner and the number parser may read past the data); a line must fit in it.
+ * row scanner and the number parser may read past the data); a line takes at most
+ * LINE_BYTES of it.
  * Rows are parsed in place (no copies, no strtod on the fast path) straight into the
  * block, channel-major, already multiplied by each channel's factor to SI: plain rows
  * by acq_csv_fast_row (separators and line end found 64 bytes at a time), the others,
@@ -16,12 +17,15 @@
 #include <strings.h>
 
 #include "acq_csv_fast.h"
+#include "acq_csv_head.h"
+#include "acq_csv_par.h"
 #include "acq_csv_row.h"
 #include "acq_meta.h"
 #include "acq_num.h"
 #include "acq_writer.h"
 
-#define BUF_BYTES (1u << 20)   /* input buffer; also the longest line */
+#define BUF_BYTES ACQ_CSV_BUF_BYTES
+#define LINE_BYTES ACQ_CSV_LINE_BYTES
 
 typedef struct csv {
     acq_info info;
@@ -57,6 +61,11 @@ typedef struct csv {
     size_t rows_hint;          /* rows of the last block: the next one's first capacity */
     int err_rc;                /* deferred error, returned once the good rows are out */
     amb_diag err;
+    int threads;               /* 2: rows parsed on a worker too (acq_csv_par.h), 1: not */
+    size_t cut_min;            /* bytes left in the buffer worth a cut, at least */
+    acq_csv_par *par;          /* the worker, made at its first job; NULL: none yet */
+    long long data_at;         /* byte offset of the first data row's line */
+    long long par_taken;       /* rows the worker parsed that were taken */
 } csv;
 
 static int is_blank(char ch, char sep)
@@ -71,8 +80,8 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
     for (;;) {
         char *p = c->buf + c->pos;
         size_t avail = c->len - c->pos;
-        char *nl = avail ? memchr(p, '\n', avail) : NULL;
-        if (nl || (c->eof && avail)) {
+        char *nl = avail ? memchr(p, '\n', avail < LINE_BYTES ? avail : LINE_BYTES) : NULL;
+        if (nl || (c->eof && avail && avail < LINE_BYTES)) {
             char *e = nl ? nl : p + avail;
             c->pos = nl ? (size_t)(nl + 1 - c->buf) : c->len;
             if (e > p && e[-1] == '\r')
@@ -82,6 +91,10 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
             c->line++;
             return AMB_OK;
         }
+        if (avail >= LINE_BYTES)
+            return acq_diag_put(d, c->name, c->line + 1, 0, -1,
+                                "line longer than %u bytes; expected one row per line",
+                                LINE_BYTES);
         if (c->eof)
             return AMB_EOF;
         if (c->pos > 0) {
@@ -96,10 +109,6 @@ static int next_line(csv *c, const char **ls, const char **le, amb_diag *d)
             c->buf = nb;
             c->bufcap = BUF_BYTES;
         }
-        if (c->len == BUF_BYTES)
-            return acq_diag_put(d, c->name, c->line + 1, 0, -1,
-                                "line longer than %u bytes; expected one row per line",
-                                BUF_BYTES);
         size_t got;
         if (acq_input_read(c->in, c->buf + c->len, c->bufcap - c->len, &got) != AMB_OK) {
             acq_diag_put(d, c->name, c->line + 1, 0, -1, "read error: %s", strerror(errno));
@@ -146,13 +155,13 @@ static int check_time(csv *c, const acq_csv_row *row, double t, const char *ls, 
 
 /* The time of row n of b, parsed by the fast path, passes check_time (which then takes
  * it as the latest)? 0: check_time on the same row will say why not. */
-static int time_ok(csv *c, const acq_block *b, size_t n)
+static inline __attribute__((always_inline)) int time_ok(csv *c, const double *x,
+                                                         size_t stride, size_t n)
 {
     if (c->tcol < 0)
         return 1;
-    double t = b->x[(size_t)c->tcol * b->stride + n], dt = t - c->prev_t;
-    if (!c->have_prev || !(fabs(t) <= ACQ_TIME_MAX)
-        || !(c->dt_hi > 0 ? dt >= c->dt_lo && dt <= c->dt_hi : dt > 0))
+    double t = x[(size_t)c->tcol * stride + n];
+    if (!c->have_prev || !acq_csv_par_step_ok(t, c->prev_t, c->dt_lo, c->dt_hi))
         return 0;
     c->prev_t = t;
     return 1;
@@ -198,6 +207,139 @@ static size_t rows_left(const csv *c)
     return bytes < 0 ? 1 : (size_t)(bytes / (long long)(2 * nf)) + 1;
 }
 
+/* The line at c->pos, which is no plain row (or its time step is off), as row n of b,
+ * line by line with messages: AMB_OK (*taken 1, or 0 for an empty line), AMB_EOF (no
+ * lines left) or an error (d filled). */
+static int slow_row(csv *c, acq_block *b, size_t n, const acq_csv_row *row, int *taken,
+                    amb_diag *d)
+{
+    const char *ls, *le;
+    int rc = next_line(c, &ls, &le, d);
+    *taken = 0;
+    if (rc != AMB_OK)
+        return rc;
+    if (ls == le)
+        return AMB_OK;   /* an empty line (a trailing one, mostly) holds no sample */
+    if (*ls == '#')
+        return acq_diag_put(d, c->name, c->line, 1, -1,
+                            "'#' line after the header; expected metadata lines only "
+                            "before the header row");
+    rc = acq_csv_row_parse(row, c->line, ls, le, b->x + n, b->stride, d);
+    if (rc != AMB_OK)
+        return rc;
+    if (c->tcol >= 0) {
+        rc = check_time(c, row, b->x[(size_t)c->tcol * b->stride + n], ls, le, c->line, d);
+        if (rc != AMB_OK)
+            return rc;
+    }
+    *taken = 1;
+    return AMB_OK;
+}
+
+/* The line at c->pos as row *n of b: AMB_OK (the row taken, *n counts it, or an empty
+ * line passed over), AMB_EOF (no lines left) or an error (d filled). */
+static inline __attribute__((always_inline)) int one_row(csv *c, acq_block *b, size_t *n,
+                                                         const acq_csv_row *row, amb_diag *d)
+{
+    const char *next;
+    int rc;
+    if (*n == b->stride && (rc = grow_block(c, b, *n)) != AMB_OK)
+        return rc;
+    if (c->pos < c->len
+        && acq_csv_fast_row(row, c->buf + c->pos, c->buf + c->len, b->x + *n, b->stride, &next)
+        && (size_t)(next - (c->buf + c->pos)) <= LINE_BYTES
+        && time_ok(c, b->x, b->stride, *n)) {   /* a plain row, its time step as expected */
+        c->pos = (size_t)(next - c->buf);
+        c->line++;
+    } else {   /* any other row: line by line, with messages */
+        int taken;
+        if ((rc = slow_row(c, b, *n, row, &taken, d)) != AMB_OK || !taken)
+            return rc;
+    }
+    if (c->first_lines)
+        c->first_lines[*n] = c->line;
+    (*n)++;
+    return AMB_OK;
+}
+
+/* With a second thread: where to cut the buffer's text, if it is worth it. The part
+ * from c->pos to *mid (a row start) is the reader's, the rest the worker's, both about
+ * as large, together about what the block still needs (rows at the average row length
+ * so far) or the buffer's data. 0: parse on, one row. */
+static int par_cut(const csv *c, size_t n, size_t *mid)
+{
+    if (c->threads < 2 || c->skip || c->len - c->pos < c->cut_min)
+        return 0;
+    size_t avail = c->len - c->pos;
+    long long rows = c->nrow + (long long)n;
+    long long at = acq_input_offset(c->in) - (long long)avail - c->data_at;
+    if (rows >= 1000 && at > 0) {   /* the bytes the block's rows still take, and 3 % */
+        double need = (double)(c->blk - n) * ((double)at / (double)rows) * 1.03 + 4096;
+        if (need < (double)avail)
+            avail = (size_t)need;
+    }
+    if (avail < c->cut_min)
+        return 0;
+    const char *cut = c->buf + c->pos + (size_t)((double)avail * ACQ_CSV_PAR_SHARE);
+    const char *nl = memchr(cut, '\n', (size_t)(c->buf + c->pos + avail - cut));
+    if (!nl)
+        return 0;
+    *mid = (size_t)(nl + 1 - c->buf);
+    return 1;
+}
+
+/* The worker's rows after the reader's *n (its first row's time step checked now; they
+ * move down if the reader's part had lines that are no rows). A row the worker stopped
+ * at, or a time step off at the cut, sends the rest of the log through one thread. */
+static void par_take(csv *c, acq_block *b, size_t *n, const acq_csv_par_rows *w, size_t mid)
+{
+    size_t k = w->nrow;
+    if (k == 0 || !time_ok(c, b->x, b->stride, w->first)) {
+        c->threads = 1;
+        return;
+    }
+    if (c->tcol >= 0)
+        c->prev_t = b->x[(size_t)c->tcol * b->stride + w->first + k - 1];
+    for (size_t ch = 0; w->first != *n && ch < c->ncol; ch++)
+        memmove(b->x + ch * b->stride + *n, b->x + ch * b->stride + w->first,
+                k * sizeof *b->x);
+    for (size_t i = 0; c->first_lines && i < k; i++)
+        c->first_lines[*n + i] = c->line + 1 + (long)i;
+    c->line += (long)k;
+    c->par_taken += (long long)k;
+    c->pos = mid + w->end[k - 1];
+    *n += k;
+    if (w->stopped)
+        c->threads = 1;
+}
+
+/* Rows from c->pos on two threads: the worker's from mid while this one parses those
+ * before mid (one_row), then the worker's taken after them. The block has all its room
+ * first (the worker writes into it). */
+static int par_rows(csv *c, acq_block *b, size_t *n, const acq_csv_row *row, size_t mid,
+                    amb_diag *d)
+{
+    int rc;
+    while (b->stride < c->blk)
+        if ((rc = grow_block(c, b, *n)) != AMB_OK)
+            return rc;
+    const acq_csv_par_job job = { row, c->buf + c->pos, c->buf + mid, c->buf + c->len, b->x,
+                                  b->stride, *n, c->blk - *n, c->tcol, c->dt_lo, c->dt_hi };
+    if ((!c->par && acq_csv_par_create(&c->par) != AMB_OK)
+        || acq_csv_par_start(c->par, &job) != AMB_OK) {
+        c->threads = 1;   /* no memory or no thread for it: one thread, the same rows */
+        return AMB_OK;
+    }
+    rc = AMB_OK;
+    while (rc == AMB_OK && *n < c->blk && c->pos < mid)
+        rc = one_row(c, b, n, row, d);   /* a '\n' before mid: no refill meanwhile */
+    acq_csv_par_rows w;
+    acq_csv_par_wait(c->par, &w);
+    if (rc == AMB_OK && c->pos == mid && *n < c->blk)
+        par_take(c, b, n, &w, mid);
+    return rc;
+}
+
 static int fill_block(csv *c, acq_block *b, amb_diag *d)
 {
     size_t start = c->rows_hint < 256 ? 256 : c->rows_hint, most = rows_left(c);
@@ -223,45 +365,12 @@ static int fill_block(csv *c, acq_block *b, amb_diag *d)
                               c->chan, acq_csv_row_small_si(c->to_si, c->ncol) };
     size_t n = 0;
     while (n < c->blk) {
-        const char *ls, *le;
-        if (n == b->stride && (rc = grow_block(c, b, n)) != AMB_OK)
-            goto fail;
-        const char *next;
-        if (c->pos < c->len
-            && acq_csv_fast_row(&row, c->buf + c->pos, c->buf + c->len, b->x + n, b->stride,
-                                &next)
-            && time_ok(c, b, n)) {   /* a plain row, its time step as expected */
-            c->pos = (size_t)(next - c->buf);
-            c->line++;
-            if (c->first_lines)
-                c->first_lines[n] = c->line;
-            n++;
-            continue;
-        }
-        rc = next_line(c, &ls, &le, d);   /* any other row: line by line, with messages */
+        size_t mid;
+        rc = par_cut(c, n, &mid) ? par_rows(c, b, &n, &row, mid, d) : one_row(c, b, &n, &row, d);
         if (rc == AMB_EOF)
             break;
         if (rc != AMB_OK)
             goto fail;
-        if (ls == le)
-            continue;   /* an empty line (a trailing one, mostly) holds no sample */
-        if (*ls == '#') {
-            rc = acq_diag_put(d, c->name, c->line, 1, -1,
-                              "'#' line after the header; expected metadata lines only "
-                              "before the header row");
-            goto fail;
-        }
-        rc = acq_csv_row_parse(&row, c->line, ls, le, b->x + n, b->stride, d);
-        if (rc != AMB_OK)
-            goto fail;
-        if (c->tcol >= 0) {
-            rc = check_time(c, &row, b->x[(size_t)c->tcol * b->stride + n], ls, le, c->line, d);
-            if (rc != AMB_OK)
-                goto fail;
-        }
-        if (c->first_lines)
-            c->first_lines[n] = c->line;
-        n++;
     }
     c->rows_hint = n;
     b->nsamp = n;
@@ -316,6 +425,7 @@ static void csv_close(void *impl)
     csv *c = impl;
     if (!c)
         return;
+    acq_csv_par_free(c->par);
     acq_input_close(c->in);
     acq_meta_release(&c->meta);
     acq_block_release(&c->first);
@@ -366,108 +476,17 @@ static int parse_meta(csv *c, const char *ls, const char *le, amb_diag *d)
     return AMB_OK;
 }
 
-/* Choose the separator the header row uses: the most frequent of , \t ; outside
- * brackets and parentheses (ties in that order); a single column reads as comma
- * separated. */
-static char detect_sep(const char *ls, const char *le)
-{
-    size_t n[3] = { 0, 0, 0 };
-    int depth = 0;
-    for (const char *p = ls; p < le; p++) {
-        if (*p == '[' || *p == '(')
-            depth++;
-        else if ((*p == ']' || *p == ')') && depth > 0)
-            depth--;
-        else if (!depth) {
-            n[0] += *p == ',';
-            n[1] += *p == '\t';
-            n[2] += *p == ';';
-        }
-    }
-    static const char seps[3] = { ',', '\t', ';' };
-    int best = 0;
-    for (int i = 1; i < 3; i++)
-        if (n[i] > n[best])
-            best = i;
-    return seps[best];
-}
-
-/* [s, e) is a unit of the table (blanks around it allowed)? */
-static int known_unit(const char *s, const char *e)
-{
-    while (s < e && *s == ' ')
-        s++;
-    while (e > s && e[-1] == ' ')
-        e--;
-    char u[ACQ_UNIT_MAX];
-    acq_quantity q;
-    double f;
-    if (e - s >= ACQ_UNIT_MAX)
-        return 0;
-    memcpy(u, s, (size_t)(e - s));
-    u[e - s] = '\0';
-    return acq_channel_unit(u, &q, &f) == AMB_OK;
-}
-
-/* Where the unit of header cell [s, e) is: name [unit], name (unit) (the unit must be
- * one of the table), or name/unit and name in unit (only when it is one: otherwise the
- * '/' or the word belongs to the name). Sets *ne (end of the name), *us, *ue (the unit,
- * us == ue: none) and returns the bracket that opens it ('[', '(', or 0). */
-static char cell_unit(const char *s, const char *e, const char **ne, const char **us,
-                      const char **ue)
-{
-    *ne = e;
-    *us = *ue = e;
-    if (e > s && (e[-1] == ']' || e[-1] == ')')) {
-        char open = e[-1] == ']' ? '[' : '(';
-        const char *br = NULL;
-        for (const char *q = s; q < e - 1; q++)
-            if (*q == open)
-                br = q;                     /* the last one: "speed[rad/s]" */
-        if (br) {
-            *ne = br;
-            *us = br + 1;
-            *ue = e - 1;
-            return open;
-        }
-    }
-    for (const char *q = s; q + 3 < e; q++)  /* "time in ms" */
-        if (q > s && q[0] == ' ' && q[1] == 'i' && q[2] == 'n' && q[3] == ' '
-            && known_unit(q + 4, e)) {
-            *ne = q;
-            *us = q + 4;
-            *ue = e;
-            return 0;
-        }
-    for (const char *q = s; q < e; q++)      /* "xA/um", "speed/rad/s" */
-        if (*q == '/' && q > s && known_unit(q + 1, e)) {
-            *ne = q;
-            *us = q + 1;
-            *ue = e;
-            return 0;
-        }
-    return 0;
-}
-
-/* A pandas index column: the first column, unnamed, "index" or "Unnamed: 0", no unit. */
-static int is_index(size_t i, const char *s, const char *ne, const char *us, const char *ue)
-{
-    size_t n = (size_t)(ne - s);
-    return i == 0 && us == ue && (n == 0 || (n == 5 && strncasecmp(s, "index", 5) == 0)
-                                  || (n == 10 && memcmp(s, "Unnamed: 0", 10) == 0));
-}
-
 /* One header cell [s, e) (blanks and quotes off) into column i. */
 static int header_cell(csv *c, size_t i, const char *ls, const char *s, const char *e,
                        amb_diag *d)
 {
     long col = (long)(s - ls) + 1;
     const char *ne, *us, *ue;
-    char open = cell_unit(s, e, &ne, &us, &ue);
+    char open = acq_csv_head_unit(s, e, &ne, &us, &ue);
     while (ne > s && (ne[-1] == ' ' || ne[-1] == '\t'))
         ne--;
     char nm[ACQ_NAME_MAX], un[ACQ_UNIT_MAX];
-    if (is_index(i, s, ne, us, ue)) {
+    if (acq_csv_head_is_index(i, s, ne, us, ue)) {
         c->index_col = 1;
         snprintf(nm, sizeof nm, "%s", "index");
     } else {
@@ -521,7 +540,7 @@ static int header_cell(csv *c, size_t i, const char *ls, const char *s, const ch
 
 static int parse_header(csv *c, const char *ls, const char *le, amb_diag *d)
 {
-    c->sep = detect_sep(ls, le);
+    c->sep = acq_csv_head_sep(ls, le);
     size_t ncol = count_fields(ls, le, c->sep);
     if (ncol > ACQ_CHAN_MAX)
         return acq_diag_put(d, c->name, c->line, 1, -1,
@@ -671,6 +690,12 @@ static void detect_dec(csv *c)
 
 int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_diag *diag)
 {
+    return acq_csv_open_input_threads(in, name, 0, 0, out, diag);
+}
+
+int acq_csv_open_input_threads(acq_input *in, const char *name, int threads, size_t cut_min,
+                               acq_source **out, amb_diag *diag)
+{
     *out = NULL;
     int rc = AMB_ENOMEM;
     csv *c = amb_calloc(1, sizeof *c);
@@ -679,6 +704,8 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
         return AMB_ENOMEM;
     }
     c->in = in;
+    c->threads = threads > 0 ? threads : acq_csv_par_threads();
+    c->cut_min = cut_min ? cut_min : ACQ_CSV_PAR_MIN;
     snprintf(c->name, sizeof c->name, "%s", name);
     amb_diag_init(diag, name);
     acq_meta_init(&c->meta);
@@ -723,6 +750,7 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
         goto fail;
     detect_dec(c);
     c->blk = acq_block_samples(c->ncol);
+    c->data_at = acq_input_offset(c->in) - (long long)(c->len - c->pos);
 
     /* the first block, remembering each row's line for messages about time steps */
     c->first_cap = c->blk < 256 ? c->blk : 256;
@@ -772,6 +800,12 @@ int acq_csv_open_input(acq_input *in, const char *name, acq_source **out, amb_di
 fail:
     csv_close(c);
     return rc;
+}
+
+long long acq_csv_rows_threaded(const acq_source *s)
+{
+    const csv *c = acq_source_impl(s, &csv_backend);
+    return c ? c->par_taken : -1;
 }
 
 int acq_csv_open(const char *path, acq_source **out, amb_diag *diag)
