@@ -2,8 +2,9 @@
  * a robust scale where needed, replacement by the prediction (acq_despike.h). */
 #include "acq_despike.h"
 
+#include "acq_despike_screen.h"
+
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
 #define LOOK 8             /* samples a decision looks at either side */
@@ -80,27 +81,77 @@ static inline double resid(const double *x)
     return x[0] - (4.0 * (x[-1] + x[1]) - (x[-2] + x[2])) * (1.0 / 6.0);
 }
 
-static int cmp_double(const void *a, const void *b)
+/* The value a sort of a[0..n-1] would put at a[k] (k < n; a is reordered): Wirth's
+ * selection, the k-th element as the pivot (the |r| of an examined chunk: finite). */
+static double kth(double *a, size_t n, size_t k)
 {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
+    long l = 0, r = (long)n - 1, kk = (long)k;
+    while (l < r) {
+        double p = a[kk];
+        long i = l, j = r;
+        do {                                 /* a[l..i) <= p <= a(j..r] */
+            while (a[i] < p)
+                i++;
+            while (p < a[j])
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i++] = a[j];
+                a[j--] = t;
+            }
+        } while (i <= j);
+        if (j < kk)
+            l = i;
+        if (kk < i)
+            r = j;
+    }
+    return a[kk];
+}
+
+/* max|x| of x[0..m-1] and q, the smallest |r| above the rounding of x's digits (INFINITY
+ * if none): quantised data have r a multiple of step/6. */
+static void extent(const double *x, const double *r, size_t m, double *xmax, double *q)
+{
+    double xm = 0, qm = INFINITY;
+    for (size_t j = 0; j < m; j++) {
+        double ax = fabs(x[j]);
+        if (ax > xm)
+            xm = ax;
+    }
+    for (size_t j = 0; j < m; j++)
+        if (r[j] > ROUND_REL * xm && r[j] < qm)
+            qm = r[j];
+    *xmax = xm;
+    *q = qm;
+}
+
+/* 1 if no |r| of the chunk (at most mx) can pass thr * s, whatever scale() gives, from
+ * bounds it cannot go below: s >= q, s >= 1e-6 max|x| and s >= 1.4826 median|r| (the
+ * median is >= t when at most m/2 of the |r| are below t); products rounded as there. */
+static int calm(const acq_despike *d, double mx, size_t m, double xmax, double q)
+{
+    const double *r = d->r;
+    double lb = REL_FLOOR * xmax;
+    if (isfinite(q) && q > lb)
+        lb = q;
+    if (d->thr * lb >= mx)
+        return 1;
+    double t = mx / (d->thr * MAD_SIGMA);
+    for (int k = 0; k < 4 && !(d->thr * (MAD_SIGMA * t) >= mx); k++)
+        t = nextafter(t, INFINITY);
+    if (!(d->thr * (MAD_SIGMA * t) >= mx))
+        return 0;
+    size_t below = 0;
+    for (size_t j = 0; j < m; j++)
+        below += r[j] < t;
+    return below <= m / 2;
 }
 
 /* The robust scale of the m residuals |r| of x[0..m-1] (the header's formula). */
-static double scale(acq_despike *d, const double *x, const double *r, size_t m)
+static double scale(acq_despike *d, const double *r, size_t m, double xmax, double q)
 {
-    double xmax = 0, q = INFINITY;
-    for (size_t j = 0; j < m; j++) {
-        d->sc[j] = r[j];
-        double ax = fabs(x[j]);
-        if (ax > xmax)
-            xmax = ax;
-    }
-    for (size_t j = 0; j < m; j++)        /* quantised data: r a multiple of step/6 (above */
-        if (r[j] > ROUND_REL * xmax && r[j] < q)             /* the rounding of x's digits) */
-            q = r[j];
-    qsort(d->sc, m, sizeof *d->sc, cmp_double);    /* rare: examined chunks only */
-    double s = MAD_SIGMA * d->sc[m / 2], sum = 0;
+    memcpy(d->sc, r, m * sizeof *d->sc);             /* rare: examined chunks only */
+    double s = MAD_SIGMA * kth(d->sc, m, m / 2), sum = 0;
     size_t nb = 0;
     for (size_t j = 0; j < m; j++)
         if (r[j] <= d->thr * s) {
@@ -169,18 +220,17 @@ static int chunk(acq_despike *d, size_t c, size_t a, size_t b)
         return AMB_OK;
     const size_t m = (size_t)(hi - lo);
     const double *xl = x + lo;
-    double *r = d->r, sum = 0, mx = 0;
-    for (size_t j = 0; j < m; j++) {
-        double v = fabs(resid(xl + j));
-        r[j] = v;
-        sum += v;
-        mx = v > mx ? v : mx;
-    }
+    double *r = d->r, mx, xmax, q;
     d->st.nchunk++;
-    if (!(mx > ACQ_DESPIKE_SCREEN * sum / (double)m))
+    if (!acq_despike_screen(xl, m, &mx))
         return AMB_OK;                                /* also a chunk with a NaN */
     d->st.nexam++;
-    double s = scale(d, xl, r, m);
+    for (size_t j = 0; j < m; j++)
+        r[j] = fabs(resid(xl + j));
+    extent(xl, r, m, &xmax, &q);
+    if (calm(d, mx, m, xmax, q))
+        return AMB_OK;
+    double s = scale(d, r, m, xmax, q);
     long long i0 = lo > sb + LOOK ? lo : sb + LOOK,
               i1 = hi < (long long)d->len - LOOK ? hi : (long long)d->len - LOOK;
     for (long long i = i0; i < i1; i++) {

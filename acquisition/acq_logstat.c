@@ -2,6 +2,7 @@
 #include "acq_logstat.h"
 
 #include "acq_keyworker.h"
+#include "acq_range.h"
 
 #include <math.h>
 #include <string.h>
@@ -158,35 +159,13 @@ int acq_logstat_finish(acq_logstat *st)
     return AMB_OK;
 }
 
-/* Widen [*lo, *hi] to hold x[0..n-1]; four running pairs keep the CPU's pipelines busy. */
-static void range(const double *x, size_t n, double *lo, double *hi)
-{
-    double l[4] = { *lo, *lo, *lo, *lo }, h[4] = { *hi, *hi, *hi, *hi };
-    size_t i = 0;
-    for (; i + 4 <= n; i += 4)
-        for (int k = 0; k < 4; k++) {
-            l[k] = x[i + k] < l[k] ? x[i + k] : l[k];
-            h[k] = x[i + k] > h[k] ? x[i + k] : h[k];
-        }
-    for (; i < n; i++) {
-        l[0] = x[i] < l[0] ? x[i] : l[0];
-        h[0] = x[i] > h[0] ? x[i] : h[0];
-    }
-    for (int k = 1; k < 4; k++) {
-        l[0] = l[k] < l[0] ? l[k] : l[0];
-        h[0] = h[k] > h[0] ? h[k] : h[0];
-    }
-    *lo = l[0];
-    *hi = h[0];
-}
-
 int acq_logstat_add(acq_logstat *st, const acq_block *b)
 {
     logstat_priv *p = (logstat_priv *)st;
     if (b->nsamp == 0)
         return AMB_OK;
     for (size_t c = 0; c < st->nchan && c < b->nchan; c++)
-        range(b->x + c * b->stride, b->nsamp, &st->min[c], &st->max[c]);
+        acq_range_widen(b->x + c * b->stride, b->nsamp, &st->min[c], &st->max[c]);
     if (st->nblocks == 0)
         st->t_first = b->t0;
     st->t_last = b->t0 + (double)(b->nsamp - 1) / st->fs_hz;
