@@ -82,6 +82,12 @@ foreach(form NO_AVX2 NO_SIMD)
   target_include_directories(test_acq_csv_fast_${lower} PRIVATE ${AMB_INTERNAL_INCLUDES})
   add_test(NAME unit.test_acq_csv_fast_${lower} COMMAND test_acq_csv_fast_${lower})
 endforeach()
+# despike (issue 17): tests/cli/despike_exact.sh runs test_acq_despike_exact on logs of
+# the three sample rigs it simulates (the fast scan against the plain algorithm).
+if(TEST cli.despike_exact)
+  set_property(TEST cli.despike_exact APPEND PROPERTY ENVIRONMENT
+    "AMBKIT_DESPIKE_EXACT=$<TARGET_FILE:test_acq_despike_exact>")
+endif()
 # startup (issue 17): the unit tests reach the canvas and the .mat reader through their
 # loaders, which look for the modules (ambkit-canvas.so, ambkit-mat.so) beside the
 # program: for a test program, in the folder the ambkit program is built in.
