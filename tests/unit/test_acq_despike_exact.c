@@ -34,7 +34,7 @@
 #include "acq_source.h"
 #include "test_sanitized.h"
 
-#define CH 3          /* channels at most */
+#define CH 8          /* channels at most (3 in the seeded signals) */
 #define LMAX 24000    /* samples per channel at most (seeded signals) */
 #define EVMAX ACQ_DESPIKE_LIST
 
@@ -258,7 +258,7 @@ static long long compare(double *const *x, size_t nch, size_t n, const size_t *c
 
 /* ---- seeded signals ---- */
 
-static double sig[CH][LMAX];
+static double sig[3][LMAX];
 
 /* A seeded record of kind 0..6 into sig (nch x n), spikes put in: 0 noise and orders,
  * 1 in 10 nm steps, 2 float32, 3 a resonance swept, 4 a step and a kink, 5 NaN, inf,
@@ -338,7 +338,7 @@ static void test_seeded(void **state)
         for (int s = 1; s <= seeds; s++) {
             uint64_t seed = (uint64_t)(kind * 1000 + s);
             rng r = { seed * 31 + 5 };
-            size_t nch = 1 + (size_t)(urand(&r) * CH), n = 40 + (size_t)(urand(&r) * (LMAX - 40));
+            size_t nch = 1 + (size_t)(urand(&r) * 3), n = 40 + (size_t)(urand(&r) * (LMAX - 40));
             size_t cut[4], ncut = (size_t)(urand(&r) * 4);
             for (size_t k = 0; k < ncut; k++)    /* increasing, some segments short */
                 cut[k] = (k ? cut[k - 1] : 0) + 1 + (size_t)(urand(&r) * (double)(n / 4));
@@ -346,7 +346,7 @@ static void test_seeded(void **state)
                 ncut--;
             double thr = urand(&r) < 0.5 ? ACQ_DESPIKE_SIGMA : 3 + 17 * urand(&r);
             make(seed, kind, nch, n, cut, ncut);
-            double *x[CH] = { sig[0], sig[1], sig[2] };
+            double *x[CH] = { sig[0], sig[1], sig[2] };   /* the rest unused */
             char what[64];
             snprintf(what, sizeof what, "kind %d seed %d", kind, s);
             found += compare(x, nch, n, cut, ncut, thr, 5000.0, seed, what);
@@ -469,7 +469,7 @@ static void one_log(const char *path)
         if (in->chan[c].quantity == ACQ_Q_LENGTH)
             idx[nch++] = (int)c;
     assert_true(nch > 0);
-    double *x[CH] = { NULL, NULL, NULL };
+    double *x[CH] = { NULL };
     acq_block b;
     acq_block_init(&b);
     while (acq_source_next(s, &b, &d) == AMB_OK) {
