@@ -1,4 +1,4 @@
-/* acq_despike_screen.c - the despiker's chunk screen, residuals four or eight at a time
+/* acq_despike_screen.c - the despiker's chunk screen, residuals 4, 8 or 16 at a time
  * (acq_despike_screen.h). */
 #include "acq_despike_screen.h"
 
@@ -134,6 +134,42 @@ __attribute__((target("avx2"))) static int screen_avx2(const double *x, size_t m
     *mx = hi;
     return settle(x, m, sum, hi);
 }
+
+/* |r| of the eight samples at p, as res2. */
+__attribute__((target("avx512f"), always_inline)) static inline __m512d res8(const double *p)
+{
+    const __m512d four = _mm512_set1_pd(4.0), sixth = _mm512_set1_pd(1.0 / 6.0);
+    __m512d a = _mm512_add_pd(_mm512_loadu_pd(p - 1), _mm512_loadu_pd(p + 1)),
+            b = _mm512_add_pd(_mm512_loadu_pd(p - 2), _mm512_loadu_pd(p + 2)),
+            q = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(four, a), b), sixth);
+    return _mm512_abs_pd(_mm512_sub_pd(_mm512_loadu_pd(p), q));
+}
+
+/* AVX-512F (no FMA either: the compiler is told to fuse nothing). */
+__attribute__((target("avx512f"), optimize("fp-contract=off"))) static int
+screen_avx512(const double *x, size_t m, double *mx)
+{
+    __m512d s0 = _mm512_setzero_pd(), s1 = s0, h0 = s0, h1 = s0;
+    size_t j = 0;
+    for (; j + 16 <= m; j += 16) {
+        __m512d v0 = res8(x + j), v1 = res8(x + j + 8);
+        s0 = _mm512_add_pd(s0, v0);
+        s1 = _mm512_add_pd(s1, v1);
+        h0 = _mm512_max_pd(v0, h0);
+        h1 = _mm512_max_pd(v1, h1);
+    }
+    double s[8], h[8];
+    _mm512_storeu_pd(s, _mm512_add_pd(s0, s1));
+    _mm512_storeu_pd(h, _mm512_max_pd(h0, h1));
+    double sum = 0, hi = 0;
+    for (int k = 0; k < 8; k++) {
+        sum += s[k];
+        hi = h[k] > hi ? h[k] : hi;
+    }
+    tail(x, j, m, &sum, &hi);
+    *mx = hi;
+    return settle(x, m, sum, hi);
+}
 #endif
 
 int acq_despike_screen_form(int form, const double *x, size_t m, double *mx)
@@ -146,6 +182,8 @@ int acq_despike_screen_form(int form, const double *x, size_t m, double *mx)
         return screen_sse2(x, m, mx);
     case ACQ_DESPIKE_SCREEN_AVX2:
         return __builtin_cpu_supports("avx2") ? screen_avx2(x, m, mx) : -1;
+    case ACQ_DESPIKE_SCREEN_AVX512:
+        return __builtin_cpu_supports("avx512f") ? screen_avx512(x, m, mx) : -1;
 #endif
     default:
         return -1;
@@ -155,6 +193,8 @@ int acq_despike_screen_form(int form, const double *x, size_t m, double *mx)
 int acq_despike_screen(const double *x, size_t m, double *mx)
 {
 #ifdef SCREEN_X86
+    if (__builtin_cpu_supports("avx512f"))
+        return screen_avx512(x, m, mx);
     if (__builtin_cpu_supports("avx2"))
         return screen_avx2(x, m, mx);
     return screen_sse2(x, m, mx);

@@ -372,7 +372,7 @@ static int ordered(const double *x, size_t m)
 static void forms_agree(const double *x, size_t m)
 {
     int want = ordered(x, m);
-    for (int f = ACQ_DESPIKE_SCREEN_PLAIN; f <= ACQ_DESPIKE_SCREEN_AVX2; f++) {
+    for (int f = ACQ_DESPIKE_SCREEN_PLAIN; f <= ACQ_DESPIKE_SCREEN_AVX512; f++) {
         double mx;
         int got = acq_despike_screen_form(f, x, m, &mx);
         if (got >= 0 && got != want)
