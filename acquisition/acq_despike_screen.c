@@ -127,6 +127,7 @@ __attribute__((target("avx2"))) static int screen_avx2(const double *x, size_t m
     double s[4], h[4];
     _mm256_storeu_pd(s, _mm256_add_pd(s0, s1));
     _mm256_storeu_pd(h, _mm256_max_pd(h0, h1));
+    _mm256_zeroupper();   /* before scalar SSE code: dirty upper halves slow it 3x */
     double sum = (s[0] + s[1]) + (s[2] + s[3]), hi = 0;
     for (int k = 0; k < 4; k++)
         hi = h[k] > hi ? h[k] : hi;
@@ -161,6 +162,7 @@ screen_avx512(const double *x, size_t m, double *mx)
     double s[8], h[8];
     _mm512_storeu_pd(s, _mm512_add_pd(s0, s1));
     _mm512_storeu_pd(h, _mm512_max_pd(h0, h1));
+    _mm256_zeroupper();
     double sum = 0, hi = 0;
     for (int k = 0; k < 8; k++) {
         sum += s[k];

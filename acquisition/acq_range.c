@@ -113,6 +113,7 @@ __attribute__((target("avx2"))) static void fast_avx2(const double *x, size_t n,
     double l[4], h[4];
     _mm256_storeu_pd(l, _mm256_min_pd(_mm256_min_pd(l0, l1), _mm256_min_pd(l2, l3)));
     _mm256_storeu_pd(h, _mm256_max_pd(_mm256_max_pd(h0, h1), _mm256_max_pd(h2, h3)));
+    _mm256_zeroupper();   /* before scalar SSE code: dirty upper halves slow it 3x */
     finish(x, n, i, l, h, 4, lo, hi);
 }
 #endif
