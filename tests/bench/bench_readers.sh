@@ -19,7 +19,7 @@
 #   QUICK=1: hot cache only (no cold runs) and no pipe case (run-all.sh's sizes).
 # Generated files live in tests/bench/work/ (gitignored) and are deleted at the end.
 #
-# It also prints where info's CPU time goes: the reader, the ranges, the key fit
+# It also prints where info's CPU time goes: the reader, the ranges, the key fit, the glitch scan
 # (tests/bench/info_phases.c, linked against the acquisition stage of $AMBKIT's build).
 #   AMBKIT=path/to/ambkit (default build/src/ambkit)   PYTHON=python with numpy
 set -euo pipefail
@@ -116,12 +116,13 @@ row "ambkit info log.amb (cold)"     "$ambb" "$cinfo_amb" "$ccat_amb" "$np_amb"
 printf '%-34s %9s %8.0f %9s %8s %9s\n' "numpy fromfile + blocks (.amb)" "" "$np_amb" "" "" ""
 printf '%-34s %9.3f %8s %9.2f %8s %9s %6d MB\n' "ambkit --version (start-up)" "$sw" "" "$(c "$start")" "" "" $(( $(r "$start") / 1024 ))
 
-# where info's time goes (CPU s, medians of 3, no start-up): reader, + ranges, + key fit
+# where info's time goes (CPU s, medians of 3, no start-up): reader, + ranges, + key fit;
+# and the reader + the glitch scan
 phases() { for i in 1 2 3; do "$W/info_phases" "$1"; done | sort -n -k3 | sed -n 2p; }
 ph_csv=$(phases "$W/log.csv"); ph_amb=$(phases "$W/log.amb")
 phrow() {
-  echo "$2" | awk -v l="$1" '{ printf "%-34s read %.3f s, ranges %.3f s, key fit %.3f s (%d revolutions, %.1f us each)\n",
-    l, $1, $2 - $1, $3 - $2, $4, ($3 - $2) / ($4 > 0 ? $4 : 1) * 1e6 }'
+  echo "$2" | awk -v l="$1" '{ printf "%-34s read %.3f s, ranges %.3f s, key fit %.3f s (%d revolutions, %.1f us each), glitch scan %.3f s\n",
+    l, $1, $2 - $1, $3 - $2, $4, ($3 - $2) / ($4 > 0 ? $4 : 1) * 1e6, $5 - $1 }'
 }
 echo
 echo "where the CPU goes (no start-up; tests/bench/info_phases.c):"
