@@ -69,109 +69,64 @@ static void tail(const double *x, size_t j, size_t m, double *sum, double *hi)
 }
 
 #ifdef SCREEN_X86
-/* |r| of the two samples at p: the scalar formula's operations, lane by lane. */
-static inline __m128d res2(const double *p)
+/* |v| lane by lane, for each vector width. */
+static inline __m128d abs2(__m128d v)
 {
-    const __m128d four = _mm_set1_pd(4.0), sixth = _mm_set1_pd(1.0 / 6.0),
-                  absm = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
-    __m128d a = _mm_add_pd(_mm_loadu_pd(p - 1), _mm_loadu_pd(p + 1)),
-            b = _mm_add_pd(_mm_loadu_pd(p - 2), _mm_loadu_pd(p + 2)),
-            q = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(four, a), b), sixth);
-    return _mm_and_pd(_mm_sub_pd(_mm_loadu_pd(p), q), absm);
+    return _mm_and_pd(v, _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL)));
 }
-
-static int screen_sse2(const double *x, size_t m, double *mx)
+__attribute__((target("avx2"), always_inline)) static inline __m256d abs4(__m256d v)
 {
-    __m128d s0 = _mm_setzero_pd(), s1 = s0, h0 = s0, h1 = s0;
-    size_t j = 0;
-    for (; j + 4 <= m; j += 4) {
-        __m128d v0 = res2(x + j), v1 = res2(x + j + 2);
-        s0 = _mm_add_pd(s0, v0);
-        s1 = _mm_add_pd(s1, v1);
-        h0 = _mm_max_pd(v0, h0);      /* a NaN v leaves h as it was */
-        h1 = _mm_max_pd(v1, h1);
+    return _mm256_and_pd(v, _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL)));
+}
+#define NO_CLEAR() ((void)0)
+
+/* x_p - the cubic prediction, lane by lane: the scalar formula's operations in order. */
+#define RES(P, p)                                                                          \
+    P##_sub_pd(P##_loadu_pd(p),                                                            \
+               P##_mul_pd(P##_sub_pd(P##_mul_pd(four, P##_add_pd(P##_loadu_pd((p) - 1),    \
+                                                                 P##_loadu_pd((p) + 1))), \
+                                     P##_add_pd(P##_loadu_pd((p) - 2),                     \
+                                                P##_loadu_pd((p) + 2))),                   \
+                          sixth))
+
+/* One form of the screen, W residuals a vector, two vectors a step (two sums and two
+ * maxima in flight): P the intrinsics' prefix, V its vector type, ABS its |v|, CLEAR
+ * what ends its vector code (a vzeroupper: GCC left the upper halves dirty here, and
+ * the scalar SSE code after them, the key fit, ran 3x slower until it was there). A
+ * NaN |r| leaves the maximum as it was (max_pd(v, h) is v > h ? v : h). */
+#define SCREEN_FORM(NAME, ATTR, V, W, P, ABS, CLEAR)                                       \
+    ATTR static int NAME(const double *x, size_t m, double *mx)                          \
+    {                                                                                     \
+        const V four = P##_set1_pd(4.0), sixth = P##_set1_pd(1.0 / 6.0);                  \
+        V s0 = P##_setzero_pd(), s1 = s0, h0 = s0, h1 = s0;                               \
+        size_t j = 0;                                                                     \
+        for (; j + 2 * (W) <= m; j += 2 * (W)) {                                          \
+            V v0 = ABS(RES(P, x + j)), v1 = ABS(RES(P, x + j + (W)));                      \
+            s0 = P##_add_pd(s0, v0);                                                      \
+            s1 = P##_add_pd(s1, v1);                                                      \
+            h0 = P##_max_pd(v0, h0);                                                      \
+            h1 = P##_max_pd(v1, h1);                                                      \
+        }                                                                                 \
+        double s[W], h[W], sum = 0, hi = 0;                                               \
+        P##_storeu_pd(s, P##_add_pd(s0, s1));                                             \
+        P##_storeu_pd(h, P##_max_pd(h0, h1));                                             \
+        CLEAR();                                                                          \
+        for (int k = 0; k < (W); k++) {                                                   \
+            sum += s[k];                                                                  \
+            hi = h[k] > hi ? h[k] : hi;                                                   \
+        }                                                                                 \
+        tail(x, j, m, &sum, &hi);                                                         \
+        *mx = hi;                                                                         \
+        return settle(x, m, sum, hi);                                                     \
     }
-    double s[2], h[2];
-    _mm_storeu_pd(s, _mm_add_pd(s0, s1));
-    _mm_storeu_pd(h, _mm_max_pd(h0, h1));
-    double sum = s[0] + s[1], hi = h[0] > h[1] ? h[0] : h[1];
-    tail(x, j, m, &sum, &hi);
-    *mx = hi;
-    return settle(x, m, sum, hi);
-}
 
-/* |r| of the four samples at p, as res2. */
-__attribute__((target("avx2"), always_inline)) static inline __m256d res4(const double *p)
-{
-    const __m256d four = _mm256_set1_pd(4.0), sixth = _mm256_set1_pd(1.0 / 6.0),
-                  absm = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
-    __m256d a = _mm256_add_pd(_mm256_loadu_pd(p - 1), _mm256_loadu_pd(p + 1)),
-            b = _mm256_add_pd(_mm256_loadu_pd(p - 2), _mm256_loadu_pd(p + 2)),
-            q = _mm256_mul_pd(_mm256_sub_pd(_mm256_mul_pd(four, a), b), sixth);
-    return _mm256_and_pd(_mm256_sub_pd(_mm256_loadu_pd(p), q), absm);
-}
-
-/* AVX2 without FMA: no multiply-add may fuse the formula's roundings. */
-__attribute__((target("avx2"))) static int screen_avx2(const double *x, size_t m,
-                                                       double *mx)
-{
-    __m256d s0 = _mm256_setzero_pd(), s1 = s0, h0 = s0, h1 = s0;
-    size_t j = 0;
-    for (; j + 8 <= m; j += 8) {
-        __m256d v0 = res4(x + j), v1 = res4(x + j + 4);
-        s0 = _mm256_add_pd(s0, v0);
-        s1 = _mm256_add_pd(s1, v1);
-        h0 = _mm256_max_pd(v0, h0);
-        h1 = _mm256_max_pd(v1, h1);
-    }
-    double s[4], h[4];
-    _mm256_storeu_pd(s, _mm256_add_pd(s0, s1));
-    _mm256_storeu_pd(h, _mm256_max_pd(h0, h1));
-    _mm256_zeroupper();   /* before scalar SSE code: dirty upper halves slow it 3x */
-    double sum = (s[0] + s[1]) + (s[2] + s[3]), hi = 0;
-    for (int k = 0; k < 4; k++)
-        hi = h[k] > hi ? h[k] : hi;
-    tail(x, j, m, &sum, &hi);
-    *mx = hi;
-    return settle(x, m, sum, hi);
-}
-
-/* |r| of the eight samples at p, as res2. */
-__attribute__((target("avx512f"), always_inline)) static inline __m512d res8(const double *p)
-{
-    const __m512d four = _mm512_set1_pd(4.0), sixth = _mm512_set1_pd(1.0 / 6.0);
-    __m512d a = _mm512_add_pd(_mm512_loadu_pd(p - 1), _mm512_loadu_pd(p + 1)),
-            b = _mm512_add_pd(_mm512_loadu_pd(p - 2), _mm512_loadu_pd(p + 2)),
-            q = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(four, a), b), sixth);
-    return _mm512_abs_pd(_mm512_sub_pd(_mm512_loadu_pd(p), q));
-}
-
-/* AVX-512F (no FMA either: the compiler is told to fuse nothing). */
-__attribute__((target("avx512f"), optimize("fp-contract=off"))) static int
-screen_avx512(const double *x, size_t m, double *mx)
-{
-    __m512d s0 = _mm512_setzero_pd(), s1 = s0, h0 = s0, h1 = s0;
-    size_t j = 0;
-    for (; j + 16 <= m; j += 16) {
-        __m512d v0 = res8(x + j), v1 = res8(x + j + 8);
-        s0 = _mm512_add_pd(s0, v0);
-        s1 = _mm512_add_pd(s1, v1);
-        h0 = _mm512_max_pd(v0, h0);
-        h1 = _mm512_max_pd(v1, h1);
-    }
-    double s[8], h[8];
-    _mm512_storeu_pd(s, _mm512_add_pd(s0, s1));
-    _mm512_storeu_pd(h, _mm512_max_pd(h0, h1));
-    _mm256_zeroupper();
-    double sum = 0, hi = 0;
-    for (int k = 0; k < 8; k++) {
-        sum += s[k];
-        hi = h[k] > hi ? h[k] : hi;
-    }
-    tail(x, j, m, &sum, &hi);
-    *mx = hi;
-    return settle(x, m, sum, hi);
-}
+/* SSE2 (any x86-64), AVX2 and AVX-512F; none with FMA (-mavx512f would bring it: the
+ * compiler is told to fuse nothing there). */
+SCREEN_FORM(screen_sse2, , __m128d, 2, _mm, abs2, NO_CLEAR)
+SCREEN_FORM(screen_avx2, __attribute__((target("avx2"))), __m256d, 4, _mm256, abs4,
+            _mm256_zeroupper)
+SCREEN_FORM(screen_avx512, __attribute__((target("avx512f"), optimize("fp-contract=off"))),
+            __m512d, 8, _mm512, _mm512_abs_pd, _mm256_zeroupper)
 #endif
 
 int acq_despike_screen_form(int form, const double *x, size_t m, double *mx)

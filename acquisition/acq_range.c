@@ -68,54 +68,34 @@ static void finish(const double *x, size_t n, size_t i, const double *l, const d
     *hi = b;
 }
 
-/* min_pd(x, l) is x < l ? x : l, a NaN x leaving l: the plain loop's step. */
-static void fast_sse2(const double *x, size_t n, double *lo, double *hi)
-{
-    __m128d l0 = _mm_set1_pd(*lo), l1 = l0, l2 = l0, l3 = l0;
-    __m128d h0 = _mm_set1_pd(*hi), h1 = h0, h2 = h0, h3 = h0;
-    size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-        __m128d a = _mm_loadu_pd(x + i), b = _mm_loadu_pd(x + i + 2),
-                c = _mm_loadu_pd(x + i + 4), e = _mm_loadu_pd(x + i + 6);
-        l0 = _mm_min_pd(a, l0);
-        l1 = _mm_min_pd(b, l1);
-        l2 = _mm_min_pd(c, l2);
-        l3 = _mm_min_pd(e, l3);
-        h0 = _mm_max_pd(a, h0);
-        h1 = _mm_max_pd(b, h1);
-        h2 = _mm_max_pd(c, h2);
-        h3 = _mm_max_pd(e, h3);
-    }
-    double l[2], h[2];
-    _mm_storeu_pd(l, _mm_min_pd(_mm_min_pd(l0, l1), _mm_min_pd(l2, l3)));
-    _mm_storeu_pd(h, _mm_max_pd(_mm_max_pd(h0, h1), _mm_max_pd(h2, h3)));
-    finish(x, n, i, l, h, 2, lo, hi);
-}
+#define NO_CLEAR() ((void)0)
 
-__attribute__((target("avx2"))) static void fast_avx2(const double *x, size_t n,
-                                                      double *lo, double *hi)
-{
-    __m256d l0 = _mm256_set1_pd(*lo), l1 = l0, l2 = l0, l3 = l0;
-    __m256d h0 = _mm256_set1_pd(*hi), h1 = h0, h2 = h0, h3 = h0;
-    size_t i = 0;
-    for (; i + 16 <= n; i += 16) {
-        __m256d a = _mm256_loadu_pd(x + i), b = _mm256_loadu_pd(x + i + 4),
-                c = _mm256_loadu_pd(x + i + 8), e = _mm256_loadu_pd(x + i + 12);
-        l0 = _mm256_min_pd(a, l0);
-        l1 = _mm256_min_pd(b, l1);
-        l2 = _mm256_min_pd(c, l2);
-        l3 = _mm256_min_pd(e, l3);
-        h0 = _mm256_max_pd(a, h0);
-        h1 = _mm256_max_pd(b, h1);
-        h2 = _mm256_max_pd(c, h2);
-        h3 = _mm256_max_pd(e, h3);
+/* One fast form, W samples a vector, four vectors a step: P the intrinsics' prefix, V
+ * its vector type, CLEAR what ends its vector code (a vzeroupper before the scalar SSE
+ * code: dirty upper halves slowed the key fit after it 3x). min_pd(x, l) is
+ * x < l ? x : l, a NaN x leaving l: the plain loop's step. */
+#define RANGE_STEP(P, a, l, h) (l = P##_min_pd(a, l), h = P##_max_pd(a, h))
+#define RANGE_FORM(NAME, ATTR, V, W, P, CLEAR)                                             \
+    ATTR static void NAME(const double *x, size_t n, double *lo, double *hi)             \
+    {                                                                                     \
+        V l0 = P##_set1_pd(*lo), l1 = l0, l2 = l0, l3 = l0;                               \
+        V h0 = P##_set1_pd(*hi), h1 = h0, h2 = h0, h3 = h0;                               \
+        size_t i = 0;                                                                     \
+        for (; i + 4 * (W) <= n; i += 4 * (W)) {                                          \
+            RANGE_STEP(P, P##_loadu_pd(x + i), l0, h0);                                   \
+            RANGE_STEP(P, P##_loadu_pd(x + i + (W)), l1, h1);                             \
+            RANGE_STEP(P, P##_loadu_pd(x + i + 2 * (W)), l2, h2);                         \
+            RANGE_STEP(P, P##_loadu_pd(x + i + 3 * (W)), l3, h3);                         \
+        }                                                                                 \
+        double ls[W], hs[W];                                                              \
+        P##_storeu_pd(ls, P##_min_pd(P##_min_pd(l0, l1), P##_min_pd(l2, l3)));            \
+        P##_storeu_pd(hs, P##_max_pd(P##_max_pd(h0, h1), P##_max_pd(h2, h3)));            \
+        CLEAR();                                                                          \
+        finish(x, n, i, ls, hs, (W), lo, hi);                                             \
     }
-    double l[4], h[4];
-    _mm256_storeu_pd(l, _mm256_min_pd(_mm256_min_pd(l0, l1), _mm256_min_pd(l2, l3)));
-    _mm256_storeu_pd(h, _mm256_max_pd(_mm256_max_pd(h0, h1), _mm256_max_pd(h2, h3)));
-    _mm256_zeroupper();   /* before scalar SSE code: dirty upper halves slow it 3x */
-    finish(x, n, i, l, h, 4, lo, hi);
-}
+
+RANGE_FORM(fast_sse2, , __m128d, 2, _mm, NO_CLEAR)
+RANGE_FORM(fast_avx2, __attribute__((target("avx2"))), __m256d, 4, _mm256, _mm256_zeroupper)
 #endif
 
 int acq_range_widen_form(int form, const double *x, size_t n, double *lo, double *hi)

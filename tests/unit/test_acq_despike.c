@@ -19,26 +19,10 @@
 #include <cmocka.h>
 
 #include "acq_despike.h"
+#include "test_rng.h"
 
 #define NCH 2
 #define N 12000
-
-typedef struct rng {
-    uint64_t s;
-} rng;
-
-static double urand(rng *r)
-{
-    r->s ^= r->s << 13;
-    r->s ^= r->s >> 7;
-    r->s ^= r->s << 17;
-    return ((double)(r->s >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double grand(rng *r)
-{
-    return sqrt(-2.0 * log(urand(r))) * cos(2.0 * M_PI * urand(r));
-}
 
 /* Everything one despiker run handed out, and what it found. */
 typedef struct result {

@@ -32,28 +32,12 @@
 #include "acq_despike_screen.h"
 #include "acq_range.h"
 #include "acq_source.h"
+#include "test_rng.h"
 #include "test_sanitized.h"
 
 #define CH 8          /* channels at most (3 in the seeded signals) */
 #define LMAX 24000    /* samples per channel at most (seeded signals) */
 #define EVMAX ACQ_DESPIKE_LIST
-
-typedef struct rng {
-    uint64_t s;
-} rng;
-
-static double urand(rng *r)
-{
-    r->s ^= r->s << 13;
-    r->s ^= r->s >> 7;
-    r->s ^= r->s << 17;
-    return ((double)(r->s >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static double grand(rng *r)
-{
-    return sqrt(-2.0 * log(urand(r))) * cos(2.0 * M_PI * urand(r));
-}
 
 /* What a despiker run gives: the samples out, the glitches, the counts. */
 typedef struct outcome {
@@ -455,35 +439,49 @@ static void test_range_forms(void **state)
 
 /* ---- simulated logs (tests/cli/despike_exact.sh) ---- */
 
-/* The length channels of one log, read whole, split where the reader has a gap. */
-static void one_log(const char *path)
+/* Samples in the log at path (a first pass over it). */
+static size_t count_samples(const char *path)
 {
     acq_source *s;
     amb_diag d;
+    acq_block b;
+    size_t n = 0;
     if (acq_source_open(path, &s, &d) != AMB_OK)
         fail_msg("%s: %s", path, d.what);
+    acq_block_init(&b);
+    while (acq_source_next(s, &b, &d) == AMB_OK)
+        n += b.nsamp;
+    acq_block_release(&b);
+    acq_source_close(s);
+    return n;
+}
+
+/* The length channels of one log, read whole, split where the reader has a gap. */
+static void one_log(const char *path)
+{
+    const size_t total = count_samples(path);
+    acq_source *s;
+    amb_diag d;
+    assert_int_equal(acq_source_open(path, &s, &d), AMB_OK);
     const acq_info *in = acq_source_info(s);
     int idx[CH];
-    size_t nch = 0, n = 0, cap = 0, cut[64], ncut = 0;
-    for (size_t c = 0; c < in->nchan && nch < CH; c++)
-        if (in->chan[c].quantity == ACQ_Q_LENGTH)
-            idx[nch++] = (int)c;
-    assert_true(nch > 0);
+    size_t nch = 0, n = 0, cut[64], ncut = 0;
     double *x[CH] = { NULL };
+    for (size_t c = 0; c < in->nchan && nch < CH; c++)
+        if (in->chan[c].quantity == ACQ_Q_LENGTH) {
+            assert_non_null(x[nch] = malloc((total ? total : 1) * sizeof(double)));
+            idx[nch++] = (int)c;
+        }
+    assert_true(nch > 0);
     acq_block b;
     acq_block_init(&b);
-    while (acq_source_next(s, &b, &d) == AMB_OK) {
-        if (n + b.nsamp > cap) {
-            cap = 2 * (n + b.nsamp);
-            for (size_t c = 0; c < nch; c++)
-                assert_non_null(x[c] = realloc(x[c], cap * sizeof(double)));
-        }
+    for (; acq_source_next(s, &b, &d) == AMB_OK && n + b.nsamp <= total; n += b.nsamp) {
         if (n && (b.gap_before || b.first != (long long)n) && ncut < 64)
-            cut[ncut++] = n;
+            cut[ncut++] = n;    /* a segment ends: the stage is given a break there */
         for (size_t c = 0; c < nch; c++)
             memcpy(x[c] + n, b.x + (size_t)idx[c] * b.stride, b.nsamp * sizeof(double));
-        n += b.nsamp;
     }
+    assert_int_equal(n, total);
     long long g = compare(x, nch, n, cut, ncut, ACQ_DESPIKE_SIGMA, in->fs_hz, 99, path);
     print_message("%s: %zu samples x %zu channels, %lld glitches, the same\n", path, n, nch, g);
     for (size_t c = 0; c < nch; c++)
