@@ -21,6 +21,20 @@ static inline double absres(const double *x)
     return fabs(x[0] - (4.0 * (x[-1] + x[1]) - (x[-2] + x[2])) * (1.0 / 6.0));
 }
 
+/* The scalar form: sum and max in one pass. */
+static int screen_plain(const double *x, size_t m, double *mx)
+{
+    double sum = 0, hi = 0;
+    for (size_t j = 0; j < m; j++) {
+        double v = absres(x + j);
+        sum += v;
+        hi = v > hi ? v : hi;
+    }
+    *mx = hi;
+    return hi > ACQ_DESPIKE_SCREEN * sum / (double)m;
+}
+
+#ifdef SCREEN_X86
 /* The decision with the sum added in order, as the scalar screen always did. */
 static int ordered(const double *x, size_t m, double mx)
 {
@@ -45,19 +59,6 @@ static int settle(const double *x, size_t m, double sum, double mx)
     return ordered(x, m, mx);
 }
 
-/* The scalar form: sum and max in one pass. */
-static int screen_plain(const double *x, size_t m, double *mx)
-{
-    double sum = 0, hi = 0;
-    for (size_t j = 0; j < m; j++) {
-        double v = absres(x + j);
-        sum += v;
-        hi = v > hi ? v : hi;
-    }
-    *mx = hi;
-    return hi > ACQ_DESPIKE_SCREEN * sum / (double)m;
-}
-
 /* The last m % step residuals, one at a time, into *sum and *hi. */
 static void tail(const double *x, size_t j, size_t m, double *sum, double *hi)
 {
@@ -68,7 +69,6 @@ static void tail(const double *x, size_t j, size_t m, double *sum, double *hi)
     }
 }
 
-#ifdef SCREEN_X86
 /* |v| lane by lane, for each vector width. */
 static inline __m128d abs2(__m128d v)
 {
