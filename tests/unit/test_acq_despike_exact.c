@@ -191,7 +191,8 @@ static void stage_run(double *const *x, size_t nch, size_t n, const size_t *cut,
     for (size_t c = 0; c < nch; c++)
         o->count[c] = acq_despike_count(d, c);
     const acq_despike_event *ev = acq_despike_events(d, &o->nev);
-    memcpy(o->ev, ev, o->nev * sizeof *ev);
+    if (o->nev)
+        memcpy(o->ev, ev, o->nev * sizeof *ev);
     acq_despike_free(d);
 }
 
