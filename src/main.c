@@ -4,7 +4,7 @@
 
 #include "ambkit_version.h"
 #include "commands.h"
-#include "zdense.h"
+#include "num_load.h"
 
 static const struct cmd {
     const char *name;
@@ -12,25 +12,27 @@ static const struct cmd {
     cmd_fn fn;
     const char *help;
 } cmds[] = {
-    /* rows: { "name", "one-line summary", cmd_name, cmd_name_help }, */
+    /* rows: { "name", "one-line summary", cmd_name, cmd_name_help }, or NULL, NULL for a
+     * command of the numerics module (num_module.c's table, loaded when it is asked for:
+     * the program itself needs no numerical library) */
     { "rig", "check a rig description and show what it describes", cmd_rig, cmd_rig_help },
     { "info", "what a rig log holds: channels, ranges, rate, revolutions, speed", cmd_info, cmd_info_help },
     { "convert", "convert a rig log between CSV, .mat and .amb", cmd_convert, cmd_convert_help },
-    { "balance", "influence-coefficient balancing corrections, plane ranking, holes", cmd_balance, cmd_balance_help },
-    { "sync", "synchronous 1X/nX vectors per revolution: amplitude-phase-time table", cmd_sync, cmd_sync_help },
-    { "critical", "critical speeds, amplification factors and separation margins of a run", cmd_critical, cmd_critical_help },
-    { "spectrum", "short-time spectra of a channel (waterfall data) with order lines", cmd_spectrum, cmd_spectrum_help },
-    { "identify", "AMB current gain ki and negative stiffness ks per axis from run-ups", cmd_identify, cmd_identify_help },
-    { "acquire", "record a live rig (TCP stream or Comedi board) to an .amb log", cmd_acquire, cmd_acquire_help },
+    { "balance", "influence-coefficient balancing corrections, plane ranking, holes", NULL, NULL },
+    { "sync", "synchronous 1X/nX vectors per revolution: amplitude-phase-time table", NULL, NULL },
+    { "critical", "critical speeds, amplification factors and separation margins of a run", NULL, NULL },
+    { "spectrum", "short-time spectra of a channel (waterfall data) with order lines", NULL, NULL },
+    { "identify", "AMB current gain ki and negative stiffness ks per axis from run-ups", NULL, NULL },
+    { "acquire", "record a live rig (TCP stream or Comedi board) to an .amb log", NULL, NULL },
     { "serve", "a virtual rig: stream a log over TCP in real time or faster", cmd_serve, cmd_serve_help },
-    { "modes", "natural frequencies, damping, whirl and shapes of the FE rotor model", cmd_modes, cmd_modes_help },
-    { "campbell", "Campbell diagram (frequencies vs speed, tracked) and 1X critical speeds", cmd_campbell, cmd_campbell_help },
-    { "critical-map", "undamped critical speeds vs bearing stiffness (thesis Fig. 3.7)", cmd_critical_map, cmd_critical_map_help },
-    { "simulate", "simulated rig log: run-up or constant speed with unbalance, PID bearings", cmd_simulate, cmd_simulate_help },
-    { "plot", "pictures as PNG: orbit, waterfall, Bode, polar, APHT, centerline, Campbell, modes, balance, ident", cmd_plot, cmd_plot_help },
-    { "stability", "ISO 14839-3 stability margin: sensitivity function per bearing axis, zones", cmd_stability, cmd_stability_help },
-    { "response", "the model's steady 1X unbalance response at every station: table, CSV, Bode, polar", cmd_response, cmd_response_help },
-    { "report", "one self-contained HTML page per job (identify, balance): tables, pictures, inputs", cmd_report, cmd_report_help },
+    { "modes", "natural frequencies, damping, whirl and shapes of the FE rotor model", NULL, NULL },
+    { "campbell", "Campbell diagram (frequencies vs speed, tracked) and 1X critical speeds", NULL, NULL },
+    { "critical-map", "undamped critical speeds vs bearing stiffness (thesis Fig. 3.7)", NULL, NULL },
+    { "simulate", "simulated rig log: run-up or constant speed with unbalance, PID bearings", NULL, NULL },
+    { "plot", "pictures as PNG: orbit, waterfall, Bode, polar, APHT, centerline, Campbell, modes, balance, ident", NULL, NULL },
+    { "stability", "ISO 14839-3 stability margin: sensitivity function per bearing axis, zones", NULL, NULL },
+    { "response", "the model's steady 1X unbalance response at every station: table, CSV, Bode, polar", NULL, NULL },
+    { "report", "one self-contained HTML page per job (identify, balance): tables, pictures, inputs", NULL, NULL },
     { NULL, NULL, NULL, NULL }
 };
 
@@ -72,6 +74,17 @@ static int wants_help(int argc, char **argv)
     return 0;
 }
 
+/* The help text of c (from the numerics module for its commands) on stdout. */
+static int print_help(const struct cmd *c, const amb_env *env)
+{
+    const char *help = c->help;
+    int status = help ? EXIT_DONE : num_load_help(env, c->name, &help);
+    if (status != EXIT_DONE)
+        return status;
+    fputs(help, stdout);
+    return EXIT_DONE;
+}
+
 static int finish(int status)
 {
     /* A full disk or a closed pipe must not pass as success (git's run_builtin). */
@@ -85,7 +98,6 @@ static int finish(int status)
 int main(int argc, char **argv)
 {
     amb_env env = { "ambkit", stdout, stderr, NULL };
-    zdense_blas_serial();
 
     if (argc < 2) {
         print_overview(stderr);
@@ -110,17 +122,16 @@ int main(int argc, char **argv)
             fprintf(stderr, "ambkit: '%s' is not an ambkit command. See 'ambkit help'.\n", argv[2]);
             return EXIT_USAGE;
         }
-        fputs(c->help, stdout);
-        return finish(EXIT_DONE);
+        return finish(print_help(c, &env));
     }
     const struct cmd *c = find_cmd(name);
     if (!c) {
         fprintf(stderr, "ambkit: '%s' is not an ambkit command. See 'ambkit help'.\n", name);
         return EXIT_USAGE;
     }
-    if (wants_help(argc - 1, argv + 1)) {
-        fputs(c->help, stdout);
-        return finish(EXIT_DONE);
-    }
+    if (wants_help(argc - 1, argv + 1))
+        return finish(print_help(c, &env));
+    if (!c->fn)
+        return finish(num_load_run(&env, argc - 1, argv + 1));
     return finish(c->fn(argc - 1, argv + 1, &env));
 }
