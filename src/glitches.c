@@ -9,8 +9,7 @@
 #define PRINT_MAX 20   /* glitches listed in the text; the JSON lists ACQ_DESPIKE_LIST */
 #define SCAN_MAX 256   /* length channels a scan looks at, at most */
 
-/* Room for nchan channels and nlist listed glitches. */
-static int alloc(glitches *g, size_t nchan, size_t nlist)
+int glitches_alloc(glitches *g, size_t nchan, size_t nlist)
 {
     g->nchan = nchan;
     g->name = calloc(nchan ? nchan : 1, sizeof *g->name);
@@ -24,38 +23,13 @@ static int alloc(glitches *g, size_t nchan, size_t nlist)
     return AMB_ENOMEM;
 }
 
-int glitches_from_pipe(glitches *g, const synvec_pipe *p, const synvec_list *l,
-                       double sigma)
-{
-    memset(g, 0, sizeof *g);
-    synvec_pipe_stats st;
-    synvec_pipe_stats_get(p, &st);
-    if (!st.despike)
-        return AMB_OK;
-    size_t n;
-    const acq_despike_event *ev = synvec_pipe_spikes(p, &n);
-    if (alloc(g, l->nchan, n) != AMB_OK)
-        return AMB_ENOMEM;
-    g->looked = 1;
-    g->sigma = sigma > 0 ? sigma : ACQ_DESPIKE_SIGMA;
-    g->total = st.spikes.nspike;
-    for (size_t c = 0; c < l->nchan; c++) {
-        snprintf(g->name[c], sizeof g->name[c], "%s", l->name[c]);
-        g->is_len[c] = synvec_pipe_quantity(p, c) == ACQ_Q_LENGTH;
-        g->count[c] = synvec_pipe_spike_count(p, c);
-    }
-    if (n)
-        memcpy(g->list, ev, n * sizeof *ev);
-    return AMB_OK;
-}
-
 int glitches_from(glitches *g, const acq_despike *d, const acq_info *in, const int *idx,
                   size_t nchan, double sigma)
 {
     memset(g, 0, sizeof *g);
     size_t n;
     const acq_despike_event *ev = acq_despike_events(d, &n);
-    if (alloc(g, nchan, n) != AMB_OK)
+    if (glitches_alloc(g, nchan, n) != AMB_OK)
         return AMB_ENOMEM;
     acq_despike_stats st;
     acq_despike_stats_get(d, &st);

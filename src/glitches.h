@@ -32,6 +32,9 @@ int glitches_from_pipe(glitches *g, const synvec_pipe *p, const synvec_list *l,
 int glitches_from(glitches *g, const acq_despike *d, const acq_info *in, const int *idx,
                   size_t nchan, double sigma);
 void glitches_release(glitches *g);
+/* Room for nchan channels and nlist listed glitches in g (for glitches_from_pipe, which
+ * lives in glitches_pipe.c); released on failure. AMB_OK or AMB_ENOMEM. */
+int glitches_alloc(glitches *g, size_t nchan, size_t nlist);
 
 /* A log's length channels (ACQ_Q_LENGTH: the displacements; the first 256) despiked,
  * to count and list their glitches (info); the samples themselves are not kept. */

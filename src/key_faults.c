@@ -39,20 +39,6 @@ int key_faults_from(key_faults *kf, const acq_angle_stats *st, const acq_key_fau
     return AMB_OK;
 }
 
-int key_faults_from_pipe(key_faults *kf, const synvec_pipe *p)
-{
-    synvec_pipe_stats st;
-    synvec_pipe_stats_get(p, &st);
-    size_t n;
-    const acq_key_fault *l = synvec_pipe_faults(p, &n);
-    if (!l) {                                   /* speed mode: no key */
-        memset(kf, 0, sizeof *kf);
-        kf->scatter_s = NAN;
-        return AMB_OK;
-    }
-    return key_faults_from(kf, &st.angle, l, n);
-}
-
 void key_faults_release(key_faults *kf)
 {
     free(kf->list);

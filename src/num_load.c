@@ -7,8 +7,8 @@
 #include "num_module.h"
 
 static const amb_module_spec NUM_SPEC = {
-    "num", "the model, identification, balancing and signal commands (BLAS, LAPACK, "
-    "SuiteSparse, ARPACK, FFTW)", NUM_MODULE_SYMBOL, NUM_MODULE_ABI
+    "num", "the numerical commands (BLAS, LAPACK, SuiteSparse, ARPACK, FFTW)",
+    NUM_MODULE_SYMBOL, NUM_MODULE_ABI
 };
 
 /* The module's table and its row for name into *m, *c: EXIT_DONE or the failure's
