@@ -28,7 +28,7 @@ version=$("$AMBKIT" --version); version=${version#ambkit }
 [ "$(basename "$deb")" = "ambkit_${version}-1_$(dpkg --print-architecture).deb" ] && ok ||
   fail "file name $(basename "$deb")"
 depends=$(dpkg-deb -f "$deb" Depends)
-# what the binary links (CMakeLists.txt): each library's package with a version from shlibs
+# what the binary and its modules link (CMakeLists.txt): each library's package with a version from shlibs
 for lib in libc6 libfftw3-double3 libjansson4 libfyaml0 libmatio libopencv-core libopencv-imgproc \
            libpng16-16 libumfpack libcholmod libarpack2 liblapacke; do
   case ", $depends" in *", $lib"*" (>= "*) ok ;; *) fail "Depends has no versioned $lib: $depends" ;; esac
@@ -48,7 +48,7 @@ dpkg-deb -x "$deb" "$R" || fail "dpkg-deb -x"
 for f in usr/bin/ambkit usr/share/ambkit/samples/bath-rig.yaml usr/share/ambkit/samples/runup-kp15900.amb \
          usr/share/doc/ambkit/README.md usr/share/doc/ambkit/rig.md usr/share/man/man1/ambkit.1.gz \
          usr/share/man/man1/ambkit-plot.1.gz usr/share/bash-completion/completions/ambkit \
-         usr/lib/ambkit/ambkit-canvas.so usr/lib/ambkit/ambkit-mat.so; do
+         usr/lib/ambkit/ambkit-canvas.so usr/lib/ambkit/ambkit-mat.so usr/lib/ambkit/ambkit-num.so; do
   [ -f "$R/$f" ] && ok || fail "$f not in the package"
 done
 A="$R/usr/bin/ambkit"
@@ -60,7 +60,8 @@ expect_status 0 "$A" rig "$R/usr/share/ambkit/samples/bath-rig.yaml" --json
 if jq -e '.nodes | length > 0' "$TMP/out" >/dev/null; then ok; else fail "rig --json of the packaged rig"; fi
 expect_status 0 "$A" sync "$R/usr/share/ambkit/samples/bath-rig.yaml" \
   "$R/usr/share/ambkit/samples/balance-ref-2400rpm.amb" --revs 10
-# the modules, found in ../lib/ambkit from the binary: a picture and a .mat file
+# the modules, found in ../lib/ambkit from the binary: the numerics (help identify and
+# sync above), a picture and a .mat file
 expect_status 0 "$A" plot modes "$R/usr/share/ambkit/samples/bath-rig.yaml" -o "$TMP/deb-modes.png"
 expect_status 0 "$A" convert "$R/usr/share/ambkit/samples/balance-ref-2400rpm.amb" -o "$TMP/deb.mat"
 # stripped (CPACK_STRIP_FILES): no debugging sections in the packaged binary
