@@ -3,8 +3,10 @@
 of the revision before the modules, then this tree's build/src/ambkit).
 
 For each binary and command - `/bin/true` (the floor), `--version`, `info` on the
-2000 rpm balance log (.amb), `plot modes` (loads the canvas module) and `info` on a .mat
-copy of a run-up (loads the mat module) - it runs the command N times (default 21),
+2000 rpm balance log (.amb, 1 s), `rig` on the thesis rig, `plot modes` (loads the
+numerics and canvas modules), `info` on a .mat copy of a run-up (loads the mat module)
+and `identify` on the three shipped run-ups (loads the numerics module; the model's
+work, not the start, is most of its time) - it runs the command N times (default 21),
 alternating the binaries, and prints the median wall time, the median CPU time (user +
 system: on a loaded machine steadier than the wall), the peak RSS and how many shared
 objects the process loaded (the dynamic loader's count, LD_DEBUG=libs). Run from the
@@ -58,9 +60,12 @@ def main(args):
                    stdout=subprocess.DEVNULL)
     png = os.path.join(tmp, "modes.png")
     cmds = [("--version", ["--version"]),
-            ("info .amb (2.4 MB)", ["info", "samples/balance-ref-2000rpm.amb"]),
+            ("info .amb (1 s)", ["info", "samples/balance-ref-2000rpm.amb"]),
+            ("rig", ["rig", "samples/bath-rig.yaml"]),
             ("plot modes", ["plot", "modes", "samples/bath-rig.yaml", "-o", png, "-f"]),
-            ("info .mat", ["info", mat])]
+            ("info .mat", ["info", mat]),
+            ("identify (3 run-ups)", ["identify", "samples/bath-rig.yaml", "samples/runup-kp12400.amb",
+                                      "samples/runup-kp15900.amb", "samples/runup-kp18400.amb"])]
     print("%-22s %-34s %9s %9s %8s %7s" % ("command", "binary", "wall ms", "cpu ms", "RSS MB", "objects"))
     floor = [run_once(["/bin/true"]) for _ in range(runs)]
     print("%-22s %-34s %9.1f %9.1f %8.1f %7s" % ("/bin/true", "", 1e3 * statistics.median(f[0] for f in floor),
