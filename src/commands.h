@@ -1,6 +1,7 @@
 /* commands.h - every subcommand: a handler and its help text, one cmd_<name>.c each.
- * Adding a command: write cmd_<name>.c, declare it here, add a row to main.c's table,
- * add a CLI test under tests/cli/. */
+ * Adding a command: write cmd_<name>.c, declare it here, add a row to main.c's table
+ * (and, for a command over the numerical libraries, to num_module.c's: it lives in the
+ * module ambkit-num.so, num_module.h), add a CLI test under tests/cli/. */
 #ifndef COMMANDS_H
 #define COMMANDS_H
 
