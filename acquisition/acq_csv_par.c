@@ -38,7 +38,9 @@ int acq_csv_par_threads(void)
     return np > 1 ? 2 : 1;
 }
 
-#define SPIN 2000   /* looks at the worker before sleeping (about 10-50 us) */
+#define SPIN 0   /* looks at the worker before sleeping: none. With 2000 (10-50 us)
+                    * `info` on a 256 MB CSV ran in 0.26 or 0.31 s at random, 0.34 or
+                    * 0.48 s CPU: the spin held a core the key fit's thread needed */
 
 static inline void pause_cpu(void)
 {
@@ -210,8 +212,7 @@ int acq_csv_par_start(acq_csv_par *p, const acq_csv_par_job *job)
 
 void acq_csv_par_wait(acq_csv_par *p, acq_csv_par_rows *out)
 {
-    /* the two parts take about as long: look a few microseconds before sleeping (a
-     * sleep and a wake-up cost more than that, much more on a loaded machine) */
+    /* SPIN looks before sleeping; a third thread (the key fit) shares the cores */
     int spin = SPIN;
     while (spin > 0 && __atomic_load_n(&p->busy, __ATOMIC_ACQUIRE))
         spin--, pause_cpu();
