@@ -1,5 +1,5 @@
 /* test_rig_load.c - the rig description: samples/bath-rig.yaml against the reference
- * rig (/work/shared/rigs/bath-rig.md, thesis Tables 2.1-2.2), every schema feature,
+ * rig (the thesis, Tables 2.1-2.2: docs/rig.md), every schema feature,
  * bad files with their line:column (counted by hand), and fault injection. */
 #include <setjmp.h>
 #include <stdarg.h>

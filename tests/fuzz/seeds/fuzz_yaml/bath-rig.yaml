@@ -1,5 +1,5 @@
-# The Bath AMB / touchdown-bearing rig of Li (2015), as /work/shared/rigs/bath-rig.md
-# reconstructs it from the thesis (Chapter 2, Figure 3.1, Tables 2.1-2.2, 3.1-3.2).
+# The Bath AMB / touchdown-bearing rig of Li (2015), as reconstructed
+# from the thesis (Chapter 2, Figure 3.1, Tables 2.1-2.2, 3.1-3.2).
 # Every key is described in docs/rig.md. z runs from the drive (motor) end; nodes are
 # numbered from 1 at z = 0 to 15 at z = 800 mm. Check it with: ambkit rig bath-rig.yaml
 version: 1
