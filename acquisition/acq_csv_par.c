@@ -38,17 +38,6 @@ int acq_csv_par_threads(void)
     return np > 1 ? 2 : 1;
 }
 
-#define SPIN 0   /* looks at the worker before sleeping: none. With 2000 (10-50 us)
-                    * `info` on a 256 MB CSV ran in 0.26 or 0.31 s at random, 0.34 or
-                    * 0.48 s CPU: the spin held a core the key fit's thread needed */
-
-static inline void pause_cpu(void)
-{
-#ifdef __SSE2__
-    _mm_pause();
-#endif
-}
-
 /* Lines ('\n') in [p, e). */
 static size_t count_lines(const char *p, const char *e)
 {
@@ -212,16 +201,13 @@ int acq_csv_par_start(acq_csv_par *p, const acq_csv_par_job *job)
 
 void acq_csv_par_wait(acq_csv_par *p, acq_csv_par_rows *out)
 {
-    /* SPIN looks before sleeping; a third thread (the key fit) shares the cores */
-    int spin = SPIN;
-    while (spin > 0 && __atomic_load_n(&p->busy, __ATOMIC_ACQUIRE))
-        spin--, pause_cpu();
-    if (spin == 0) {
-        pthread_mutex_lock(&p->mu);
-        while (__atomic_load_n(&p->busy, __ATOMIC_ACQUIRE))
-            pthread_cond_wait(&p->done, &p->mu);
-        pthread_mutex_unlock(&p->mu);
-    }
+    /* sleep at once: a spin of 2000 pauses (10-50 us) first made `info` on a 256 MB CSV
+     * 0.26 or 0.31 s wall at random (0.34 or 0.48 s CPU): it held a core that the key
+     * fit's thread, the third, needed */
+    pthread_mutex_lock(&p->mu);
+    while (__atomic_load_n(&p->busy, __ATOMIC_ACQUIRE))
+        pthread_cond_wait(&p->done, &p->mu);
+    pthread_mutex_unlock(&p->mu);
     out->first = p->first;
     out->nrow = p->nrow;
     out->end = p->end;

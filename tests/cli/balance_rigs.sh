@@ -23,15 +23,7 @@ balance_rig() {
     seed=$((seed + 1))
   }
   local refs="" args=()
-  for rpm in $speeds; do sim "$TMP/$name-ref-$rpm.amb" "$rpm"; refs="$refs${refs:+,}$TMP/$name-ref-$rpm.amb"; done
-  for t in $trials; do
-    p=${t%%=*}; m=${t#*=}; local l=""
-    for rpm in $speeds; do
-      sim "$TMP/$name-$p-$rpm.amb" "$rpm" --unbalance "$p:$m"
-      l="$l${l:+,}$TMP/$name-$p-$rpm.amb"
-    done
-    args+=(--trial "$p=$m:$l")
-  done
+  balance_logs "$TMP/$name" "$speeds" "$trials"
   "$A" balance "$rig" --ref "$refs" "${args[@]}" --speeds "$sp" --revs 20 --json \
      > "$TMP/$name-bal.json" 2>"$TMP/err" || { fail "$name: balance: $(head -3 "$TMP/err")"; return; }
   local corr

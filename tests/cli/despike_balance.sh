@@ -21,7 +21,7 @@ A="$AMBKIT"; S="$AMBKIT_SAMPLES"
 # bal_case NAME RIG "FS DURATION NOISE" "SIM ARGS" "PLANE=TRIAL ..." "RPM1 RPM2"
 bal_case() {
   local name=$1 rig=$2 fs dur noise; read -r fs dur noise <<<"$3"
-  local extra=$4 trials=$5 speeds=$6 set seed rpm t p m sp=${6// /rpm,}rpm
+  local extra=$4 trials=$5 speeds=$6 set seed rpm sp=${6// /rpm,}rpm
   for set in 1 2 g; do
     local refs="" args=() g=""
     [ $set = g ] && g="--glitch-um 1000 --glitch-rate 0.5"
@@ -33,18 +33,7 @@ bal_case() {
         fail "$name: simulate $out: $(head -3 "$TMP/err")"
       seed=$((seed + 1))
     }
-    for rpm in $speeds; do
-      sim "$TMP/$name-$set-ref-$rpm.amb" "$rpm"
-      refs="$refs${refs:+,}$TMP/$name-$set-ref-$rpm.amb"
-    done
-    for t in $trials; do
-      p=${t%%=*}; m=${t#*=}; local l=""
-      for rpm in $speeds; do
-        sim "$TMP/$name-$set-$p-$rpm.amb" "$rpm" --unbalance "$p:$m"
-        l="$l${l:+,}$TMP/$name-$set-$p-$rpm.amb"
-      done
-      args+=(--trial "$p=$m:$l")
-    done
+    balance_logs "$TMP/$name-$set" "$speeds" "$trials"
     "$A" balance "$rig" --ref "$refs" "${args[@]}" --speeds "$sp" --json \
       > "$TMP/$name-$set.json" 2>"$TMP/err" || fail "$name: balance set $set: $(head -3 "$TMP/err")"
   done

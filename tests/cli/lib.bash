@@ -20,3 +20,20 @@ skip_under_asan() {
     echo "AddressSanitizer build: left out ($1)"; finish; exit
   fi
 }
+# balance_logs PREFIX "RPM ..." "PLANE=TRIAL ...": a reference log and one trial log per
+# plane at each speed, made by the caller's `sim OUT RPM MORE...` (references first, in
+# that order, so its seeds follow), named PREFIX-ref-RPM.amb and PREFIX-PLANE-RPM.amb;
+# sets the caller's `refs` (comma list) and `args` (the --trial options for balance).
+balance_logs() {
+  local pre=$1 speeds=$2 trials=$3 rpm t p m l
+  refs=""; args=()
+  for rpm in $speeds; do sim "$pre-ref-$rpm.amb" "$rpm"; refs="$refs${refs:+,}$pre-ref-$rpm.amb"; done
+  for t in $trials; do
+    p=${t%%=*}; m=${t#*=}; l=""
+    for rpm in $speeds; do
+      sim "$pre-$p-$rpm.amb" "$rpm" --unbalance "$p:$m"
+      l="$l${l:+,}$pre-$p-$rpm.amb"
+    done
+    args+=(--trial "$p=$m:$l")
+  done
+}
